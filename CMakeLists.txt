@@ -1,0 +1,76 @@
+cmake_minimum_required(VERSION 3.16)
+project(sdfmarch VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(SDFMARCH_BUILD_TESTS "Build the tests" ON)
+option(SDFMARCH_BUILD_BENCH "Build the benchmarks" ON)
+
+include(GNUInstallDirs)
+include(cmake/sdfmarchPacketScene.cmake)
+
+# Debian's OpenImageIOConfig.cmake names /usr/include/opencv4; pkg-config does not.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
+find_package(TBB REQUIRED)
+find_package(CLI11 REQUIRED)
+# Only xsimd's headers are used (its CMake target drags in xtl's link name).
+find_path(XSIMD_INCLUDE_DIR xsimd/xsimd.hpp REQUIRED)
+
+set(SDFMARCH_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wno-unused-parameter)
+
+add_library(sdfmarch SHARED
+  src/builtin.cpp
+  src/camera.cpp
+  src/compare.cpp
+  src/frame.cpp
+  src/image_io.cpp
+  src/isa.cpp
+  src/scenes.cpp
+  src/settings.cpp
+  src/packet_sse4.cpp
+  src/packet_avx2.cpp
+  src/packet_avx512.cpp)
+add_library(sdfmarch::sdfmarch ALIAS sdfmarch)
+set_source_files_properties(src/packet_sse4.cpp PROPERTIES COMPILE_OPTIONS "${SDFMARCH_ISA_FLAGS_sse4}")
+set_source_files_properties(src/packet_avx2.cpp PROPERTIES COMPILE_OPTIONS "${SDFMARCH_ISA_FLAGS_avx2}")
+set_source_files_properties(src/packet_avx512.cpp PROPERTIES COMPILE_OPTIONS "${SDFMARCH_ISA_FLAGS_avx512}")
+target_compile_definitions(sdfmarch PRIVATE SDFMARCH_HAVE_SSE4 SDFMARCH_HAVE_AVX2 SDFMARCH_HAVE_AVX512)
+target_include_directories(sdfmarch PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
+  ${XSIMD_INCLUDE_DIR})
+target_compile_options(sdfmarch PRIVATE ${SDFMARCH_WARNINGS})
+target_link_libraries(sdfmarch PRIVATE PkgConfig::OIIO TBB::tbb)
+set_target_properties(sdfmarch PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0)
+
+add_executable(sdfmarch_cli src/cli/main.cpp src/cli/commands.cpp)
+set_target_properties(sdfmarch_cli PROPERTIES OUTPUT_NAME sdfmarch)
+target_compile_options(sdfmarch_cli PRIVATE ${SDFMARCH_WARNINGS})
+target_link_libraries(sdfmarch_cli PRIVATE sdfmarch CLI11::CLI11)
+
+install(TARGETS sdfmarch sdfmarch_cli EXPORT sdfmarchTargets
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY include/sdfmarch DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT sdfmarchTargets NAMESPACE sdfmarch:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/sdfmarch)
+include(CMakePackageConfigHelpers)
+configure_package_config_file(cmake/sdfmarchConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/sdfmarchConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/sdfmarch)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/sdfmarchConfigVersion.cmake COMPATIBILITY SameMajorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/sdfmarchConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/sdfmarchConfigVersion.cmake
+  cmake/sdfmarchPacketScene.cmake DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/sdfmarch)
+
+if(SDFMARCH_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(SDFMARCH_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

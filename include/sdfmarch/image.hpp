@@ -1,0 +1,55 @@
+#pragma once
+// Owning frame buffers and image files (OpenImageIO).
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "sdfmarch/types.hpp"
+
+namespace sdfmarch {
+
+// Buffers for a whole image: colour always; per-pixel channels and per-sample
+// records when asked for. target() hands them to render().
+struct Framebuffer {
+    int width = 0, height = 0, aa = 1;
+    std::vector<uint8_t> rgba8;
+    std::vector<float> rgb;
+    // per-pixel channels (empty unless withAovs)
+    std::vector<float> t, normal, albedo, shadow, ao;
+    std::vector<int32_t> id;
+    std::vector<uint32_t> steps;
+    std::vector<uint32_t> samples[StageCount];
+    std::vector<SampleRecord> records;  // empty unless withSamples
+
+    Framebuffer() = default;
+    Framebuffer(int w, int h, bool withAovs = false, bool withSamples = false, int aa = 1);
+    bool hasAovs() const { return !t.empty(); }
+    RenderTarget target();
+};
+
+// Writes colour to `path`, the format chosen by its extension: .png (and
+// other 8-bit formats) from the 8-bit buffer, .exr/.hdr/.tif/... as linear
+// float RGB where the format holds floats. The file is written beside its
+// final name and renamed, so it appears whole or not at all.
+// Throws std::runtime_error with a clear message on an unknown extension or
+// an unwritable path.
+void writeImage(const std::string& path, const Framebuffer& fb);
+
+// Writes an OpenEXR file with colour (R,G,B) and every per-pixel channel:
+// Z, N.x/N.y/N.z, albedo.R/G/B, ao, shadow, steps, id, samples.primary,
+// samples.normal, samples.shadow, samples.ao. Needs a Framebuffer with AOVs.
+void writeAovExr(const std::string& path, const Framebuffer& fb);
+
+// Throws std::runtime_error unless OpenImageIO can write this extension.
+void checkWritableFormat(const std::string& path);
+
+// Reads any image OpenImageIO reads, as float channels (for tests and tools).
+struct LoadedImage {
+    int width = 0, height = 0, channels = 0;
+    std::vector<std::string> channelNames;
+    std::vector<float> pixels;  // width * height * channels
+    int channelIndex(const std::string& name) const;  // -1 when absent
+};
+LoadedImage readImage(const std::string& path);
+
+}  // namespace sdfmarch

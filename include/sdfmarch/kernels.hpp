@@ -1,0 +1,134 @@
+#pragma once
+// Per-point formulas shared by the scalar oracle and the packet renderer:
+// camera rays, normals, ambient occlusion and shading. No control flow that
+// depends on the lanes lives here; marching loops are each backend's own.
+#include "sdfmarch/frame.hpp"
+#include "sdfmarch/sdf.hpp"
+
+SDFMARCH_KERNEL_BEGIN
+
+// Screen coordinates of pixel (x, y) at sub-pixel offset (ox, oy) (section 1).
+template <class T>
+inline void screenUV(const T& x, const T& y, float ox, float oy, int W, int H, T& u, T& v) {
+    const T fw = T(float(W)), fh = T(float(H));
+    u = (T(2.0f) * (x + T(ox)) - fw) / fh;
+    v = (fh - T(2.0f) * (y + T(oy))) / fh;
+}
+
+// rd = normalize(u*right + v*up + fl*forward).
+template <class T>
+inline Vec3<T> camRay(const CameraBasis& cb, const T& u, const T& v) {
+    return normalize(Vec3<T>(cb.right) * u + Vec3<T>(cb.up) * v + Vec3<T>(cb.forward) * T(cb.fl));
+}
+
+// Interleaved gradient noise on integer pixel coordinates (for the start dither).
+template <class T>
+inline T ign(const T& x, const T& y) {
+    return fract(T(52.9829189f) * fract(T(0.06711056f) * x + T(0.00583715f) * y));
+}
+
+template <class T>
+inline Vec3<T> normalizeOrUp(const Vec3<T>& n) {
+    T l2 = dot(n, n);
+    auto zero = l2 == T(0.0f);
+    T inv = T(1.0f) / sqrt(select(zero, T(1.0f), l2));
+    return {select(zero, T(0.0f), n.x * inv), select(zero, T(1.0f), n.y * inv), select(zero, T(0.0f), n.z * inv)};
+}
+
+// Tetrahedron normal: 4 field samples.
+template <class Scene, class T>
+inline Vec3<T> calcNormal(const Scene& scene, const Vec3<T>& p, float normalEps) {
+    const float e = 0.5773f * normalEps;
+    T d0 = scene.map(p + Vec3<T>(Float3{e, -e, -e})).d;
+    T d1 = scene.map(p + Vec3<T>(Float3{-e, -e, e})).d;
+    T d2 = scene.map(p + Vec3<T>(Float3{-e, e, -e})).d;
+    T d3 = scene.map(p + Vec3<T>(Float3{e, e, e})).d;
+    Vec3<T> n(d0 - d1 - d2 + d3, -d0 - d1 + d2 + d3, -d0 + d1 - d2 + d3);
+    return normalizeOrUp(n);
+}
+
+// Central differences: 6 field samples.
+template <class Scene, class T>
+inline Vec3<T> calcNormalCentral(const Scene& scene, const Vec3<T>& p, float h) {
+    T dx = scene.map(p + Vec3<T>(Float3{h, 0, 0})).d - scene.map(p - Vec3<T>(Float3{h, 0, 0})).d;
+    T dy = scene.map(p + Vec3<T>(Float3{0, h, 0})).d - scene.map(p - Vec3<T>(Float3{0, h, 0})).d;
+    T dz = scene.map(p + Vec3<T>(Float3{0, 0, h})).d - scene.map(p - Vec3<T>(Float3{0, 0, h})).d;
+    return normalizeOrUp(Vec3<T>(dx, dy, dz));
+}
+
+inline int normalSamples(const FrameContext& ctx) { return ctx.s.normals == NormalMethod::Central ? 6 : 4; }
+
+template <class Scene, class T>
+inline Vec3<T> surfaceNormal(const Scene& scene, const FrameContext& ctx, const Vec3<T>& p) {
+    return ctx.s.normals == NormalMethod::Central ? calcNormalCentral(scene, p, ctx.s.normalEps)
+                                                  : calcNormal(scene, p, ctx.s.normalEps);
+}
+
+// Ambient occlusion: the shortfall of the field against the distance walked
+// along the normal, over aoSamples steps (section 7).
+template <class Scene, class T>
+inline T calcAO(const Scene& scene, const FrameContext& ctx, const Vec3<T>& p, const Vec3<T>& n) {
+    T occ(0.0f);
+    float sca = 1.0f;
+    for (int i = 0; i < ctx.s.aoSamples; ++i) {
+        float h = ctx.s.aoStart + ctx.aoStep * float(i);
+        occ += (T(h) - scene.map(p + n * T(h)).d) * T(sca);
+        sca *= ctx.s.aoFalloff;
+    }
+    return clamp01(T(1.0f) - T(ctx.s.aoStrength) * occ);
+}
+
+// Lighting of a hit (section 8), before fog and gamma. `alb` is the albedo in use.
+template <class T>
+inline Vec3<T> shadeHit(const FrameContext& ctx, const Vec3<T>& n, const Vec3<T>& rd, const Vec3<T>& alb,
+                        const T& sha, const T& ao) {
+    const Stages& st = ctx.s.stages;
+    Vec3<T> lig(ctx.lig);
+    if (!st.lit()) return alb * (sha * ao);
+    T dif = clamp01(dot(n, lig));
+    Vec3<T> lin;
+    if (st.diffuse)
+        lin = Vec3<T>(ctx.s.sunCol) * (T(ctx.s.sunStrength) * dif * sha) +
+              Vec3<T>(ctx.s.skyCol) * (T(ctx.s.skyStrength) * (T(0.5f) + T(0.5f) * n.y) * ao);
+    Vec3<T> col = alb * lin;
+    if (st.specular) {
+        Vec3<T> hal = normalize(lig - rd);
+        T spe = pow(clamp01(dot(n, hal)), T(ctx.s.specPower));
+        col += Vec3<T>(ctx.s.sunCol) * (T(ctx.s.specStrength) * spe * dif * sha);
+    }
+    return col;
+}
+
+template <class T>
+inline Vec3<T> applyFog(const FrameContext& ctx, const Vec3<T>& col, const T& t) {
+    if (!ctx.s.stages.fog) return col;
+    return vmix(col, Vec3<T>(ctx.s.fogCol), T(1.0f) - exp(T(-ctx.s.fogDensity) * t * t * t));
+}
+
+template <class T>
+inline Vec3<T> shadeMiss(const FrameContext& ctx, const Vec3<T>& rd) {
+    if (!ctx.s.stages.lit()) return Vec3<T>();
+    return Vec3<T>(ctx.s.bgCol) - Vec3<T>(Float3{1, 1, 1}) * (T(ctx.s.bgFade) * max(rd.y, T(0.0f)));
+}
+
+template <class T>
+inline Vec3<T> applyGamma(const FrameContext& ctx, const Vec3<T>& col) {
+    if (!ctx.s.stages.gamma) return col;
+    return vpow(vmax(col, T(0.0f)), T(1.0f / ctx.s.gammaValue));
+}
+
+// The steps view's fixed colour ramp: x = clamp(steps / stepsRampMax, 0, 1)
+// through black, deep blue, magenta, orange and white at x = 0, .25, .5, .75, 1.
+template <class T>
+inline Vec3<T> stepsRamp(const FrameContext& ctx, const T& steps) {
+    static const Float3 stops[5] = {{0, 0, 0}, {0.10f, 0.10f, 0.60f}, {0.80f, 0.10f, 0.50f}, {1.00f, 0.60f, 0.00f}, {1, 1, 1}};
+    T x = clamp01(steps / T(float(ctx.s.stepsRampMax))) * T(4.0f);
+    Vec3<T> col(stops[0]);
+    for (int i = 0; i < 4; ++i) {
+        T f = clamp01(x - T(float(i)));
+        col = vmix(col, Vec3<T>(stops[i + 1]), f);
+    }
+    return col;
+}
+
+SDFMARCH_KERNEL_END

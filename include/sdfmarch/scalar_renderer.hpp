@@ -1,0 +1,154 @@
+#pragma once
+// The scalar renderer: one ray at a time, written as plainly as the contract
+// reads. It is the oracle the packet renderer is proven against, so its
+// control flow (the marching loops and their exits) is deliberately its own.
+#include <limits>
+
+#include "sdfmarch/kernels.hpp"
+
+SDFMARCH_KERNEL_BEGIN
+namespace scalar {
+
+struct MarchResult {
+    bool hit = false;
+    float t = 0;
+    float id = -1;
+    unsigned steps = 0;
+};
+
+// Sphere tracing (section 4).
+template <class Scene>
+MarchResult march(const Scene& scene, const FrameContext& ctx, const Vec3<float>& ro, const Vec3<float>& rd, float t0) {
+    MarchResult r;
+    float t = t0;
+    for (int i = 0; i < ctx.s.maxSteps; ++i) {
+        Dist<float> h = scene.map(ro + rd * t);
+        r.steps = unsigned(i + 1);
+        if (h.d < ctx.s.surfEps * t) {
+            r.hit = true;
+            r.t = t;
+            r.id = h.id;
+            return r;
+        }
+        t += h.d;
+        if (t > ctx.s.tmax) return r;
+    }
+    return r;
+}
+
+// Hard shadow (section 6): 0 when something blocks the light, else 1.
+template <class Scene>
+float calcHardShadow(const Scene& scene, const FrameContext& ctx, const Vec3<float>& o, const Vec3<float>& lig,
+                     unsigned& samples) {
+    float t = ctx.s.shadowMint;
+    for (int i = 0; i < ctx.s.shadowSteps; ++i) {
+        float h = scene.map(o + lig * t).d;
+        ++samples;
+        if (h < ctx.s.shadowHitEps) return 0.0f;
+        t += h;
+        if (t > ctx.s.shadowTmax) return 1.0f;
+    }
+    return 1.0f;
+}
+
+// Soft shadow (section 6): the worst clearance-over-distance k*h/t along the way.
+template <class Scene>
+float calcSoftShadow(const Scene& scene, const FrameContext& ctx, const Vec3<float>& o, const Vec3<float>& lig,
+                     unsigned& samples) {
+    float res = 1.0f;
+    float t = ctx.s.shadowMint;
+    for (int i = 0; i < ctx.s.shadowSteps; ++i) {
+        float h = scene.map(o + lig * t).d;
+        ++samples;
+        res = min(res, ctx.s.shadowK * h / t);
+        if (res < ctx.s.softStop) break;
+        t += clamp(h, ctx.s.softStepMin, ctx.s.softStepMax);
+        if (t > ctx.s.shadowTmax) break;
+    }
+    float s = clamp01(res);
+    return s * s * (3.0f - 2.0f * s);
+}
+
+// One camera sample of pixel (px, py) at sub-pixel offset (ox, oy).
+template <class Scene>
+SampleRecord renderSample(const Scene& scene, const FrameContext& ctx, int px, int py, float ox, float oy) {
+    SampleRecord rec;
+    const RenderSettings& s = ctx.s;
+    float u, v;
+    screenUV(float(px), float(py), ox, oy, s.width, s.height, u, v);
+    Vec3<float> ro(ctx.cam.ro);
+    Vec3<float> rd = camRay(ctx.cam, u, v);
+    float t0 = s.tmin;
+    if (s.dither > 0) t0 += s.dither * ign(float(px), float(py));
+
+    MarchResult m = march(scene, ctx, ro, rd, t0);
+    rec.steps = m.steps;
+    rec.samples[StagePrimary] = m.steps;
+
+    Vec3<float> col;
+    if (!m.hit) {
+        rec.t = std::numeric_limits<float>::infinity();
+        rec.id = -1;
+        if (s.view == View::Beauty) col = shadeMiss(ctx, rd);
+        else if (s.view == View::Steps) col = stepsRamp(ctx, float(m.steps));
+        if (s.view == View::Beauty) col = applyGamma(ctx, col);
+    } else {
+        rec.t = m.t;
+        rec.id = int32_t(m.id);
+        Vec3<float> p = ro + rd * m.t;
+        Vec3<float> n;
+        if (ctx.needNormal) {
+            n = surfaceNormal(scene, ctx, p);
+            rec.samples[StageNormal] = unsigned(normalSamples(ctx));
+        }
+        Vec3<float> alb = s.stages.materials ? scene.albedoAt(p, m.id)
+                                             : (s.stages.lit() ? Vec3<float>(s.unlitAlbedo) : Vec3<float>(1, 1, 1));
+        float sha = 1.0f, ao = 1.0f;
+        if (ctx.needShadow) {
+            Vec3<float> o = p + n * s.shadowOffset;
+            Vec3<float> lig(ctx.lig);
+            sha = s.stages.shadows == ShadowMode::Hard ? calcHardShadow(scene, ctx, o, lig, rec.samples[StageShadow])
+                                                       : calcSoftShadow(scene, ctx, o, lig, rec.samples[StageShadow]);
+        }
+        if (ctx.needAO) {
+            ao = calcAO(scene, ctx, p, n);
+            rec.samples[StageAO] = unsigned(s.aoSamples);
+        }
+        switch (s.view) {
+            case View::Beauty:
+                col = applyGamma(ctx, applyFog(ctx, shadeHit(ctx, n, rd, alb, sha, ao), m.t));
+                break;
+            case View::Normals: col = Vec3<float>(0.5f, 0.5f, 0.5f) + n * 0.5f; break;
+            case View::Steps: col = stepsRamp(ctx, float(m.steps)); break;
+            case View::Depth: { float g = m.t / s.tmax; col = Vec3<float>(g, g, g); } break;
+        }
+        rec.normal[0] = n.x; rec.normal[1] = n.y; rec.normal[2] = n.z;
+        rec.albedo[0] = alb.x; rec.albedo[1] = alb.y; rec.albedo[2] = alb.z;
+        rec.shadow = sha;
+        rec.ao = ao;
+    }
+    rec.color[0] = col.x; rec.color[1] = col.y; rec.color[2] = col.z;
+    return rec;
+}
+
+// Renders one tile, pixel by pixel, sample by sample.
+template <class Scene>
+void renderTile(const Scene& scene, const FrameContext& ctx, const Tile& tile, const RenderTarget& target,
+                RenderStats& stats) {
+    const int n = ctx.s.aa;
+    for (int y = tile.y0; y < tile.y1; ++y)
+        for (int x = tile.x0; x < tile.x1; ++x) {
+            PixelAccum acc;
+            for (int j = 0; j < n; ++j)
+                for (int i = 0; i < n; ++i) {
+                    SampleRecord r = renderSample(scene, ctx, x, y, (float(i) + 0.5f) / float(n), (float(j) + 0.5f) / float(n));
+                    acc.add(r);
+                    storeSampleRecord(ctx, target, x, y, j * n + i, r);
+                }
+            finishPixel(ctx, target, x, y, acc);
+            countPixel(stats, acc);
+        }
+}
+
+}  // namespace scalar
+SDFMARCH_KERNEL_END

@@ -1,0 +1,94 @@
+#pragma once
+// The library's scenes. A scene is any type with
+//   template <class T> Dist<T> map(const Vec3<T>& p) const;          // distance, material id
+//   template <class T> Vec3<T> albedoAt(const Vec3<T>& p, const T& id) const;
+// instantiated for T = float by the scalar renderer and for xsimd batches by
+// the packet renderer (see SDFMARCH_PACKET_SCENE in render.hpp).
+#include "sdfmarch/camera.hpp"
+#include "sdfmarch/materials.hpp"
+#include "sdfmarch/sdf.hpp"
+
+namespace sdfmarch {
+
+// Contract section 3: ground, blob (sphere smoothly welded to a rounded box), torus, capsule.
+struct HeroScene {
+    static constexpr const char* name = "hero";
+    static Camera defaultCamera();  // out of line: no ISA-specific copy of it can exist
+
+    template <class T>
+    Dist<T> map(const Vec3<T>& p) const {
+        Dist<T> r{sdPlaneY(p), T(0.0f)};
+        T blob = smin(sdSphere(p - Vec3<T>(Float3{0, 1, 0}), 1.0f),
+                      sdRoundBox(p - Vec3<T>(Float3{1.15f, 0.65f, 0.55f}), Float3{0.55f, 0.55f, 0.55f}, 0.1f), 0.3f);
+        r = opU(r, Dist<T>{blob, T(1.0f)});
+        r = opU(r, Dist<T>{sdTorusY(p - Vec3<T>(Float3{-2.1f, 0.3f, 0.9f}), 0.75f, 0.3f), T(2.0f)});
+        r = opU(r, Dist<T>{sdCapsule(p, Float3{2.2f, 0.35f, -1.6f}, Float3{1.4f, 1.6f, -2.3f}, 0.35f), T(3.0f)});
+        return r;
+    }
+
+    template <class T>
+    Vec3<T> albedoAt(const Vec3<T>& p, const T& id) const {
+        Vec3<T> a = solidAlbedo(p, Float3{0.06f, 0.16f, 0.40f});
+        blendWhere(a, id == T(0.0f), [&] { return checkerAlbedo(p); });
+        blendWhere(a, id == T(1.0f), [&] { return paletteAlbedo(p); });
+        blendWhere(a, id == T(2.0f), [&] { return stripesAlbedo(p); });
+        return a;
+    }
+};
+
+// Long grazing rays over a wide repeated field: an unbounded grid of spheres
+// (domain repetition, 2 x 2 cells) standing on the checker plane, seen from
+// low down so most rays skim the ground toward the horizon.
+struct SphereGridScene {
+    static constexpr const char* name = "grid";
+    static Camera defaultCamera();
+
+    template <class T>
+    Dist<T> map(const Vec3<T>& p) const {
+        Dist<T> r{sdPlaneY(p), T(0.0f)};
+        Vec3<T> q(opRep(p.x, 2.0f), p.y - T(0.5f), opRep(p.z, 2.0f));
+        r = opU(r, Dist<T>{sdSphere(q, 0.45f), T(1.0f)});
+        return r;
+    }
+
+    template <class T>
+    Vec3<T> albedoAt(const Vec3<T>& p, const T& id) const {
+        Vec3<T> a = checkerAlbedo(p);
+        blendWhere(a, id == T(1.0f), [&] { return paletteAlbedo(p); });
+        return a;
+    }
+};
+
+// Thin features and near misses: five thin nested torus rings stacked in a
+// cone, threaded by thin capsule spokes, over the plane. Rays and shadow rays
+// graze the rings, which drives primary and shadow step counts up.
+struct RingsScene {
+    static constexpr const char* name = "rings";
+    static Camera defaultCamera();
+
+    template <class T>
+    Dist<T> map(const Vec3<T>& p) const {
+        Dist<T> r{sdPlaneY(p), T(0.0f)};
+        T rings = sdTorusY(p - Vec3<T>(Float3{0, 0.25f, 0}), 2.0f, 0.05f);
+        for (int i = 1; i < 5; ++i) {
+            float fi = float(i);
+            rings = min(rings, sdTorusY(p - Vec3<T>(Float3{0, 0.25f + 0.4f * fi, 0}), 2.0f - 0.38f * fi, 0.05f));
+        }
+        r = opU(r, Dist<T>{rings, T(2.0f)});
+        T spokes = sdCapsule(p, Float3{2.0f, 0.25f, 0}, Float3{0.48f, 1.85f, 0}, 0.03f);
+        spokes = min(spokes, sdCapsule(p, Float3{-1.0f, 0.25f, 1.732f}, Float3{-0.24f, 1.85f, 0.416f}, 0.03f));
+        spokes = min(spokes, sdCapsule(p, Float3{-1.0f, 0.25f, -1.732f}, Float3{-0.24f, 1.85f, -0.416f}, 0.03f));
+        r = opU(r, Dist<T>{spokes, T(3.0f)});
+        return r;
+    }
+
+    template <class T>
+    Vec3<T> albedoAt(const Vec3<T>& p, const T& id) const {
+        Vec3<T> a = solidAlbedo(p, Float3{0.06f, 0.16f, 0.40f});
+        blendWhere(a, id == T(0.0f), [&] { return checkerAlbedo(p); });
+        blendWhere(a, id == T(2.0f), [&] { return stripesAlbedo(p); });
+        return a;
+    }
+};
+
+}  // namespace sdfmarch

@@ -1,0 +1,109 @@
+#pragma once
+// Render settings: every formula constant of the reference contract
+// (shared/reference-renderer.md) is a field here, with the contract's default.
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "sdfmarch/types.hpp"
+
+namespace sdfmarch {
+
+enum class View { Beauty, Normals, Steps, Depth };
+enum class ShadowMode { Off, Hard, Soft };
+enum class NormalMethod { Tetra, Central };  // calcNormal (4 samples), calcNormalCentral (6)
+
+struct Stages {
+    bool diffuse = true;
+    bool specular = true;
+    ShadowMode shadows = ShadowMode::Soft;
+    bool ao = true;
+    bool fog = true;
+    bool gamma = true;
+    bool materials = true;
+    bool lit() const { return diffuse || specular; }
+    static Stages none() {
+        Stages s;
+        s.diffuse = s.specular = s.ao = s.fog = s.gamma = s.materials = false;
+        s.shadows = ShadowMode::Off;
+        return s;
+    }
+};
+
+struct RenderSettings {
+    // image
+    int width = 1280, height = 720;
+    int aa = 1;                       // aa x aa samples per pixel
+    View view = View::Beauty;
+    Stages stages;
+    NormalMethod normals = NormalMethod::Tetra;
+
+    // primary march (section 4)
+    float tmin = 0.1f, tmax = 40.0f;
+    int maxSteps = 256;
+    float surfEps = 0.0005f;          // hit when d < surfEps * t
+    float dither = 0.0f;              // start offset dither * ign(x, y)
+
+    // normals (section 5)
+    float normalEps = 0.0005f;
+
+    // shadows (section 6)
+    Float3 lightDir{0.55f, 0.70f, -0.45f};  // toward the sun; normalised before use
+    float shadowOffset = 0.02f;       // origin o = p + shadowOffset * n
+    float shadowMint = 0.02f, shadowTmax = 20.0f;
+    int shadowSteps = 64;
+    float shadowK = 8.0f;             // soft shadow sharpness
+    float shadowHitEps = 0.001f;      // hard shadow: blocked when h < this
+    float softStop = 0.001f;          // soft shadow: stop when res < this
+    float softStepMin = 0.01f, softStepMax = 0.5f;
+
+    // ambient occlusion (section 7)
+    int aoSamples = 5;
+    float aoStart = 0.01f, aoRange = 0.12f, aoFalloff = 0.95f, aoStrength = 3.0f;
+
+    // shading (section 8)
+    Float3 sunCol{1.30f, 1.00f, 0.70f};
+    Float3 skyCol{0.40f, 0.60f, 1.15f};
+    Float3 fogCol{0.70f, 0.70f, 0.90f};
+    Float3 bgCol{0.70f, 0.70f, 0.90f};  // miss colour, minus bgFade * max(rd.y, 0)
+    float bgFade = 0.3f;
+    Float3 unlitAlbedo{0.3f, 0.3f, 0.3f};  // albedo when the materials stage is off
+    float sunStrength = 2.2f, skyStrength = 0.6f;
+    float specStrength = 0.6f, specPower = 32.0f;
+    float fogDensity = 0.0005f;       // fog = 1 - exp(-fogDensity * t^3)
+    float gammaValue = 2.2f;
+
+    // debug views (section 9)
+    int stepsRampMax = 128;           // steps view: step count mapped to the top of the ramp
+
+    // Throws std::invalid_argument naming the field and its allowed range.
+    void validate() const;
+};
+
+// The table of numeric settings: one row a field, used for validation, the
+// command line and the documentation alike.
+struct SettingField {
+    const char* name;    // CLI spelling, e.g. "shadow-k"
+    const char* help;
+    enum Kind { Int, Float, Vec3 } kind;
+    double lo, hi;       // allowed closed range (each component for Vec3)
+    bool loOpen, hiOpen; // the range excludes lo / hi
+    int RenderSettings::*intField;
+    float RenderSettings::*floatField;
+    Float3 RenderSettings::*vecField;
+    std::string rangeText() const;
+};
+const std::vector<SettingField>& settingFields();
+
+const char* viewName(View v);
+bool parseView(const std::string& s, View& v);
+const char* shadowModeName(ShadowMode m);
+bool parseShadowMode(const std::string& s, ShadowMode& m);
+const char* normalMethodName(NormalMethod m);
+bool parseNormalMethod(const std::string& s, NormalMethod& m);
+// "all", "none" or a comma list of diffuse,specular,shadows,ao,fog,gamma,materials.
+// `shadowsWhenListed` is the mode used when "shadows" is listed. Throws on an unknown name.
+Stages parseStages(const std::string& list, ShadowMode shadowsWhenListed = ShadowMode::Soft);
+std::string stagesText(const Stages& s);
+
+}  // namespace sdfmarch

@@ -1,0 +1,107 @@
+#pragma once
+// Plain data shared by every backend and by callers. Nothing here has inline
+// code that depends on the instruction set.
+#include <cstddef>
+#include <cstdint>
+#include <functional>
+#include <string>
+
+namespace sdfmarch {
+
+struct Float3 {
+    float x = 0, y = 0, z = 0;
+};
+
+// Instruction sets a backend can use. Order matters: wider is larger.
+enum class Isa : int { Scalar = 0, SSE4 = 1, AVX2 = 2, AVX512 = 3 };
+
+// Half-open pixel rectangle [x0, x1) x [y0, y1).
+struct Tile {
+    int x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+    int width() const { return x1 - x0; }
+    int height() const { return y1 - y0; }
+};
+
+// Field samples spent, per stage of the renderer.
+enum Stage : int { StagePrimary = 0, StageNormal = 1, StageShadow = 2, StageAO = 3, StageCount = 4 };
+const char* stageName(int stage);
+
+// One camera sample (one ray): everything the renderer learned about it.
+struct SampleRecord {
+    float color[3] = {0, 0, 0};   // final colour of the sample (after gamma), not clamped
+    float t = 0;                  // hit distance; +infinity on a miss
+    float normal[3] = {0, 0, 0};  // (0,0,0) on a miss or when no normal was needed
+    float albedo[3] = {0, 0, 0};
+    float shadow = 1, ao = 1;
+    int32_t id = -1;              // material id, -1 on a miss
+    uint32_t steps = 0;           // primary march steps
+    uint32_t samples[StageCount] = {0, 0, 0, 0};
+};
+
+// Per-pixel channels (AOVs). Every pointer may be null; each covers the whole
+// image, row-major, `width` pixels per row. With anti-aliasing, steps and
+// samples are summed over the pixel's samples; t, normal, id, albedo, shadow
+// and ao are those of the pixel's first sample.
+struct AovBuffers {
+    float* t = nullptr;            // 1 float
+    float* normal = nullptr;       // 3 floats
+    int32_t* id = nullptr;         // 1 int
+    float* albedo = nullptr;       // 3 floats
+    float* shadow = nullptr;       // 1 float
+    float* ao = nullptr;           // 1 float
+    uint32_t* steps = nullptr;     // 1 uint
+    uint32_t* samples[StageCount] = {nullptr, nullptr, nullptr, nullptr};
+};
+
+// Where a render goes. Buffers belong to the caller and cover the whole
+// image; a tile render writes only its own rectangle.
+struct RenderTarget {
+    uint8_t* rgba8 = nullptr;       // 4 bytes a pixel, sRGB-ish after the gamma stage, alpha 255
+    std::size_t rgba8Stride = 0;    // bytes per row; 0 means width*4
+    float* rgb = nullptr;           // 3 floats a pixel, the colour before 8-bit rounding
+    std::size_t rgbStride = 0;      // floats per row; 0 means width*3
+    AovBuffers aov;
+    SampleRecord* samples = nullptr;  // optional: width*height*aa*aa records, pixel-major
+};
+
+struct StageStats {
+    uint64_t samples = 0;        // field evaluations on live lanes
+    uint64_t laneSlots = 0;      // W * packet evaluations (== samples for scalar)
+};
+
+struct RenderStats {
+    uint64_t pixels = 0;
+    uint64_t raySamples = 0;     // camera rays (pixels * aa * aa)
+    uint64_t primarySteps = 0;
+    StageStats stage[StageCount];
+    double seconds = 0;          // wall time of the render call
+    Isa isa = Isa::Scalar;
+    int lanes = 1;
+    int threads = 1;
+    double stepsPerPixel() const { return pixels ? double(primarySteps) / double(pixels) : 0; }
+    double samplesPerPixel(int s) const { return pixels ? double(stage[s].samples) / double(pixels) : 0; }
+    double totalSamples() const;
+    double laneUtilisation(int s) const {
+        return stage[s].laneSlots ? double(stage[s].samples) / double(stage[s].laneSlots) : 1.0;
+    }
+    void add(const RenderStats& o);
+};
+
+// How to run a render (not what to render).
+struct RenderOptions {
+    bool isaAuto = true;          // pick the widest ISA the CPU has
+    Isa isa = Isa::Scalar;        // used when isaAuto is false
+    int threads = 0;              // 0: run in the caller's TBB arena (all cores by default)
+    int tileSize = 32;            // square tiles, a multiple of 4
+    // Called after each tile with (tiles done, tiles total); may be called from worker threads.
+    std::function<void(int, int)> progress;
+};
+
+const char* isaName(Isa isa);
+bool parseIsa(const std::string& name, bool& isAuto, Isa& isa);  // auto|scalar|sse4|avx2|avx512
+int isaLanes(Isa isa);
+bool cpuHasIsa(Isa isa);          // the running CPU can run this ISA (and it was compiled in)
+Isa bestIsa();                    // widest ISA this CPU has; SDFMARCH_MAX_ISA=name caps it
+std::string cpuIsaReport();       // human-readable: what the CPU has, what is compiled in
+
+}  // namespace sdfmarch

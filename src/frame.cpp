@@ -1,0 +1,195 @@
+// Frame set-up, pixel output and the tile scheduler shared by every backend.
+#include "sdfmarch/frame.hpp"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "sdfmarch/render.hpp"
+
+namespace sdfmarch {
+
+const char* stageName(int stage) {
+    static const char* names[StageCount] = {"primary", "normal", "shadow", "ao"};
+    return stage >= 0 && stage < StageCount ? names[stage] : "?";
+}
+
+double RenderStats::totalSamples() const {
+    double s = 0;
+    for (const StageStats& st : stage) s += double(st.samples);
+    return s;
+}
+
+void RenderStats::add(const RenderStats& o) {
+    pixels += o.pixels;
+    raySamples += o.raySamples;
+    primarySteps += o.primarySteps;
+    for (int i = 0; i < StageCount; ++i) {
+        stage[i].samples += o.stage[i].samples;
+        stage[i].laneSlots += o.stage[i].laneSlots;
+    }
+}
+
+FrameContext makeFrameContext(const Camera& cam, const RenderSettings& s) {
+    s.validate();
+    FrameContext c;
+    c.s = s;
+    c.cam = cameraBasis(cam);
+    const Float3 l = s.lightDir;
+    const float len = std::sqrt(l.x * l.x + l.y * l.y + l.z * l.z);
+    c.lig = {l.x / len, l.y / len, l.z / len};
+    c.aoStep = s.aoSamples > 1 ? s.aoRange / float(s.aoSamples - 1) : 0.0f;
+    const bool beauty = s.view == View::Beauty;
+    c.needShadow = beauty && s.stages.shadows != ShadowMode::Off;
+    c.needAO = beauty && s.stages.ao;
+    c.needNormal = s.view == View::Normals || (beauty && (s.stages.lit() || c.needShadow || c.needAO));
+    c.shade = beauty;
+    return c;
+}
+
+void PixelAccum::add(const SampleRecord& r) {
+    if (count == 0) first = r;
+    for (int k = 0; k < 3; ++k) colorSum[k] += r.color[k];
+    steps += r.steps;
+    for (int k = 0; k < StageCount; ++k) samples[k] += r.samples[k];
+    ++count;
+}
+
+uint8_t toByte(float c) {
+    float v = c > 0.0f ? (c < 1.0f ? c : 1.0f) : 0.0f;  // NaN becomes 0
+    return uint8_t(std::lround(255.0f * v));
+}
+
+void finishPixel(const FrameContext& ctx, const RenderTarget& tg, int x, int y, const PixelAccum& acc) {
+    const std::size_t W = std::size_t(ctx.s.width);
+    const std::size_t i = std::size_t(y) * W + std::size_t(x);
+    float col[3];
+    for (int k = 0; k < 3; ++k) col[k] = acc.colorSum[k] / float(acc.count);
+    if (tg.rgba8) {
+        uint8_t* p = tg.rgba8 + std::size_t(y) * (tg.rgba8Stride ? tg.rgba8Stride : W * 4) + std::size_t(x) * 4;
+        p[0] = toByte(col[0]);
+        p[1] = toByte(col[1]);
+        p[2] = toByte(col[2]);
+        p[3] = 255;
+    }
+    if (tg.rgb) {
+        float* p = tg.rgb + std::size_t(y) * (tg.rgbStride ? tg.rgbStride : W * 3) + std::size_t(x) * 3;
+        p[0] = col[0];
+        p[1] = col[1];
+        p[2] = col[2];
+    }
+    const AovBuffers& a = tg.aov;
+    const SampleRecord& f = acc.first;
+    if (a.t) a.t[i] = f.t;
+    if (a.normal) for (int k = 0; k < 3; ++k) a.normal[i * 3 + k] = f.normal[k];
+    if (a.id) a.id[i] = f.id;
+    if (a.albedo) for (int k = 0; k < 3; ++k) a.albedo[i * 3 + k] = f.albedo[k];
+    if (a.shadow) a.shadow[i] = f.shadow;
+    if (a.ao) a.ao[i] = f.ao;
+    if (a.steps) a.steps[i] = acc.steps;
+    for (int k = 0; k < StageCount; ++k)
+        if (a.samples[k]) a.samples[k][i] = acc.samples[k];
+}
+
+void storeSampleRecord(const FrameContext& ctx, const RenderTarget& tg, int x, int y, int s, const SampleRecord& r) {
+    if (!tg.samples) return;
+    const std::size_t n = std::size_t(ctx.s.aa) * std::size_t(ctx.s.aa);
+    tg.samples[(std::size_t(y) * std::size_t(ctx.s.width) + std::size_t(x)) * n + std::size_t(s)] = r;
+}
+
+void countPixel(RenderStats& st, const PixelAccum& acc) {
+    st.pixels += 1;
+    st.raySamples += uint64_t(acc.count);
+    st.primarySteps += acc.steps;
+    for (int k = 0; k < StageCount; ++k) st.stage[k].samples += acc.samples[k];
+}
+
+namespace detail {
+
+Isa resolveIsa(const RenderOptions& opt, bool scenePacketKernels) {
+    Isa isa = opt.isaAuto ? bestIsa() : opt.isa;
+    if (!cpuHasIsa(isa))
+        throw std::invalid_argument(std::string("ISA '") + isaName(isa) +
+                                    "' is not available on this CPU or in this build (" + cpuIsaReport() + ")");
+    if (isa != Isa::Scalar && !scenePacketKernels) {
+        if (opt.isaAuto) return Isa::Scalar;
+        throw std::invalid_argument(std::string("ISA '") + isaName(isa) +
+                                    "' asked for, but this scene has no packet kernels (SDFMARCH_PACKET_SCENE and "
+                                    "sdfmarch_add_packet_scene)");
+    }
+    return isa;
+}
+
+void checkTarget(const FrameContext& ctx, const RenderTarget& t) {
+    const std::size_t W = std::size_t(ctx.s.width);
+    if (t.rgba8 && t.rgba8Stride && t.rgba8Stride < W * 4)
+        throw std::invalid_argument("render target: rgba8Stride " + std::to_string(t.rgba8Stride) +
+                                    " is smaller than width * 4 = " + std::to_string(W * 4));
+    if (t.rgb && t.rgbStride && t.rgbStride < W * 3)
+        throw std::invalid_argument("render target: rgbStride " + std::to_string(t.rgbStride) +
+                                    " is smaller than width * 3 = " + std::to_string(W * 3));
+}
+
+void checkTile(const FrameContext& ctx, const Tile& t) {
+    if (t.x0 < 0 || t.y0 < 0 || t.x1 > ctx.s.width || t.y1 > ctx.s.height || t.x0 >= t.x1 || t.y0 >= t.y1)
+        throw std::invalid_argument("tile [" + std::to_string(t.x0) + "," + std::to_string(t.x1) + ") x [" +
+                                    std::to_string(t.y0) + "," + std::to_string(t.y1) + ") is empty or outside the " +
+                                    std::to_string(ctx.s.width) + "x" + std::to_string(ctx.s.height) + " image");
+}
+
+RenderStats runFrame(const FrameContext& ctx, const RenderOptions& opt, Isa isa, const Tile& region, const TileFn& fn) {
+    if (opt.tileSize < 4 || opt.tileSize > 4096 || opt.tileSize % 4 != 0)
+        throw std::invalid_argument("invalid option tileSize = " + std::to_string(opt.tileSize) +
+                                    ": allowed a multiple of 4 in [4, 4096]");
+    if (opt.threads < 0 || opt.threads > 1024)
+        throw std::invalid_argument("invalid option threads = " + std::to_string(opt.threads) +
+                                    ": allowed [0, 1024] (0 = all cores of the current arena)");
+    const auto start = std::chrono::steady_clock::now();
+    const int ts = opt.tileSize;
+    const int nx = (region.width() + ts - 1) / ts, ny = (region.height() + ts - 1) / ts;
+    const int total = nx * ny;
+    std::vector<RenderStats> perTile(static_cast<std::size_t>(total));
+    std::atomic<int> done{0};
+    auto runOne = [&](int k) {
+        Tile t{region.x0 + (k % nx) * ts, region.y0 + (k / nx) * ts, 0, 0};
+        t.x1 = std::min(t.x0 + ts, region.x1);
+        t.y1 = std::min(t.y0 + ts, region.y1);
+        fn(t, perTile[std::size_t(k)]);
+        int d = ++done;
+        if (opt.progress) opt.progress(d, total);
+    };
+    auto runAll = [&] {
+        tbb::parallel_for(tbb::blocked_range<int>(0, total, 1), [&](const tbb::blocked_range<int>& r) {
+            for (int k = r.begin(); k < r.end(); ++k) runOne(k);
+        });
+    };
+    int threads = 1;
+    if (opt.threads == 1 || total == 1) {
+        for (int k = 0; k < total; ++k) runOne(k);
+    } else if (opt.threads == 0) {
+        threads = tbb::this_task_arena::max_concurrency();
+        runAll();
+    } else {
+        threads = opt.threads;
+        tbb::task_arena arena(opt.threads);
+        arena.execute(runAll);
+    }
+    RenderStats st;
+    for (const RenderStats& t : perTile) st.add(t);
+    st.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    st.isa = isa;
+    st.lanes = isaLanes(isa);
+    st.threads = threads;
+    return st;
+}
+
+}  // namespace detail
+}  // namespace sdfmarch

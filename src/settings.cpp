@@ -1,0 +1,194 @@
+#include "sdfmarch/settings.hpp"
+
+#include <cmath>
+#include <sstream>
+
+namespace sdfmarch {
+
+namespace {
+constexpr double kInf = 1e30;
+using RS = RenderSettings;
+
+SettingField intField(const char* name, const char* help, int RS::*f, double lo, double hi) {
+    return {name, help, SettingField::Int, lo, hi, false, false, f, nullptr, nullptr};
+}
+SettingField floatField(const char* name, const char* help, float RS::*f, double lo, double hi, bool loOpen = false,
+                        bool hiOpen = false) {
+    return {name, help, SettingField::Float, lo, hi, loOpen, hiOpen, nullptr, f, nullptr};
+}
+SettingField vecField(const char* name, const char* help, Float3 RS::*f, double lo, double hi) {
+    return {name, help, SettingField::Vec3, lo, hi, false, false, nullptr, nullptr, f};
+}
+
+std::string num(double v) {
+    if (v >= kInf) return "inf";
+    std::ostringstream o;
+    o << v;
+    return o.str();
+}
+
+bool inRange(double v, const SettingField& f) {
+    if (!std::isfinite(v)) return false;
+    if (f.loOpen ? !(v > f.lo) : !(v >= f.lo)) return false;
+    if (f.hiOpen ? !(v < f.hi) : !(v <= f.hi)) return false;
+    return true;
+}
+
+[[noreturn]] void fail(const std::string& field, const std::string& value, const std::string& range) {
+    throw std::invalid_argument("invalid setting " + field + " = " + value + ": allowed " + range);
+}
+}  // namespace
+
+std::string SettingField::rangeText() const {
+    std::string s = kind == Int ? "integer " : (kind == Vec3 ? "each component " : "");
+    s += (loOpen ? "(" : "[") + num(lo) + ", " + num(hi) + (hiOpen ? ")" : "]");
+    return s;
+}
+
+const std::vector<SettingField>& settingFields() {
+    static const std::vector<SettingField> fields = {
+        intField("width", "image width in pixels", &RS::width, 1, 16384),
+        intField("height", "image height in pixels", &RS::height, 1, 16384),
+        intField("aa", "anti-aliasing: aa x aa samples per pixel", &RS::aa, 1, 16),
+        floatField("tmin", "primary march start distance", &RS::tmin, 0, kInf),
+        floatField("tmax", "primary march far limit (must exceed tmin)", &RS::tmax, 0, kInf, true),
+        intField("max-steps", "primary march step limit", &RS::maxSteps, 1, 100000),
+        floatField("surf-eps", "hit when d < surf-eps * t", &RS::surfEps, 0, 1, true),
+        floatField("dither", "start offset dither * ign(x, y)", &RS::dither, 0, kInf),
+        floatField("normal-eps", "normal sampling offset", &RS::normalEps, 0, 1, true),
+        vecField("light-dir", "direction toward the sun (normalised; not zero)", &RS::lightDir, -kInf, kInf),
+        floatField("shadow-offset", "shadow origin offset along the normal", &RS::shadowOffset, 0, kInf),
+        floatField("shadow-mint", "shadow march start distance", &RS::shadowMint, 0, kInf, true),
+        floatField("shadow-tmax", "shadow march far limit (must exceed shadow-mint)", &RS::shadowTmax, 0, kInf, true),
+        intField("shadow-steps", "shadow march step limit", &RS::shadowSteps, 1, 100000),
+        floatField("shadow-k", "soft shadow sharpness k in min(k*h/t)", &RS::shadowK, 0, kInf, true),
+        floatField("shadow-hit-eps", "hard shadow: blocked when h < this", &RS::shadowHitEps, 0, kInf, true),
+        floatField("soft-stop", "soft shadow: stop when res < this", &RS::softStop, 0, 1),
+        floatField("soft-step-min", "soft shadow: smallest step", &RS::softStepMin, 0, kInf, true),
+        floatField("soft-step-max", "soft shadow: largest step (>= soft-step-min)", &RS::softStepMax, 0, kInf, true),
+        intField("ao-samples", "ambient occlusion samples along the normal", &RS::aoSamples, 1, 64),
+        floatField("ao-start", "first AO sample distance", &RS::aoStart, 0, kInf),
+        floatField("ao-range", "distance from the first to the last AO sample", &RS::aoRange, 0, kInf),
+        floatField("ao-falloff", "weight factor from one AO sample to the next", &RS::aoFalloff, 0, 1),
+        floatField("ao-strength", "ao = clamp(1 - strength * occ, 0, 1)", &RS::aoStrength, 0, kInf),
+        vecField("sun-col", "sun colour", &RS::sunCol, 0, kInf),
+        vecField("sky-col", "sky fill colour", &RS::skyCol, 0, kInf),
+        vecField("fog-col", "fog colour", &RS::fogCol, 0, kInf),
+        vecField("bg-col", "background colour at the horizon", &RS::bgCol, 0, kInf),
+        floatField("bg-fade", "background darkening toward the zenith", &RS::bgFade, 0, kInf),
+        vecField("unlit-albedo", "albedo when the materials stage is off", &RS::unlitAlbedo, 0, kInf),
+        floatField("sun-strength", "diffuse sun factor", &RS::sunStrength, 0, kInf),
+        floatField("sky-strength", "sky fill factor", &RS::skyStrength, 0, kInf),
+        floatField("spec-strength", "specular factor", &RS::specStrength, 0, kInf),
+        floatField("spec-power", "specular exponent", &RS::specPower, 0, 4096, true),
+        floatField("fog-density", "fog = 1 - exp(-density * t^3)", &RS::fogDensity, 0, kInf),
+        floatField("gamma-value", "display gamma", &RS::gammaValue, 0, 100, true),
+        intField("steps-ramp-max", "steps view: step count at the top of the ramp", &RS::stepsRampMax, 1, 100000),
+    };
+    return fields;
+}
+
+void RenderSettings::validate() const {
+    for (const SettingField& f : settingFields()) {
+        if (f.kind == SettingField::Int) {
+            int v = this->*f.intField;
+            if (!inRange(double(v), f)) fail(f.name, std::to_string(v), f.rangeText());
+        } else if (f.kind == SettingField::Float) {
+            float v = this->*f.floatField;
+            if (!inRange(double(v), f)) fail(f.name, num(v), f.rangeText());
+        } else {
+            Float3 v = this->*f.vecField;
+            for (float c : {v.x, v.y, v.z})
+                if (!inRange(double(c), f))
+                    fail(f.name, num(v.x) + "," + num(v.y) + "," + num(v.z), f.rangeText() + ", finite");
+        }
+    }
+    if (!(tmax > tmin)) fail("tmax", num(tmax), "greater than tmin (" + num(tmin) + ")");
+    if (!(shadowTmax > shadowMint)) fail("shadow-tmax", num(shadowTmax), "greater than shadow-mint (" + num(shadowMint) + ")");
+    if (!(softStepMax >= softStepMin))
+        fail("soft-step-max", num(softStepMax), "at least soft-step-min (" + num(softStepMin) + ")");
+    if (lightDir.x == 0 && lightDir.y == 0 && lightDir.z == 0) fail("light-dir", "0,0,0", "any non-zero vector");
+    if (uint64_t(width) * uint64_t(height) * uint64_t(aa) * uint64_t(aa) > (uint64_t(1) << 31))
+        fail("aa", std::to_string(aa), "at most 2^31 samples per image (width * height * aa * aa)");
+}
+
+const char* viewName(View v) {
+    switch (v) {
+        case View::Beauty: return "beauty";
+        case View::Normals: return "normals";
+        case View::Steps: return "steps";
+        case View::Depth: return "depth";
+    }
+    return "?";
+}
+bool parseView(const std::string& s, View& v) {
+    for (View c : {View::Beauty, View::Normals, View::Steps, View::Depth})
+        if (s == viewName(c)) { v = c; return true; }
+    return false;
+}
+const char* shadowModeName(ShadowMode m) {
+    switch (m) {
+        case ShadowMode::Off: return "off";
+        case ShadowMode::Hard: return "hard";
+        case ShadowMode::Soft: return "soft";
+    }
+    return "?";
+}
+bool parseShadowMode(const std::string& s, ShadowMode& m) {
+    for (ShadowMode c : {ShadowMode::Off, ShadowMode::Hard, ShadowMode::Soft})
+        if (s == shadowModeName(c)) { m = c; return true; }
+    return false;
+}
+const char* normalMethodName(NormalMethod m) { return m == NormalMethod::Central ? "central" : "tetra"; }
+bool parseNormalMethod(const std::string& s, NormalMethod& m) {
+    if (s == "tetra") { m = NormalMethod::Tetra; return true; }
+    if (s == "central") { m = NormalMethod::Central; return true; }
+    return false;
+}
+
+Stages parseStages(const std::string& list, ShadowMode shadowsWhenListed) {
+    Stages st;
+    if (list == "all") {
+        st.shadows = shadowsWhenListed;
+        return st;
+    }
+    st = Stages::none();
+    if (list == "none") return st;
+    std::stringstream ss(list);
+    std::string item;
+    bool any = false;
+    while (std::getline(ss, item, ',')) {
+        any = true;
+        if (item == "diffuse") st.diffuse = true;
+        else if (item == "specular") st.specular = true;
+        else if (item == "shadows") st.shadows = shadowsWhenListed;
+        else if (item == "ao") st.ao = true;
+        else if (item == "fog") st.fog = true;
+        else if (item == "gamma") st.gamma = true;
+        else if (item == "materials") st.materials = true;
+        else
+            throw std::invalid_argument("unknown stage '" + item +
+                                        "': expected all, none or a comma list of diffuse,specular,shadows,ao,fog,gamma,materials");
+    }
+    if (!any) throw std::invalid_argument("empty stage list: expected all, none or a comma list of stages");
+    return st;
+}
+
+std::string stagesText(const Stages& s) {
+    std::string out;
+    auto add = [&](bool on, const char* n) {
+        if (!on) return;
+        if (!out.empty()) out += ",";
+        out += n;
+    };
+    add(s.diffuse, "diffuse");
+    add(s.specular, "specular");
+    add(s.shadows != ShadowMode::Off, s.shadows == ShadowMode::Hard ? "shadows(hard)" : "shadows(soft)");
+    add(s.ao, "ao");
+    add(s.fog, "fog");
+    add(s.gamma, "gamma");
+    add(s.materials, "materials");
+    return out.empty() ? "none" : out;
+}
+
+}  // namespace sdfmarch
