@@ -1,4 +1,26 @@
+# sdfmarch_bench: Google Benchmark suite (see bench_main.cpp and scripts/bench.sh).
 find_package(benchmark REQUIRED)
-add_executable(sdfmarch_bench bench_main.cpp)
+add_executable(sdfmarch_bench
+  bench_main.cpp
+  bare_field_scalar.cpp
+  bare_field_sse4.cpp
+  bare_field_avx2.cpp
+  bare_field_avx512.cpp)
+# The bare-field loops are built per ISA with the same flags as the
+# library's packet kernels; the suite picks the ones the CPU runs.
+set_source_files_properties(bare_field_sse4.cpp PROPERTIES COMPILE_OPTIONS "${SDFMARCH_ISA_FLAGS_sse4}")
+set_source_files_properties(bare_field_avx2.cpp PROPERTIES COMPILE_OPTIONS "${SDFMARCH_ISA_FLAGS_avx2}")
+set_source_files_properties(bare_field_avx512.cpp PROPERTIES COMPILE_OPTIONS "${SDFMARCH_ISA_FLAGS_avx512}")
+set_source_files_properties(bare_field_scalar.cpp bare_field_sse4.cpp bare_field_avx2.cpp bare_field_avx512.cpp
+  PROPERTIES OBJECT_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/bare_field_impl.inc")
+target_include_directories(sdfmarch_bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(sdfmarch_bench PRIVATE sdfmarch benchmark::benchmark)
 target_compile_options(sdfmarch_bench PRIVATE ${SDFMARCH_WARNINGS})
+
+# CI: every benchmark once on tiny images with a minimal time. It catches
+# breakage (a benchmark that throws, or reports a wrong pixel count, fails
+# the run) and asserts nothing about speed.
+if(SDFMARCH_BUILD_TESTS)
+  add_test(NAME bench_smoke COMMAND sdfmarch_bench --smoke --benchmark_min_time=0.01)
+  set_tests_properties(bench_smoke PROPERTIES TIMEOUT 120 LABELS bench)
+endif()

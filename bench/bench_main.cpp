@@ -1,12 +1,519 @@
-// Placeholder until the benchmark suite lands (it is being written now).
+// sdfmarch_bench: what a frame costs, per backend, stage configuration, scene,
+// resolution and thread count, and how close the renderer gets to the bare
+// field. Run with --help for the flags; scripts/bench.sh turns the JSON
+// output into docs/bench.md and docs/bench.png.
+//
+// Benchmark names (parsed by scripts/bench_table.py, keep them stable):
+//   bare_field/<scene>/<isa>
+//   render/<scene>/<config>/<isa>/<W>x<H>/threads:<n>
+// Every benchmark uses manual time: the wall time of each render call (or of
+// one pass of the bare-field loop), measured with steady_clock.
 #include <benchmark/benchmark.h>
+#include <sched.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <map>
+#include <stdexcept>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "bare_field.hpp"
 #include "sdfmarch/builtin.hpp"
-static void BM_HeroScalar(benchmark::State& st) {
-    sdfmarch::RenderSettings s; s.width = 64; s.height = 36;
-    std::vector<uint8_t> px(64 * 36 * 4);
-    sdfmarch::RenderTarget t; t.rgba8 = px.data();
-    sdfmarch::RenderOptions o; o.isaAuto = false; o.threads = 1;
-    for (auto _ : st) sdfmarch::renderBuiltin(sdfmarch::SceneId::Hero, sdfmarch::defaultCamera(sdfmarch::SceneId::Hero), s, t, o);
+
+namespace {
+
+using namespace sdfmarch;
+using Clock = std::chrono::steady_clock;
+
+// ---------------------------------------------------------------- options
+
+bool g_smoke = false;        // tiny images, for the ctest smoke run
+double g_refMinTime = 0.1;   // seconds spent measuring a reference that did not run as its own benchmark
+int g_errors = 0;            // benchmarks that failed (the exit code reports them)
+
+struct Size {
+    int w, h;
+};
+Size defaultSize() { return g_smoke ? Size{64, 36} : Size{640, 360}; }
+std::vector<Size> scalingSizes() {
+    if (g_smoke) return {{32, 18}, {128, 72}};
+    return {{320, 180}, {1280, 720}};
 }
-BENCHMARK(BM_HeroScalar);
-BENCHMARK_MAIN();
+
+double seconds(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double>(b - a).count(); }
+
+void fail(benchmark::State& st, const std::string& why) {
+    ++g_errors;
+    std::fprintf(stderr, "error: %s\n", why.c_str());
+    st.SkipWithError(why.c_str());
+}
+
+// ---------------------------------------------------------------- stage configurations
+
+// Cumulative: each adds one stage of work to the one before, so the
+// difference between neighbouring rows is that stage's cost.
+struct StageConfig {
+    const char* name;
+    const char* what;
+    Stages stages;
+};
+
+Stages diffuseOnly(ShadowMode shadows, bool ao) {
+    Stages s = Stages::none();
+    s.diffuse = true;  // the cheapest lit shading: needs the normal, nothing else
+    s.shadows = shadows;
+    s.ao = ao;
+    return s;
+}
+
+const std::vector<StageConfig>& stageConfigs() {
+    static const std::vector<StageConfig> c = {
+        {"primary", "primary march only (every stage off: the silhouette; no normals, shadows or AO)", Stages::none()},
+        {"normals", "+ normals (diffuse only; shadows, AO, materials, fog, gamma off)", diffuseOnly(ShadowMode::Off, false)},
+        {"shadows", "+ soft shadows", diffuseOnly(ShadowMode::Soft, false)},
+        {"ao", "+ ambient occlusion", diffuseOnly(ShadowMode::Soft, true)},
+        {"everything", "every stage on (the defaults: specular, materials, fog, gamma too)", Stages()},
+    };
+    return c;
+}
+
+const StageConfig& configByName(const std::string& name) {
+    for (const StageConfig& c : stageConfigs())
+        if (name == c.name) return c;
+    throw std::invalid_argument("unknown stage configuration '" + name + "'");
+}
+
+// ---------------------------------------------------------------- machine
+
+int allCores() {
+    cpu_set_t set;
+    if (sched_getaffinity(0, sizeof(set), &set) == 0) return std::max(1, CPU_COUNT(&set));
+    return std::max(1u, std::thread::hardware_concurrency());
+}
+
+std::string cpuModel() {
+    std::ifstream in("/proc/cpuinfo");
+    std::string line;
+    while (std::getline(in, line))
+        if (line.rfind("model name", 0) == 0) {
+            std::size_t c = line.find(':');
+            if (c != std::string::npos) return line.substr(line.find_first_not_of(" \t", c + 1));
+        }
+    return "unknown";
+}
+
+std::vector<Isa> availableIsas() {
+    std::vector<Isa> v;
+    for (Isa i : {Isa::Scalar, Isa::SSE4, Isa::AVX2, Isa::AVX512})
+        if (cpuHasIsa(i)) v.push_back(i);
+    return v;
+}
+
+// ---------------------------------------------------------------- reference cache
+
+// One call of a benchmark function (Google Benchmark calls it once per
+// sizing run and once per repetition), or one in-house reference measurement.
+struct Timing {
+    double seconds = 0;
+    double iterations = 0;
+    void add(double dt) {
+        seconds += dt;
+        iterations += 1;
+    }
+    double mean() const { return iterations > 0 ? seconds / iterations : 0; }
+};
+
+// Every call of a benchmark in this process, by name. A reference (the scalar
+// time behind a speedup, the one-thread time, the bare-field rate) is the
+// fastest call that ran long enough to be reported: programs sharing the
+// cores only ever add time, and scripts/bench_table.py likewise shows each
+// benchmark's fastest repetition, so the table and the counters agree.
+struct History {
+    std::vector<Timing> calls;
+    bool empty() const { return calls.empty(); }
+    double best() const {
+        double b = 0;
+        for (int pass = 0; pass < 2 && b == 0; ++pass)  // pass 1: any call, if none was long enough
+            for (const Timing& t : calls)
+                if ((pass == 1 || t.seconds >= 0.9 * g_refMinTime) && (b == 0 || t.mean() < b)) b = t.mean();
+        return b;
+    }
+};
+std::map<std::string, History> g_timings;
+
+// ---------------------------------------------------------------- render cases
+
+struct RenderCase {
+    SceneId scene;
+    std::string config;
+    Isa isa;
+    Size size;
+    int threads;
+
+    std::string name() const {
+        return std::string("render/") + sceneName(scene) + "/" + config + "/" + isaName(isa) + "/" +
+               std::to_string(size.w) + "x" + std::to_string(size.h) + "/threads:" + std::to_string(threads);
+    }
+    RenderSettings settings() const {
+        RenderSettings s;
+        s.width = size.w;
+        s.height = size.h;
+        s.view = View::Beauty;
+        s.stages = configByName(config).stages;
+        return s;
+    }
+    RenderOptions options() const {
+        RenderOptions o;
+        o.isaAuto = false;
+        o.isa = isa;
+        o.threads = threads;
+        return o;
+    }
+};
+
+// Owns the image a case renders into; only 8-bit colour is asked for, so the
+// timing is the renderer's and not the cost of filling AOVs.
+struct Frame {
+    RenderCase c;
+    RenderSettings s;
+    Camera cam;
+    RenderOptions opt;
+    std::vector<uint8_t> rgba;
+    RenderTarget target;
+
+    explicit Frame(const RenderCase& rc)
+        : c(rc), s(rc.settings()), cam(defaultCamera(rc.scene)), opt(rc.options()),
+          rgba(std::size_t(rc.size.w) * std::size_t(rc.size.h) * 4) {
+        target.rgba8 = rgba.data();
+    }
+    RenderStats render() const { return renderBuiltin(c.scene, cam, s, target, opt); }
+};
+
+// The frame time of `rc` (see History): from its own benchmark if that ran
+// earlier in this process, else measured here (when a filter left it out).
+double referenceSeconds(const RenderCase& rc) {
+    const std::string key = rc.name();
+    auto it = g_timings.find(key);
+    if (it != g_timings.end() && !it->second.empty()) return it->second.best();
+    Frame f(rc);
+    Timing t;
+    do {
+        const Clock::time_point a = Clock::now();
+        f.render();
+        t.add(seconds(a, Clock::now()));
+    } while (t.seconds < g_refMinTime);
+    g_timings[key].calls.push_back(t);
+    return g_timings[key].best();
+}
+
+double bareFieldRate(SceneId scene, Isa isa);  // field samples per second, below
+
+void BM_Render(benchmark::State& st, RenderCase rc) {
+    const uint64_t pixels = uint64_t(rc.size.w) * uint64_t(rc.size.h);
+    Timing mine;
+    RenderStats last;
+    double scalarRef = 0, oneThreadRef = 0, bareRate = 0;
+    try {
+        Frame f(rc);
+        // References are measured (if need be) before this benchmark's own
+        // timing starts, so they never disturb it.
+        if (rc.isa != Isa::Scalar) {
+            RenderCase s = rc;
+            s.isa = Isa::Scalar;
+            s.threads = 1;
+            scalarRef = referenceSeconds(s);
+        }
+        if (rc.threads != 1) {
+            RenderCase one = rc;
+            one.threads = 1;
+            oneThreadRef = referenceSeconds(one);
+        } else {
+            bareRate = bareFieldRate(rc.scene, rc.isa);
+        }
+        for (auto _ : st) {
+            const Clock::time_point a = Clock::now();
+            last = f.render();
+            const double dt = seconds(a, Clock::now());
+            st.SetIterationTime(dt);
+            mine.add(dt);
+        }
+    } catch (const std::exception& e) {
+        fail(st, rc.name() + ": " + e.what());
+        return;
+    }
+    // Not speed, but a sign that the run measured what its name says.
+    if (last.pixels != pixels || last.primarySteps < pixels) {
+        fail(st, rc.name() + ": the render reported " + std::to_string(last.pixels) + " pixels and " +
+                     std::to_string(last.primarySteps) + " primary steps for a " + std::to_string(pixels) +
+                     "-pixel image (expected every pixel, at least one step each)");
+        return;
+    }
+    g_timings[rc.name()].calls.push_back(mine);
+
+    const double per = mine.mean();
+    const double px = double(pixels);
+    const double samples = last.totalSamples();
+    auto& c = st.counters;
+    c["ns_per_px"] = per * 1e9 / px;
+    c["Mpx_s"] = px / per * 1e-6;
+    c["steps_px"] = last.stepsPerPixel();
+    c["normal_spp"] = last.samplesPerPixel(StageNormal);
+    c["shadow_spp"] = last.samplesPerPixel(StageShadow);
+    c["ao_spp"] = last.samplesPerPixel(StageAO);
+    c["samples_px"] = samples / px;
+    c["ns_per_sample"] = per * 1e9 / samples;
+    c["lanes"] = isaLanes(rc.isa);
+    c["render_threads"] = rc.threads;  // not "threads": the JSON already has that key (Google Benchmark's own)
+    if (rc.isa != Isa::Scalar) {
+        c["util_primary"] = last.laneUtilisation(StagePrimary);
+        if (last.stage[StageNormal].laneSlots) c["util_normal"] = last.laneUtilisation(StageNormal);
+        if (last.stage[StageShadow].laneSlots) c["util_shadow"] = last.laneUtilisation(StageShadow);
+        if (last.stage[StageAO].laneSlots) c["util_ao"] = last.laneUtilisation(StageAO);
+        c["speedup"] = scalarRef / per;
+    } else {
+        c["speedup"] = 1.0;
+    }
+    if (rc.threads != 1) c["thread_speedup"] = oneThreadRef / per;
+    // Field samples per second while rendering, over the bare-field ceiling.
+    if (bareRate > 0) c["efficiency"] = (samples / per) / bareRate;
+}
+
+// ---------------------------------------------------------------- bare field
+
+// Points along primary rays of the frame, where the contract's sphere tracer
+// (section 4) samples the field: the same mix of near, far and grazing points
+// the renderer sees, without its control flow.
+struct PointSet {
+    std::vector<float> x, y, z;
+};
+
+template <class Scene>
+PointSet collectPoints(const Scene& scene, SceneId id) {
+    const Size sz = defaultSize();
+    RenderSettings s;
+    s.width = sz.w;
+    s.height = sz.h;
+    const FrameContext ctx = makeFrameContext(defaultCamera(id), s);
+    const int stride = g_smoke ? 2 : 4;  // every stride-th pixel in x and y
+    const std::size_t cap = g_smoke ? 4096 : 65536;  // 768 KB of points: stays in L2/L3, not DRAM
+    PointSet all;
+    for (int py = 0; py < sz.h; py += stride)
+        for (int px = 0; px < sz.w; px += stride) {
+            float u, v;
+            screenUV(float(px), float(py), 0.5f, 0.5f, sz.w, sz.h, u, v);
+            const Vec3<float> ro(ctx.cam.ro);
+            const Vec3<float> rd = camRay(ctx.cam, u, v);
+            float t = s.tmin;
+            for (int i = 0; i < s.maxSteps; ++i) {
+                const Vec3<float> p = ro + rd * t;
+                all.x.push_back(p.x);
+                all.y.push_back(p.y);
+                all.z.push_back(p.z);
+                const float d = scene.map(p).d;
+                if (d < s.surfEps * t) break;
+                t += d;
+                if (t > s.tmax) break;
+            }
+        }
+    // An even subsample, cut to a multiple of 16 lanes.
+    const std::size_t step = (all.x.size() + cap - 1) / cap;
+    PointSet out;
+    for (std::size_t i = 0; i < all.x.size(); i += step) {
+        out.x.push_back(all.x[i]);
+        out.y.push_back(all.y[i]);
+        out.z.push_back(all.z[i]);
+    }
+    const std::size_t n = out.x.size() - out.x.size() % 16;
+    if (n == 0) throw std::runtime_error("bare field: no points collected");
+    out.x.resize(n);
+    out.y.resize(n);
+    out.z.resize(n);
+    return out;
+}
+
+const PointSet& pointsFor(SceneId id) {
+    static std::map<SceneId, PointSet> cache;
+    auto it = cache.find(id);
+    if (it != cache.end()) return it->second;
+    PointSet p;
+    switch (id) {
+        case SceneId::Hero: p = collectPoints(HeroScene{}, id); break;
+        case SceneId::Grid: p = collectPoints(SphereGridScene{}, id); break;
+        case SceneId::Rings: p = collectPoints(RingsScene{}, id); break;
+    }
+    return cache.emplace(id, std::move(p)).first->second;
+}
+
+float bareField(SceneId id, Isa isa, const PointSet& p, int passes) {
+    const std::size_t n = p.x.size();
+    switch (isa) {
+        case Isa::Scalar: return sdfmarch_bench::bareFieldScalar(id, p.x.data(), p.y.data(), p.z.data(), n, passes);
+        case Isa::SSE4: return sdfmarch_bench::bareFieldSse4(id, p.x.data(), p.y.data(), p.z.data(), n, passes);
+        case Isa::AVX2: return sdfmarch_bench::bareFieldAvx2(id, p.x.data(), p.y.data(), p.z.data(), n, passes);
+        case Isa::AVX512: return sdfmarch_bench::bareFieldAvx512(id, p.x.data(), p.y.data(), p.z.data(), n, passes);
+    }
+    return 0.0f;
+}
+
+std::string bareName(SceneId id, Isa isa) { return std::string("bare_field/") + sceneName(id) + "/" + isaName(isa); }
+
+double bareFieldRate(SceneId scene, Isa isa) {
+    const PointSet& p = pointsFor(scene);
+    const std::string key = bareName(scene, isa);
+    auto it = g_timings.find(key);
+    if (it == g_timings.end() || it->second.empty()) {
+        Timing t;
+        do {
+            const Clock::time_point a = Clock::now();
+            benchmark::DoNotOptimize(bareField(scene, isa, p, 1));
+            t.add(seconds(a, Clock::now()));
+        } while (t.seconds < g_refMinTime);
+        it = g_timings.emplace(key, History()).first;
+        it->second.calls.push_back(t);
+    }
+    return double(p.x.size()) / it->second.best();
+}
+
+void BM_BareField(benchmark::State& st, SceneId scene, Isa isa) {
+    Timing mine;
+    double scalarRate = 0;
+    std::size_t n = 0;
+    try {
+        const PointSet& p = pointsFor(scene);
+        n = p.x.size();
+        if (isa != Isa::Scalar) scalarRate = bareFieldRate(scene, Isa::Scalar);
+        for (auto _ : st) {
+            const Clock::time_point a = Clock::now();
+            benchmark::DoNotOptimize(bareField(scene, isa, p, 1));
+            const double dt = seconds(a, Clock::now());
+            st.SetIterationTime(dt);
+            mine.add(dt);
+        }
+    } catch (const std::exception& e) {
+        fail(st, bareName(scene, isa) + ": " + e.what());
+        return;
+    }
+    g_timings[bareName(scene, isa)].calls.push_back(mine);
+    const double rate = double(n) / mine.mean();
+    st.counters["samples_per_s"] = rate;
+    st.counters["ns_per_sample"] = 1e9 / rate;
+    st.counters["points"] = double(n);
+    st.counters["lanes"] = isaLanes(isa);
+    st.counters["speedup"] = isa != Isa::Scalar ? rate / scalarRate : 1.0;
+}
+
+// ---------------------------------------------------------------- registration
+
+// Registration order is run order: bare fields first (the efficiency
+// counter needs them), and within each configuration scalar before the
+// packet backends, so speedups use the scalar time measured as a benchmark.
+void registerAll() {
+    const std::vector<Isa> isas = availableIsas();
+    const std::vector<SceneId> scenes = {SceneId::Hero, SceneId::Grid, SceneId::Rings};
+    const Size size = defaultSize();
+
+    auto addRender = [](const RenderCase& rc) {
+        benchmark::RegisterBenchmark(rc.name().c_str(), BM_Render, rc)
+            ->UseManualTime()
+            ->Unit(benchmark::kMillisecond);
+    };
+
+    for (SceneId s : scenes)
+        for (Isa i : isas)
+            benchmark::RegisterBenchmark(bareName(s, i).c_str(), BM_BareField, s, i)
+                ->UseManualTime()
+                ->Unit(benchmark::kMicrosecond);
+
+    for (SceneId s : scenes)
+        for (const StageConfig& c : stageConfigs())
+            for (Isa i : isas) addRender({s, c.name, i, size, 1});
+
+    for (Size z : scalingSizes())
+        for (Isa i : isas) addRender({SceneId::Hero, "everything", i, z, 1});
+
+    // Threads for the default backend (threads:1 is in the matrix above).
+    const int cores = allCores();
+    std::vector<int> counts;
+    if (cores >= 2) counts.push_back(2);
+    if (cores > 2) counts.push_back(cores);
+    for (SceneId s : scenes)
+        for (int n : counts) addRender({s, "everything", bestIsa(), size, n});
+}
+
+void printUsage() {
+    std::printf(
+        "sdfmarch_bench: frame cost per backend, stage configuration, scene, resolution and thread count.\n"
+        "  --smoke        tiny images and a minimal time: checks that every benchmark runs (ctest)\n"
+        "                 (also SDFMARCH_BENCH_SMOKE=1)\n"
+        "  default        --benchmark_min_time=0.1 unless given; steadier runs:\n"
+        "                 --benchmark_min_time=2 --benchmark_repetitions=5\n"
+        "  subsets        --benchmark_filter='render/hero/everything' , 'bare_field' , 'threads:2'\n"
+        "  SDFMARCH_MAX_ISA=avx2 hides wider backends (and makes avx2 the default backend)\n"
+        "Counters: ns_per_px, Mpx_s, steps_px, {normal,shadow,ao}_spp (field samples per pixel), samples_px,\n"
+        "  ns_per_sample, util_{primary,normal,shadow,ao} (lane utilisation, packet backends), speedup (over\n"
+        "  scalar, same configuration, same run), thread_speedup (over 1 thread), efficiency (renderer field\n"
+        "  samples/s over the bare field's, same scene and ISA).\n"
+        "Stage configurations:\n");
+    for (const StageConfig& c : stageConfigs()) std::printf("  %-11s %s\n", c.name, c.what);
+    std::printf("\n");
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    std::vector<char*> args;
+    bool hasMinTime = false, help = false;
+    for (int i = 0; i < argc; ++i) {
+        if (std::strcmp(argv[i], "--smoke") == 0) {
+            g_smoke = true;
+            continue;
+        }
+        if (std::strncmp(argv[i], "--benchmark_min_time", 20) == 0) hasMinTime = true;
+        if (std::strcmp(argv[i], "--help") == 0 || std::strcmp(argv[i], "-h") == 0) help = true;
+        args.push_back(argv[i]);
+    }
+    const char* env = std::getenv("SDFMARCH_BENCH_SMOKE");
+    if (env && *env && std::strcmp(env, "0") != 0) g_smoke = true;
+    if (help) printUsage();
+
+    std::string minTime = std::string("--benchmark_min_time=") + (g_smoke ? "0.01" : "0.1");
+    if (!hasMinTime) args.insert(args.begin() + 1, minTime.data());
+    for (char* a : args)
+        if (std::strncmp(a, "--benchmark_min_time=", 21) == 0) {
+            const double v = std::strtod(a + 21, nullptr);
+            if (v > 0) g_refMinTime = std::min(v, 1.0);  // references need a stable mean, not a long one
+        }
+    int n = int(args.size());
+    args.push_back(nullptr);
+    benchmark::Initialize(&n, args.data());
+    if (benchmark::ReportUnrecognizedArguments(n, args.data())) return 1;
+
+    registerAll();
+    std::string backends;
+    for (Isa i : availableIsas()) backends += std::string(backends.empty() ? "" : " ") + isaName(i);
+    benchmark::AddCustomContext("cpu_model", cpuModel());
+    benchmark::AddCustomContext("sdfmarch_backends", backends);
+    benchmark::AddCustomContext("sdfmarch_default_backend", isaName(bestIsa()));
+    benchmark::AddCustomContext("sdfmarch_cores", std::to_string(allCores()));
+    benchmark::AddCustomContext("sdfmarch_mode", g_smoke ? "smoke" : "full");
+    for (const StageConfig& c : stageConfigs()) benchmark::AddCustomContext(std::string("sdfmarch_stages_") + c.name, c.what);
+
+    const std::size_t ran = benchmark::RunSpecifiedBenchmarks();
+    benchmark::Shutdown();
+    if (g_errors > 0) {
+        std::fprintf(stderr, "sdfmarch_bench: %d benchmark(s) failed\n", g_errors);
+        return 1;
+    }
+    if (g_smoke && ran == 0) {
+        std::fprintf(stderr, "sdfmarch_bench: no benchmark ran\n");
+        return 1;
+    }
+    return 0;
+}

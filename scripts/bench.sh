@@ -1,0 +1,27 @@
+#!/usr/bin/env bash
+# Set up a Debian 12 machine, build Release, run the benchmark suite and write
+# docs/bench.md (tables) and docs/bench.png (plot) from its JSON output.
+#
+#   scripts/bench.sh                                   # default: 3 repetitions, about a minute on 2 cores
+#   BENCH_ARGS='--benchmark_min_time=2 --benchmark_repetitions=5' scripts/bench.sh   # longer, steadier
+#   scripts/bench.sh --benchmark_filter='render/hero'  # extra arguments go to sdfmarch_bench
+#
+# BUILD_DIR (default build/) is where it builds; BENCH_OUT_DIR (default docs/)
+# where the table and plot go; the raw JSON stays in $BUILD_DIR/bench.json.
+source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
+install_packages
+configure_and_build
+
+OUT_DIR="${BENCH_OUT_DIR:-$ROOT/docs}"
+JSON="$BUILD_DIR/bench.json"
+BENCH="$BUILD_DIR/bench/sdfmarch_bench"
+read -r -a args <<< "${BENCH_ARGS:---benchmark_repetitions=3}"
+mkdir -p "$OUT_DIR"
+
+echo "== running $BENCH ${args[*]} $* (progress on stderr, JSON in $JSON)"
+"$BENCH" --benchmark_format=json --benchmark_out="$JSON" --benchmark_out_format=json "${args[@]}" "$@" \
+    > "$BUILD_DIR/bench.stdout.json"
+
+echo "== writing $OUT_DIR/bench.md and $OUT_DIR/bench.png"
+python3 "$ROOT/scripts/bench_table.py" "$JSON" --md "$OUT_DIR/bench.md" --png "$OUT_DIR/bench.png"
+sed -n '/^## Key figures/,/^## Speedup/p' "$OUT_DIR/bench.md" | sed '$d'

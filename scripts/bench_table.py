@@ -1,0 +1,458 @@
+#!/usr/bin/env python3
+"""Turn sdfmarch_bench JSON output into docs/bench.md (tables) and docs/bench.png (gnuplot).
+
+    python3 scripts/bench_table.py BENCH.json --md docs/bench.md --png docs/bench.png
+
+Standard library only. Benchmark names are parsed as written by bench/bench_main.cpp:
+    bare_field/<scene>/<isa>
+    render/<scene>/<config>/<isa>/<W>x<H>/threads:<n>
+With --benchmark_repetitions the fastest repetition of each benchmark gives all its
+figures (programs sharing the cores only ever add time; the suite's speedup,
+thread and efficiency references are likewise the fastest runs).
+"""
+import argparse
+import json
+import os
+import re
+import shutil
+import subprocess
+import sys
+import tempfile
+from collections import OrderedDict
+
+ISAS = ["scalar", "sse4", "avx2", "avx512"]
+CONFIGS = ["primary", "normals", "shadows", "ao", "everything"]
+SCENES = ["hero", "grid", "rings"]
+RENDER_RE = re.compile(r"^render/([^/]+)/([^/]+)/([^/]+)/(\d+)x(\d+)/threads:(\d+)$")
+BARE_RE = re.compile(r"^bare_field/([^/]+)/([^/]+)$")
+
+
+def base_name(b):
+    name = b.get("run_name") or b["name"]
+    for suffix in ("/manual_time", "/real_time"):
+        if name.endswith(suffix):
+            name = name[: -len(suffix)]
+    return name
+
+
+def load(path):
+    with open(path) as f:
+        data = json.load(f)
+    runs, errors = OrderedDict(), []
+    for b in data.get("benchmarks", []):
+        name = base_name(b)
+        if b.get("error_occurred"):
+            errors.append((name, b.get("error_message", "")))
+            continue
+        if b.get("run_type") == "aggregate":
+            continue  # mean/median/stddev: the repetitions themselves are used
+        runs.setdefault(name, []).append(b)
+    figures = OrderedDict((name, min(rs, key=lambda r: float(r["real_time"]))) for name, rs in runs.items())
+    return data.get("context", {}), figures, errors, runs
+
+
+class Results:
+    def __init__(self, figures):
+        self.render = {}  # (scene, config, isa, w, h, threads) -> figures
+        self.bare = {}    # (scene, isa) -> figures
+        for name, f in figures.items():
+            m = RENDER_RE.match(name)
+            if m:
+                s, c, i, w, h, t = m.groups()
+                self.render[(s, c, i, int(w), int(h), int(t))] = f
+                continue
+            m = BARE_RE.match(name)
+            if m:
+                self.bare[m.groups()] = f
+        sizes = {}
+        for (s, c, i, w, h, t) in self.render:
+            sizes[(w, h)] = sizes.get((w, h), 0) + 1
+        # The default size is the one with the most benchmarks (640x360, or the smoke size).
+        self.size = max(sizes, key=sizes.get) if sizes else (640, 360)
+        self.isas = [i for i in ISAS if any(k[2] == i for k in self.render) or any(k[1] == i for k in self.bare)]
+        self.scenes = [s for s in SCENES if any(k[0] == s for k in self.render)]
+        self.scenes += sorted({k[0] for k in self.render} - set(self.scenes))
+        self.configs = [c for c in CONFIGS if any(k[1] == c for k in self.render)]
+        self.sizes = sorted({(k[3], k[4]) for k in self.render if k[0] == "hero" and k[1] == "everything"},
+                            key=lambda z: z[0] * z[1])
+        self.thread_counts = sorted({k[5] for k in self.render})
+
+    def get(self, scene, config, isa, size=None, threads=1):
+        w, h = size or self.size
+        return self.render.get((scene, config, isa, w, h, threads))
+
+
+def fmt(v, digits=1, suffix=""):
+    if v is None:
+        return "–"
+    if abs(v) >= 1000:
+        return f"{v:,.0f}{suffix}"
+    return f"{v:.{digits}f}{suffix}"
+
+
+def counter(f, key):
+    if f is None:
+        return None
+    v = f.get(key)
+    return float(v) if isinstance(v, (int, float)) else None
+
+
+def ms(f):
+    """Frame time in milliseconds (the benchmarks report manual time in ms)."""
+    if f is None:
+        return None
+    scale = {"ns": 1e-6, "us": 1e-3, "ms": 1.0, "s": 1e3}.get(f.get("time_unit", "ms"), 1.0)
+    return float(f["real_time"]) * scale
+
+
+def table(header, rows, align=None):
+    align = align or ["l"] + ["r"] * (len(header) - 1)
+    out = ["| " + " | ".join(header) + " |",
+           "|" + "|".join(":---" if a == "l" else "---:" for a in align) + "|"]
+    out += ["| " + " | ".join(str(c) for c in r) + " |" for r in rows]
+    return "\n".join(out)
+
+
+def cpu_model():
+    try:
+        with open("/proc/cpuinfo") as f:
+            for line in f:
+                if line.startswith("model name"):
+                    return line.split(":", 1)[1].strip()
+    except OSError:
+        pass
+    return None
+
+
+def cpu_flags_summary():
+    try:
+        with open("/proc/cpuinfo") as f:
+            for line in f:
+                if line.startswith("flags"):
+                    flags = set(line.split(":", 1)[1].split())
+                    wanted = ["sse4_2", "avx2", "fma", "avx512f", "avx512bw", "avx512dq", "avx512vl"]
+                    return " ".join(w for w in wanted if w in flags)
+    except OSError:
+        pass
+    return None
+
+
+def busy_ratio(runs):
+    """Median share of wall time the benchmark thread spent on a CPU, over single-thread renders."""
+    ratios = []
+    for name, rs in runs.items():
+        m = RENDER_RE.match(name)
+        if not m or m.group(6) != "1":
+            continue
+        for r in rs:
+            if r.get("real_time"):
+                ratios.append(float(r["cpu_time"]) / float(r["real_time"]))
+    if not ratios:
+        return None
+    ratios.sort()
+    return ratios[len(ratios) // 2]
+
+
+def markdown(ctx, res, errors, runs, json_name):
+    W, H = res.size
+    packet = [i for i in res.isas if i != "scalar"]
+    L = []
+    L.append("# sdfmarch benchmarks")
+    L.append("")
+    L.append(f"Generated by `scripts/bench.sh` from `{json_name}` (Google Benchmark JSON of `sdfmarch_bench`).")
+    L.append("A snapshot of one machine on one day: rerun `scripts/bench.sh` for your own.")
+    L.append("")
+    L.append("## Machine")
+    L.append("")
+    model = cpu_model() or ctx.get("cpu_model", "unknown")
+    rows = [["CPU", model],
+            ["cores used", f"{ctx.get('sdfmarch_cores', ctx.get('num_cpus', '?'))} (of {ctx.get('num_cpus', '?')} online), "
+                           f"{ctx.get('mhz_per_cpu', '?')} MHz"],
+            ["ISA flags", cpu_flags_summary() or "?"],
+            ["backends measured", ctx.get("sdfmarch_backends", " ".join(res.isas))],
+            ["default backend", ctx.get("sdfmarch_default_backend", "?")],
+            ["date", ctx.get("date", "?")],
+            ["load average at start", ", ".join(f"{x:.2f}" for x in ctx.get("load_avg", [])) or "?"]]
+    br = busy_ratio(runs)
+    if br is not None:
+        note = " (other programs shared the cores: figures are pessimistic and noisy)" if br < 0.95 else ""
+        rows.append(["CPU time / wall time, 1-thread runs (median)", f"{br:.2f}{note}"])
+    if ctx.get("sdfmarch_mode") == "smoke":
+        rows.append(["mode", "**smoke** (tiny images: not a measurement)"])
+    L.append(table(["", ""], rows, ["l", "l"]))
+    L.append("")
+    L.append("Stage configurations (cumulative; each row adds one stage to the one above):")
+    L.append("")
+    for c in res.configs:
+        L.append(f"- `{c}`: {ctx.get('sdfmarch_stages_' + c, '')}")
+    L.append("")
+    reps = max((len(rs) for rs in runs.values()), default=1)
+    L.append(f"All figures: {W}x{H}, one thread, unless a table says otherwise. Time is wall time per frame (manual "
+             f"time around each render call); each benchmark ran {reps} repetition(s) and its fastest one is shown.")
+    L.append("")
+    if errors:
+        L.append("**Benchmarks that failed:**")
+        L.append("")
+        for name, msg in errors:
+            L.append(f"- `{name}`: {msg}")
+        L.append("")
+
+    # Key figures.
+    L.append("## Key figures")
+    L.append("")
+    hero = {i: res.get("hero", "everything", i) for i in res.isas}
+    items = []
+    sp = ", ".join(f"{i} {fmt(counter(hero[i], 'speedup'), 2)}x" for i in packet if hero[i])
+    if sp:
+        items.append(f"Hero, every stage, speedup over scalar: {sp}.")
+    st = ", ".join(f"{s} {fmt(counter(res.get(s, 'everything', 'scalar') or res.get(s, 'primary', 'scalar'), 'steps_px'), 2)}"
+                   for s in res.scenes)
+    items.append(f"Primary steps per pixel: {st}.")
+    ef = ", ".join(f"{i} {fmt(counter(hero[i], 'efficiency'), 2)}" for i in res.isas if counter(hero[i], "efficiency"))
+    if ef:
+        items.append(f"Hero, every stage, efficiency (renderer field samples/s over the bare field's): {ef}.")
+    for t in res.thread_counts:
+        if t == 1:
+            continue
+        best = ctx.get("sdfmarch_default_backend", packet[-1] if packet else "scalar")
+        ts = ", ".join(f"{s} {fmt(counter(res.get(s, 'everything', best, threads=t), 'thread_speedup'), 2)}x"
+                       for s in res.scenes if res.get(s, "everything", best, threads=t))
+        if ts:
+            items.append(f"{t} threads over 1 ({best}, every stage): {ts}.")
+    for it in items:
+        L.append(f"- {it}")
+    L.append("")
+
+    # Speedups.
+    L.append("## Speedup over scalar")
+    L.append("")
+    L.append("Scalar frame time in ms, then each packet backend's speedup over it (same configuration, same run).")
+    L.append("")
+    rows = []
+    for s in res.scenes:
+        for c in res.configs:
+            r = [s, c, fmt(ms(res.get(s, c, "scalar")), 1)]
+            r += [fmt(counter(res.get(s, c, i), "speedup"), 2, "x") for i in packet]
+            rows.append(r)
+    L.append(table(["scene", "stages", "scalar ms"] + packet, rows, ["l", "l"] + ["r"] * (1 + len(packet))))
+    L.append("")
+
+    # ns per pixel.
+    L.append("## Nanoseconds per pixel")
+    L.append("")
+    rows = []
+    for s in res.scenes:
+        for c in res.configs:
+            rows.append([s, c] + [fmt(counter(res.get(s, c, i), "ns_per_px"), 1) for i in res.isas])
+    L.append(table(["scene", "stages"] + res.isas, rows, ["l", "l"] + ["r"] * len(res.isas)))
+    L.append("")
+    L.append("Nanoseconds per field sample (frame time over every `map` evaluation of the frame):")
+    L.append("")
+    rows = []
+    for s in res.scenes:
+        for c in res.configs:
+            rows.append([s, c] + [fmt(counter(res.get(s, c, i), "ns_per_sample"), 2) for i in res.isas])
+    L.append(table(["scene", "stages"] + res.isas, rows, ["l", "l"] + ["r"] * len(res.isas)))
+    L.append("")
+
+    # Work per pixel.
+    L.append("## Work per pixel")
+    L.append("")
+    L.append("Primary steps and field samples per pixel for each stage, as counted by the scalar oracle. The last "
+             "column is the largest relative difference in primary steps per pixel between any backend and scalar "
+             "(the contract lets a few samples differ by a step).")
+    L.append("")
+    rows = []
+    for s in res.scenes:
+        for c in res.configs:
+            f = res.get(s, c, "scalar") or next((res.get(s, c, i) for i in res.isas if res.get(s, c, i)), None)
+            ref = counter(f, "steps_px")
+            diffs = [abs(counter(res.get(s, c, i), "steps_px") - ref) / ref
+                     for i in res.isas if res.get(s, c, i) and ref]
+            rows.append([s, c, fmt(counter(f, "steps_px"), 2), fmt(counter(f, "normal_spp"), 2),
+                         fmt(counter(f, "shadow_spp"), 2), fmt(counter(f, "ao_spp"), 2),
+                         fmt(counter(f, "samples_px"), 2), f"{max(diffs) * 100:.3f}%" if diffs else "–"])
+    L.append(table(["scene", "stages", "primary steps/px", "normal samples/px", "shadow samples/px",
+                    "AO samples/px", "all samples/px", "steps: max backend diff"], rows,
+                   ["l", "l"] + ["r"] * 6))
+    L.append("")
+
+    # Utilisation.
+    if packet:
+        L.append("## Lane utilisation")
+        L.append("")
+        L.append("Live lanes over lanes evaluated, per stage (1.00 = every lane of every packet evaluation did useful "
+                 "work). Every stage on.")
+        L.append("")
+        rows = []
+        for s in res.scenes:
+            for i in packet:
+                f = res.get(s, "everything", i)
+                rows.append([s, i] + [fmt(counter(f, k), 3) for k in
+                                      ("util_primary", "util_normal", "util_shadow", "util_ao")])
+        L.append(table(["scene", "backend", "primary", "normal", "shadow", "AO"], rows, ["l", "l"] + ["r"] * 4))
+        L.append("")
+
+    # Resolution.
+    if len(res.sizes) > 1:
+        L.append("## Resolution")
+        L.append("")
+        L.append("Hero, every stage, one thread: ns per pixel (speedup over scalar at that size).")
+        L.append("")
+        rows = []
+        for z in res.sizes:
+            r = [f"{z[0]}x{z[1]}"]
+            for i in res.isas:
+                f = res.get("hero", "everything", i, size=z)
+                cell = fmt(counter(f, "ns_per_px"), 1)
+                if i != "scalar" and f:
+                    cell += f" ({fmt(counter(f, 'speedup'), 2)}x)"
+                r.append(cell)
+            rows.append(r)
+        L.append(table(["size"] + res.isas, rows))
+        L.append("")
+
+    # Threads.
+    if len(res.thread_counts) > 1:
+        best = ctx.get("sdfmarch_default_backend", packet[-1] if packet else "scalar")
+        L.append("## Threads")
+        L.append("")
+        L.append(f"Default backend ({best}), every stage: ms per frame, Mpx/s, and speedup over one thread.")
+        L.append("")
+        hdr = ["scene"]
+        for t in res.thread_counts:
+            hdr += [f"{t}T ms", f"{t}T Mpx/s"] + ([f"{t}T speedup"] if t != 1 else [])
+        rows = []
+        for s in res.scenes:
+            r = [s]
+            for t in res.thread_counts:
+                f = res.get(s, "everything", best, threads=t)
+                r += [fmt(ms(f), 1), fmt(counter(f, "Mpx_s"), 2)]
+                if t != 1:
+                    r.append(fmt(counter(f, "thread_speedup"), 2, "x"))
+            rows.append(r)
+        L.append(table(hdr, rows))
+        L.append("")
+
+    # Bare field.
+    if res.bare:
+        L.append("## Bare field and efficiency")
+        L.append("")
+        L.append("The bare field is the scene's `map` on full packets of precomputed points (taken along the frame's "
+                 "primary rays) in a tight loop: the ceiling for that scene and ISA on one core. Efficiency is the "
+                 "renderer's field samples per second (every stage on) over that ceiling.")
+        L.append("")
+        rows = []
+        for s in res.scenes:
+            for i in res.isas:
+                b = res.bare.get((s, i))
+                f = res.get(s, "everything", i)
+                rate = None
+                if f and ms(f):
+                    rate = counter(f, "samples_px") * W * H / (ms(f) * 1e-3)
+                rows.append([s, i, fmt(counter(b, "samples_per_s") and counter(b, "samples_per_s") / 1e6, 1),
+                             fmt(counter(b, "ns_per_sample"), 2),
+                             fmt(counter(b, "speedup"), 2, "x") if i != "scalar" else "1.00x",
+                             fmt(rate and rate / 1e6, 1), fmt(counter(f, "efficiency"), 2)])
+        L.append(table(["scene", "backend", "bare Msamples/s", "bare ns/sample", "bare speedup",
+                        "render Msamples/s", "efficiency"], rows, ["l", "l"] + ["r"] * 5))
+        L.append("")
+
+    L.append("## Reproducing")
+    L.append("")
+    L.append("```sh")
+    L.append("scripts/bench.sh                                   # build, run, write docs/bench.md and docs/bench.png")
+    L.append("BENCH_ARGS='--benchmark_min_time=2 --benchmark_repetitions=5' scripts/bench.sh   # longer, steadier")
+    L.append("build/bench/sdfmarch_bench --benchmark_filter='render/hero/everything'          # one slice")
+    L.append("```")
+    L.append("")
+    L.append("![ns per pixel and speedup per backend and stage](bench.png)")
+    L.append("")
+    return "\n".join(L)
+
+
+def plot(res, png):
+    gnuplot = shutil.which("gnuplot")
+    if not gnuplot:
+        print("bench_table: gnuplot not found, no plot written", file=sys.stderr)
+        return False
+    packet = [i for i in res.isas if i != "scalar"]
+    colors = {"scalar": "#7f7f7f", "sse4": "#1f77b4", "avx2": "#ff7f0e", "avx512": "#2ca02c"}
+    W, H = res.size
+    with tempfile.TemporaryDirectory() as tmp:
+        for s in res.scenes:
+            with open(os.path.join(tmp, f"{s}_ns.dat"), "w") as f:
+                f.write("stages " + " ".join(res.isas) + "\n")
+                for c in res.configs:
+                    vals = [counter(res.get(s, c, i), "ns_per_px") for i in res.isas]
+                    f.write(c + " " + " ".join("NaN" if v is None else f"{v:.4f}" for v in vals) + "\n")
+            with open(os.path.join(tmp, f"{s}_sp.dat"), "w") as f:
+                f.write("stages " + " ".join(packet) + "\n")
+                for c in res.configs:
+                    vals = [counter(res.get(s, c, i), "speedup") for i in packet]
+                    f.write(c + " " + " ".join("NaN" if v is None else f"{v:.4f}" for v in vals) + "\n")
+        g = [f"set terminal pngcairo size 1500,900 font 'Sans,10' noenhanced",
+             f"set output '{os.path.abspath(png)}'",
+             f"set multiplot layout 2,{len(res.scenes)} title 'sdfmarch: {W}x{H}, one thread (cumulative stages)' "
+             "font 'Sans,13'",
+             "set style data histograms",
+             "set style histogram clustered gap 1",
+             "set style fill solid 0.9 border rgb '#333333'",
+             "set boxwidth 0.9",
+             "set grid ytics",
+             "set key top left",
+             "set xtics nomirror",
+             "set ytics nomirror"]
+        for s in res.scenes:
+            plots = ", ".join(f"'{tmp}/{s}_ns.dat' using {k + 2}:xtic(1) title columnheader({k + 2}) "
+                              f"lc rgb '{colors.get(i, '#000000')}'" for k, i in enumerate(res.isas))
+            g += [f"set title '{s}: ns per pixel (log scale)'", "set logscale y", "set ylabel 'ns per pixel'",
+                  "set yrange [*:*]", f"plot {plots}"]
+        for s in res.scenes:
+            if packet:
+                plots = ", ".join(f"'{tmp}/{s}_sp.dat' using {k + 2}:xtic(1) title columnheader({k + 2}) "
+                                  f"lc rgb '{colors.get(i, '#000000')}'" for k, i in enumerate(packet))
+                g += [f"set title '{s}: speedup over scalar'", "unset logscale y", "set ylabel 'x scalar'",
+                      "set yrange [0:*]", f"plot {plots}"]
+        g.append("unset multiplot")
+        script = os.path.join(tmp, "bench.gp")
+        with open(script, "w") as f:
+            f.write("\n".join(g) + "\n")
+        r = subprocess.run([gnuplot, script], capture_output=True, text=True)
+        if r.returncode != 0:
+            print("bench_table: gnuplot failed:\n" + r.stderr, file=sys.stderr)
+            return False
+    return True
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("json", help="output of sdfmarch_bench --benchmark_format=json (or --benchmark_out)")
+    ap.add_argument("--md", help="markdown file to write")
+    ap.add_argument("--png", help="PNG plot to write (needs gnuplot)")
+    a = ap.parse_args()
+    try:
+        ctx, figures, errors, runs = load(a.json)
+    except (OSError, ValueError) as e:
+        print(f"bench_table: cannot read {a.json}: {e}", file=sys.stderr)
+        return 1
+    res = Results(figures)
+    if not res.render:
+        print(f"bench_table: {a.json} holds no render benchmarks", file=sys.stderr)
+        return 1
+    md = markdown(ctx, res, errors, runs, os.path.basename(a.json))
+    if a.md:
+        with open(a.md, "w") as f:
+            f.write(md)
+    else:
+        print(md)
+    ok = True
+    if a.png:
+        ok = plot(res, a.png)
+    if errors:
+        print(f"bench_table: {len(errors)} benchmark(s) failed (listed in the markdown)", file=sys.stderr)
+    return 0 if ok and not errors else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())
