@@ -1,0 +1,75 @@
+#!/usr/bin/env bash
+# Installs an already-built sdfmarch tree into a scratch prefix, checks that the
+# install is complete, builds tests/consumer (and examples/embed.cpp) against it
+# with find_package, and runs both. Used by the ctest test in tests/consumer.cmake.
+#
+#   run.sh <build dir> <source dir> <work dir> <libdir> [cmake] [c++ compiler] [isa leak checker]
+set -euo pipefail
+BUILD="$1" SRC="$2" WORK="$3" LIBDIR="$4"
+CMAKE="${5:-cmake}" CXX_COMPILER="${6:-}" LEAK_CHECK="${7:-}"
+
+fail() { echo "consumer test: $*" >&2; exit 1; }
+
+rm -rf "$WORK"
+mkdir -p "$WORK/out"
+PREFIX="$WORK/prefix"
+
+echo "== cmake --install $BUILD --prefix $PREFIX"
+"$CMAKE" --install "$BUILD" --prefix "$PREFIX" >"$WORK/install.log" || { cat "$WORK/install.log"; fail "install failed"; }
+
+echo "== checking the install is complete"
+missing=()
+for h in "$SRC"/include/sdfmarch/*.hpp; do
+    [ -f "$PREFIX/include/sdfmarch/$(basename "$h")" ] || missing+=("include/sdfmarch/$(basename "$h")")
+done
+for f in "$LIBDIR/libsdfmarch.so" "$LIBDIR/libsdfmarch.so.0" \
+         "$LIBDIR/cmake/sdfmarch/sdfmarchConfig.cmake" "$LIBDIR/cmake/sdfmarch/sdfmarchConfigVersion.cmake" \
+         "$LIBDIR/cmake/sdfmarch/sdfmarchTargets.cmake" "$LIBDIR/cmake/sdfmarch/sdfmarchPacketScene.cmake" \
+         "bin/sdfmarch"; do
+    [ -e "$PREFIX/$f" ] || missing+=("$f")
+done
+[ ${#missing[@]} -eq 0 ] || fail "missing from the install: ${missing[*]}"
+# Nothing but the library, its headers, its CMake package and the CLI: no test binaries or fixtures.
+extra=$(cd "$PREFIX" && find . -type f | grep -v -e '^./include/sdfmarch/' -e "^./$LIBDIR/libsdfmarch\.so" \
+        -e "^./$LIBDIR/cmake/sdfmarch/" -e '^./bin/sdfmarch$' || true)
+[ -z "$extra" ] || fail "unexpected files installed: $extra"
+echo "   $(cd "$PREFIX" && find . -type f | wc -l) files, all expected ones present"
+
+echo "== the installed CLI finds the installed library (no LD_LIBRARY_PATH)"
+ldd_out=$(env -u LD_LIBRARY_PATH ldd "$PREFIX/bin/sdfmarch")
+! grep -q "not found" <<<"$ldd_out" || { echo "$ldd_out"; fail "bin/sdfmarch has unresolved libraries (install RPATH?)"; }
+if readelf -d "$PREFIX/bin/sdfmarch" | grep -q 'NEEDED.*libsdfmarch\.so'; then
+    resolved=$(awk '/libsdfmarch\.so/ {print $3}' <<<"$ldd_out")
+    echo "   libsdfmarch -> $resolved"
+    [ "$(readlink -f "$resolved")" = "$(readlink -f "$PREFIX/$LIBDIR/libsdfmarch.so.0")" ] ||
+        fail "bin/sdfmarch loads $resolved, not the installed $PREFIX/$LIBDIR/libsdfmarch.so.0"
+else
+    echo "   note: bin/sdfmarch does not link libsdfmarch"
+fi
+env -u LD_LIBRARY_PATH "$PREFIX/bin/sdfmarch" --help >"$WORK/cli-help.txt" || fail "installed CLI --help failed"
+
+echo "== configure and build the consumer against the install"
+args=(-S "$SRC/tests/consumer" -B "$WORK/build" -DCMAKE_BUILD_TYPE=Release -DCMAKE_PREFIX_PATH="$PREFIX"
+      -DSDFMARCH_EMBED_EXAMPLE="$SRC/examples/embed.cpp")
+[ -n "$CXX_COMPILER" ] && args+=(-DCMAKE_CXX_COMPILER="$CXX_COMPILER")
+"$CMAKE" "${args[@]}" >"$WORK/configure.log" || { cat "$WORK/configure.log"; fail "configure failed"; }
+grep -q "sdfmarch_DIR:PATH=$PREFIX/" "$WORK/build/CMakeCache.txt" || fail "find_package did not find the scratch install"
+"$CMAKE" --build "$WORK/build" -j 2 >"$WORK/build.log" 2>&1 || { cat "$WORK/build.log"; fail "build failed"; }
+grep -i "warning" "$WORK/build.log" && fail "the consumer build has warnings" || true
+
+echo "== run the consumer"
+cd "$WORK/out"
+env -u LD_LIBRARY_PATH "$WORK/build/consumer" "$WORK/out" || fail "consumer failed"
+for f in consumer_scalar.png consumer_packet.png hero.png; do [ -s "$f" ] || fail "consumer did not write $f"; done
+
+echo "== run examples/embed.cpp"
+rm -f embed.png
+env -u LD_LIBRARY_PATH "$WORK/build/embed" | tee embed.txt || fail "embed failed"
+grep -q "primary steps per pixel" embed.txt || fail "embed printed no statistic"
+[ -s embed.png ] || fail "embed did not write embed.png"
+
+if [ -n "$LEAK_CHECK" ]; then
+    echo "== ISA leak check of the consumer's own packet kernels"
+    bash "$LEAK_CHECK" "$WORK/build/consumer" || fail "ISA leak in the consumer executable"
+fi
+echo "consumer test: passed"
