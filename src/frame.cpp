@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "sdfmarch/pixel_out.hpp"
 #include "sdfmarch/render.hpp"
 
 namespace sdfmarch {
@@ -55,62 +56,23 @@ FrameContext makeFrameContext(const Camera& cam, const RenderSettings& s) {
     return c;
 }
 
-void PixelAccum::add(const SampleRecord& r) {
-    if (count == 0) first = r;
-    for (int k = 0; k < 3; ++k) colorSum[k] += r.color[k];
-    steps += r.steps;
-    for (int k = 0; k < StageCount; ++k) samples[k] += r.samples[k];
-    ++count;
-}
-
-uint8_t toByte(float c) {
-    float v = c > 0.0f ? (c < 1.0f ? c : 1.0f) : 0.0f;  // NaN becomes 0
-    return uint8_t(std::lround(255.0f * v));
-}
-
-void finishPixel(const FrameContext& ctx, const RenderTarget& tg, int x, int y, const PixelAccum& acc) {
-    const std::size_t W = std::size_t(ctx.s.width);
-    const std::size_t i = std::size_t(y) * W + std::size_t(x);
-    float col[3];
-    for (int k = 0; k < 3; ++k) col[k] = acc.colorSum[k] / float(acc.count);
-    if (tg.rgba8) {
-        uint8_t* p = tg.rgba8 + std::size_t(y) * (tg.rgba8Stride ? tg.rgba8Stride : W * 4) + std::size_t(x) * 4;
-        p[0] = toByte(col[0]);
-        p[1] = toByte(col[1]);
-        p[2] = toByte(col[2]);
-        p[3] = 255;
+float* threadScratch(std::size_t floats) {
+    struct Block {
+        std::vector<float> mem;
+        float* aligned = nullptr;
+        std::size_t size = 0;
+    };
+    thread_local Block b;
+    if (b.size < floats) {
+        b.mem.assign(floats + 16, 0.0f);
+        auto addr = reinterpret_cast<std::uintptr_t>(b.mem.data());
+        b.aligned = reinterpret_cast<float*>((addr + 63) & ~std::uintptr_t(63));
+        b.size = floats;
     }
-    if (tg.rgb) {
-        float* p = tg.rgb + std::size_t(y) * (tg.rgbStride ? tg.rgbStride : W * 3) + std::size_t(x) * 3;
-        p[0] = col[0];
-        p[1] = col[1];
-        p[2] = col[2];
-    }
-    const AovBuffers& a = tg.aov;
-    const SampleRecord& f = acc.first;
-    if (a.t) a.t[i] = f.t;
-    if (a.normal) for (int k = 0; k < 3; ++k) a.normal[i * 3 + k] = f.normal[k];
-    if (a.id) a.id[i] = f.id;
-    if (a.albedo) for (int k = 0; k < 3; ++k) a.albedo[i * 3 + k] = f.albedo[k];
-    if (a.shadow) a.shadow[i] = f.shadow;
-    if (a.ao) a.ao[i] = f.ao;
-    if (a.steps) a.steps[i] = acc.steps;
-    for (int k = 0; k < StageCount; ++k)
-        if (a.samples[k]) a.samples[k][i] = acc.samples[k];
+    return b.aligned;
 }
 
-void storeSampleRecord(const FrameContext& ctx, const RenderTarget& tg, int x, int y, int s, const SampleRecord& r) {
-    if (!tg.samples) return;
-    const std::size_t n = std::size_t(ctx.s.aa) * std::size_t(ctx.s.aa);
-    tg.samples[(std::size_t(y) * std::size_t(ctx.s.width) + std::size_t(x)) * n + std::size_t(s)] = r;
-}
-
-void countPixel(RenderStats& st, const PixelAccum& acc) {
-    st.pixels += 1;
-    st.raySamples += uint64_t(acc.count);
-    st.primarySteps += acc.steps;
-    for (int k = 0; k < StageCount; ++k) st.stage[k].samples += acc.samples[k];
-}
+uint8_t toByte(float c) { return toByte8(c); }
 
 namespace detail {
 

@@ -73,6 +73,13 @@ bool parseIsa(const std::string& name, bool& isAuto, Isa& isa) {
     return false;
 }
 
+const char* packetModeName(PacketMode m) { return m == PacketMode::Plain ? "plain" : "stream"; }
+bool parsePacketMode(const std::string& s, PacketMode& m) {
+    if (s == "plain") { m = PacketMode::Plain; return true; }
+    if (s == "stream") { m = PacketMode::Stream; return true; }
+    return false;
+}
+
 int isaLanes(Isa isa) {
     switch (isa) {
         case Isa::Scalar: return 1;

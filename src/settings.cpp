@@ -55,6 +55,8 @@ const std::vector<SettingField>& settingFields() {
         intField("max-steps", "primary march step limit", &RS::maxSteps, 1, 100000),
         floatField("surf-eps", "hit when d < surf-eps * t", &RS::surfEps, 0, 1, true),
         floatField("dither", "start offset dither * ign(x, y)", &RS::dither, 0, kInf),
+        floatField("relax-omega", "relaxed march: largest step factor omega", &RS::relaxOmega, 1, 2, false, true),
+        floatField("relax-recover", "relaxed march: omega regained per accepted step (0: never)", &RS::relaxRecover, 0, 1),
         floatField("normal-eps", "normal sampling offset", &RS::normalEps, 0, 1, true),
         vecField("light-dir", "direction toward the sun (normalised; not zero)", &RS::lightDir, -kInf, kInf),
         floatField("shadow-offset", "shadow origin offset along the normal", &RS::shadowOffset, 0, kInf),
@@ -137,6 +139,12 @@ const char* shadowModeName(ShadowMode m) {
 bool parseShadowMode(const std::string& s, ShadowMode& m) {
     for (ShadowMode c : {ShadowMode::Off, ShadowMode::Hard, ShadowMode::Soft})
         if (s == shadowModeName(c)) { m = c; return true; }
+    return false;
+}
+const char* marchModeName(MarchMode m) { return m == MarchMode::Relaxed ? "relaxed" : "plain"; }
+bool parseMarchMode(const std::string& s, MarchMode& m) {
+    if (s == "plain") { m = MarchMode::Plain; return true; }
+    if (s == "relaxed") { m = MarchMode::Relaxed; return true; }
     return false;
 }
 const char* normalMethodName(NormalMethod m) { return m == NormalMethod::Central ? "central" : "tetra"; }

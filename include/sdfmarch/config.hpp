@@ -24,3 +24,12 @@
 #define SDFMARCH_KERNEL_END \
     }                       \
     }
+
+// Field functions are called from every stage of a packet loop; inlining them
+// keeps the loop's vector state in registers (an out-of-line call spills every
+// zmm register, since all are caller-saved). Scenes may use it on map too.
+#if defined(__GNUC__)
+#define SDFMARCH_INLINE inline __attribute__((always_inline))
+#else
+#define SDFMARCH_INLINE inline
+#endif

@@ -93,7 +93,7 @@ inline Vec3<T> shadeHit(const FrameContext& ctx, const Vec3<T>& n, const Vec3<T>
     Vec3<T> col = alb * lin;
     if (st.specular) {
         Vec3<T> hal = normalize(lig - rd);
-        T spe = pow(clamp01(dot(n, hal)), T(ctx.s.specPower));
+        T spe = powPositive(clamp01(dot(n, hal)), T(ctx.s.specPower));
         col += Vec3<T>(ctx.s.sunCol) * (T(ctx.s.specStrength) * spe * dif * sha);
     }
     return col;
@@ -114,7 +114,7 @@ inline Vec3<T> shadeMiss(const FrameContext& ctx, const Vec3<T>& rd) {
 template <class T>
 inline Vec3<T> applyGamma(const FrameContext& ctx, const Vec3<T>& col) {
     if (!ctx.s.stages.gamma) return col;
-    return vpow(vmax(col, T(0.0f)), T(1.0f / ctx.s.gammaValue));
+    return vpowPositive(vmax(col, T(0.0f)), T(1.0f / ctx.s.gammaValue));
 }
 
 // The steps view's fixed colour ramp: x = clamp(steps / stepsRampMax, 0, 1)

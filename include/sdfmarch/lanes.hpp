@@ -24,6 +24,14 @@ inline float select(bool m, float a, float b) { return m ? a : b; }
 inline bool any(bool m) { return m; }
 inline bool all(bool m) { return m; }
 
+// x^e for x >= 0 (gamma, specular). One lane uses std::pow; packets use
+// exp(e*log(x)), which skips the general pow's sign and special-case work.
+inline float powPositive(float x, float e) { return std::pow(x, e); }
+template <class T>
+inline T powPositive(const T& x, const T& e) {
+    return select(x > T(0.0f), exp(log(x) * e), T(0.0f));
+}
+
 // The mask type that goes with a lane type: bool for float, batch_bool for batches.
 template <class T>
 using Mask = decltype(std::declval<T>() < std::declval<T>());

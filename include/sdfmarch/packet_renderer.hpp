@@ -1,10 +1,16 @@
 #pragma once
-// The packet renderer: W neighbouring rays marched together in xsimd batches,
-// with an `active` mask that only ever narrows. Include this header only in a
-// translation unit compiled for one ISA (see SDFMARCH_INSTANTIATE_PACKET and
-// the CMake function sdfmarch_add_packet_scene).
+// The packet renderer: W rays marched together in xsimd batches, with an
+// `active` mask that only ever narrows. Two ways to feed the lanes:
+//   plain  - a packet is a block of neighbouring pixels (2x2, 4x2, 4x4) and
+//            marches until its slowest ray is done;
+//   stream - a lane whose ray is done takes the next ray of the tile at once,
+//            hits are compacted into dense queues for shading, and the shadow
+//            march refills its lanes the same way.
+// Include this header only in a translation unit compiled for one ISA (see
+// SDFMARCH_INSTANTIATE_PACKET and the CMake function sdfmarch_add_packet_scene).
 #include <limits>
 
+#include <immintrin.h>
 #include <xsimd/xsimd.hpp>
 
 #include "sdfmarch/kernels.hpp"
@@ -26,18 +32,175 @@
 SDFMARCH_KERNEL_BEGIN
 namespace packet {
 
+// One bit per lane of a mask.
+template <class Arch>
+inline unsigned laneBits(const xsimd::batch_bool<float, Arch>& m) {
+    constexpr std::size_t W = xsimd::batch<float, Arch>::size;
+    if constexpr (W == 16) {
+        return unsigned(typename xsimd::batch_bool<float, Arch>::register_type(m));
+    } else if constexpr (W == 8) {
+        return unsigned(_mm256_movemask_ps(typename xsimd::batch_bool<float, Arch>::register_type(m)));
+    } else {
+        return unsigned(_mm_movemask_ps(typename xsimd::batch_bool<float, Arch>::register_type(m)));
+    }
+}
+
+// The march and shading steps both packet feeds share.
 template <class Scene, class Arch>
-struct PacketRenderer {
+struct PacketKernel {
     using B = xsimd::batch<float, Arch>;
     using M = xsimd::batch_bool<float, Arch>;
     static constexpr int W = int(B::size);
-    // Lanes cover a block of neighbouring pixels: 2x2, 4x2 or 4x4.
+    // Plain packets cover a block of neighbouring pixels: 2x2, 4x2 or 4x4.
     static constexpr int BW = W >= 8 ? 4 : 2;
     static constexpr int BH = W / BW;
 
     const Scene& scene;
     const FrameContext& ctx;
     RenderStats& stats;
+
+    static B count(const M& m) { return select(m, B(1.0f), B(0.0f)); }
+
+    // State of the primary march of W lanes.
+    struct MarchLanes {
+        B t, steps, prevD, stepLen, omega;
+    };
+    void startMarch(MarchLanes& m, const B& t0) const {
+        m.t = t0;
+        m.steps = B(0.0f);
+        m.prevD = m.stepLen = B(0.0f);
+        m.omega = B(ctx.s.march == MarchMode::Relaxed ? ctx.s.relaxOmega : 1.0f);
+    }
+
+    // One sphere-tracing step on the active lanes (plain, or relaxed as in
+    // scalar::marchRelaxed). Returns the lanes that hit now and, in `done`, the
+    // lanes that are finished (hit or miss); `id` takes the sample's material.
+    SDFMARCH_INLINE M marchStep(MarchLanes& m, const Vec3<B>& ro, const Vec3<B>& rd, const M& active, M& done, B& id) const {
+        Dist<B> h = scene.map(ro + rd * m.t);
+        stats.stage[StagePrimary].laneSlots += W;
+        m.steps = m.steps + count(active);
+        const B tmax(ctx.s.tmax);
+        M hit, go;
+        if (ctx.s.march == MarchMode::Plain) {
+            hit = active && (h.d < B(ctx.s.surfEps) * m.t);
+            go = active && !hit;
+            m.t = select(go, m.t + h.d, m.t);
+        } else {
+            const M relaxing = m.omega > B(1.0f);
+            const M fail = active && relaxing && ((h.d < B(0.0f)) || (h.d + m.prevD < m.stepLen));
+            const M ok = active && !fail;
+            hit = ok && (h.d < B(ctx.s.surfEps) * m.t);
+            go = ok && !hit;
+            B step = m.omega * h.d;
+            step = select(relaxing && (m.t + step > tmax), h.d, step);
+            const B tBack = m.t - m.stepLen + m.prevD;
+            m.t = select(fail, tBack, select(go, m.t + step, m.t));
+            m.stepLen = select(fail, m.prevD, select(go, step, m.stepLen));
+            m.prevD = select(go, h.d, m.prevD);
+            m.omega = select(fail, B(1.0f),
+                             select(go, min(m.omega + B(ctx.s.relaxRecover), B(ctx.s.relaxOmega)), m.omega));
+        }
+        id = h.id;
+        done = hit || (go && (m.t > tmax)) || (active && !hit && (m.steps >= B(float(ctx.s.maxSteps))));
+        return hit;
+    }
+
+    // State of the shadow march of W lanes.
+    struct ShadowLanes {
+        B t, res, samples;
+        M blocked;
+    };
+    void startShadow(ShadowLanes& s) const {
+        s.t = B(ctx.s.shadowMint);
+        s.res = B(1.0f);
+        s.samples = B(0.0f);
+        s.blocked = M(false);
+    }
+    // One shadow step (hard or soft, section 6); returns the lanes that are finished.
+    SDFMARCH_INLINE M shadowStep(ShadowLanes& s, const Vec3<B>& o, const Vec3<B>& lig, const M& active) const {
+        B h = scene.map(o + lig * s.t).d;
+        stats.stage[StageShadow].laneSlots += W;
+        s.samples = s.samples + count(active);
+        const B tmax(ctx.s.shadowTmax);
+        M stop;
+        if (ctx.s.stages.shadows == ShadowMode::Hard) {
+            const M nowBlocked = active && (h < B(ctx.s.shadowHitEps));
+            s.blocked = s.blocked || nowBlocked;
+            const M go = active && !nowBlocked;
+            s.t = select(go, s.t + h, s.t);
+            stop = nowBlocked || (go && (s.t > tmax));
+        } else {
+            s.res = select(active, min(s.res, B(ctx.s.shadowK) * h / s.t), s.res);
+            const M dark = active && (s.res < B(ctx.s.softStop));
+            const M go = active && !dark;
+            s.t = select(go, s.t + clamp(h, ctx.s.softStepMin, ctx.s.softStepMax), s.t);
+            stop = dark || (go && (s.t > tmax));
+        }
+        return stop || (active && (s.samples >= B(float(ctx.s.shadowSteps))));
+    }
+    SDFMARCH_INLINE B shadowValue(const ShadowLanes& s) const {
+        if (ctx.s.stages.shadows == ShadowMode::Hard) return select(s.blocked, B(0.0f), B(1.0f));
+        B v = clamp01(s.res);
+        return v * v * (B(3.0f) - B(2.0f) * v);
+    }
+
+    // Normal, albedo and ambient occlusion at hit points p (lanes of `hit`).
+    SDFMARCH_INLINE void surface(const Vec3<B>& p, const B& id, Vec3<B>& n, Vec3<B>& alb, B& ao) const {
+        const RenderSettings& s = ctx.s;
+        if (ctx.needNormal) {
+            n = surfaceNormal(scene, ctx, p);
+            stats.stage[StageNormal].laneSlots += uint64_t(W) * uint64_t(normalSamples(ctx));
+        }
+        alb = s.stages.materials ? scene.albedoAt(p, id) : Vec3<B>(s.stages.lit() ? s.unlitAlbedo : Float3{1, 1, 1});
+        ao = B(1.0f);
+        if (ctx.needAO) {
+            ao = calcAO(scene, ctx, p, n);
+            stats.stage[StageAO].laneSlots += uint64_t(W) * uint64_t(s.aoSamples);
+        }
+    }
+
+    SDFMARCH_INLINE Vec3<B> hitColor(const Vec3<B>& n, const Vec3<B>& rd, const Vec3<B>& alb, const B& sha, const B& ao, const B& t,
+                     const B& steps) const {
+        switch (ctx.s.view) {
+            case View::Beauty: return applyGamma(ctx, applyFog(ctx, shadeHit(ctx, n, rd, alb, sha, ao), t));
+            case View::Normals: return Vec3<B>(0.5f, 0.5f, 0.5f) + n * B(0.5f);
+            case View::Steps: return stepsRamp(ctx, steps);
+            case View::Depth: { B g = t / B(ctx.s.tmax); return Vec3<B>(g, g, g); }
+        }
+        return Vec3<B>();
+    }
+
+    SDFMARCH_INLINE Vec3<B> missColor(const Vec3<B>& rd, const B& steps) const {
+        if (ctx.s.view == View::Beauty) return applyGamma(ctx, shadeMiss(ctx, rd));
+        if (ctx.s.view == View::Steps) return stepsRamp(ctx, steps);
+        return Vec3<B>();
+    }
+
+    // Lane l of the packet as a sample record.
+    struct LaneRecords {
+        alignas(64) float v[16][W];
+        void fill(int l, bool hit, SampleRecord& r, unsigned ns, unsigned nao) const {
+            r = SampleRecord();
+            r.color[0] = v[0][l]; r.color[1] = v[1][l]; r.color[2] = v[2][l];
+            r.steps = unsigned(v[13][l]);
+            r.samples[StagePrimary] = r.steps;
+            if (!hit) {
+                r.t = std::numeric_limits<float>::infinity();
+                return;
+            }
+            r.t = v[3][l];
+            r.normal[0] = v[4][l]; r.normal[1] = v[5][l]; r.normal[2] = v[6][l];
+            r.albedo[0] = v[7][l]; r.albedo[1] = v[8][l]; r.albedo[2] = v[9][l];
+            r.shadow = v[10][l];
+            r.ao = v[11][l];
+            r.id = int32_t(v[12][l]);
+            r.samples[StageNormal] = ns;
+            r.samples[StageShadow] = unsigned(v[14][l]);
+            r.samples[StageAO] = nao;
+        }
+    };
+    unsigned normalCount() const { return ctx.needNormal ? unsigned(normalSamples(ctx)) : 0u; }
+    unsigned aoCount() const { return ctx.needAO ? unsigned(ctx.s.aoSamples) : 0u; }
 
     static B laneOffsetX() {
         alignas(64) float v[W];
@@ -49,144 +212,63 @@ struct PacketRenderer {
         for (int l = 0; l < W; ++l) v[l] = float(l / BW);
         return B::load_aligned(v);
     }
-    static B count(const M& m) { return select(m, B(1.0f), B(0.0f)); }
+};
 
-    // Sphere tracing on a packet: each lane leaves when it hits or misses.
-    void march(const Vec3<B>& ro, const Vec3<B>& rd, B t, M active, M& hit, B& hitT, B& hitId, B& steps) const {
-        hit = M(false);
-        hitId = B(-1.0f);
-        steps = B(0.0f);
-        const B surfEps(ctx.s.surfEps), tmax(ctx.s.tmax);
-        for (int i = 0; i < ctx.s.maxSteps; ++i) {
-            if (!any(active)) break;
-            Dist<B> h = scene.map(ro + rd * t);
-            stats.stage[StagePrimary].laneSlots += W;
-            steps = steps + count(active);
-            M nowHit = active && (h.d < surfEps * t);
-            hit = hit || nowHit;
-            hitId = select(nowHit, h.id, hitId);
-            active = active && !nowHit;
-            t = select(active, t + h.d, t);
-            active = active && !(t > tmax);
-        }
-        hitT = t;
-    }
+// Plain packets: one block of neighbouring pixels per packet.
+template <class Scene, class Arch>
+struct PlainPackets : PacketKernel<Scene, Arch> {
+    using K = PacketKernel<Scene, Arch>;
+    using typename K::B;
+    using typename K::M;
+    using K::W; using K::BW; using K::BH; using K::ctx; using K::scene; using K::stats;
 
-    B hardShadow(const Vec3<B>& o, const Vec3<B>& lig, M active, B& samples) const {
-        B t(ctx.s.shadowMint);
-        M blocked(false);
-        const B eps(ctx.s.shadowHitEps), tmax(ctx.s.shadowTmax);
-        for (int i = 0; i < ctx.s.shadowSteps; ++i) {
-            if (!any(active)) break;
-            B h = scene.map(o + lig * t).d;
-            stats.stage[StageShadow].laneSlots += W;
-            samples = samples + count(active);
-            M nowBlocked = active && (h < eps);
-            blocked = blocked || nowBlocked;
-            active = active && !nowBlocked;
-            t = select(active, t + h, t);
-            active = active && !(t > tmax);
-        }
-        return select(blocked, B(0.0f), B(1.0f));
-    }
-
-    B softShadow(const Vec3<B>& o, const Vec3<B>& lig, M active, B& samples) const {
-        B res(1.0f), t(ctx.s.shadowMint);
-        const B k(ctx.s.shadowK), stop(ctx.s.softStop), tmax(ctx.s.shadowTmax);
-        for (int i = 0; i < ctx.s.shadowSteps; ++i) {
-            if (!any(active)) break;
-            B h = scene.map(o + lig * t).d;
-            stats.stage[StageShadow].laneSlots += W;
-            samples = samples + count(active);
-            res = select(active, min(res, k * h / t), res);
-            active = active && !(res < stop);
-            t = select(active, t + clamp(h, ctx.s.softStepMin, ctx.s.softStepMax), t);
-            active = active && !(t > tmax);
-        }
-        B s = clamp01(res);
-        return s * s * (B(3.0f) - B(2.0f) * s);
-    }
-
-    // One camera sample for every lane of a pixel block; results go to out[lane].
     void renderSamples(const B& x, const B& y, const M& valid, float ox, float oy, SampleRecord* out) const {
         const RenderSettings& s = ctx.s;
         B u, v;
         screenUV(x, y, ox, oy, s.width, s.height, u, v);
-        Vec3<B> ro(ctx.cam.ro);
-        Vec3<B> rd = camRay(ctx.cam, u, v);
+        const Vec3<B> ro(ctx.cam.ro);
+        const Vec3<B> rd = camRay(ctx.cam, u, v);
         B t0(s.tmin);
         if (s.dither > 0) t0 = t0 + B(s.dither) * ign(x, y);
 
-        M hit;
-        B hitT, hitId, steps;
-        march(ro, rd, t0, valid, hit, hitT, hitId, steps);
+        typename K::MarchLanes m;
+        this->startMarch(m, t0);
+        M active = valid, hit(false);
+        B hitId(-1.0f), id;
+        while (any(active)) {
+            M done;
+            const M nowHit = this->marchStep(m, ro, rd, active, done, id);
+            hitId = select(nowHit, id, hitId);
+            hit = hit || nowHit;
+            active = active && !done;
+        }
 
-        Vec3<B> missCol;
-        if (s.view == View::Beauty) missCol = applyGamma(ctx, shadeMiss(ctx, rd));
-        else if (s.view == View::Steps) missCol = stepsRamp(ctx, steps);
-
-        Vec3<B> col = missCol, n, alb;
-        B sha(1.0f), ao(1.0f), shadowSamples(0.0f);
-        const bool anyHit = any(hit);
-        if (anyHit) {
-            Vec3<B> p = ro + rd * hitT;
-            if (ctx.needNormal) {
-                n = surfaceNormal(scene, ctx, p);
-                stats.stage[StageNormal].laneSlots += uint64_t(W) * normalSamples(ctx);
-            }
-            alb = s.stages.materials ? scene.albedoAt(p, hitId)
-                                     : Vec3<B>(s.stages.lit() ? s.unlitAlbedo : Float3{1, 1, 1});
+        Vec3<B> col = this->missColor(rd, m.steps), n, alb;
+        B sha(1.0f), ao(1.0f);
+        typename K::ShadowLanes sl;
+        this->startShadow(sl);
+        if (any(hit)) {
+            const Vec3<B> p = ro + rd * m.t;
+            this->surface(p, hitId, n, alb, ao);
             if (ctx.needShadow) {
-                Vec3<B> o = p + n * B(s.shadowOffset);
-                Vec3<B> lig(ctx.lig);
-                sha = s.stages.shadows == ShadowMode::Hard ? hardShadow(o, lig, hit, shadowSamples)
-                                                           : softShadow(o, lig, hit, shadowSamples);
+                const Vec3<B> o = p + n * B(s.shadowOffset), lig(ctx.lig);
+                M act = hit;
+                while (any(act)) act = act && !this->shadowStep(sl, o, lig, act);
+                sha = this->shadowValue(sl);
             }
-            if (ctx.needAO) {
-                ao = calcAO(scene, ctx, p, n);
-                stats.stage[StageAO].laneSlots += uint64_t(W) * uint64_t(s.aoSamples);
-            }
-            Vec3<B> hitCol;
-            switch (s.view) {
-                case View::Beauty: hitCol = applyGamma(ctx, applyFog(ctx, shadeHit(ctx, n, rd, alb, sha, ao), hitT)); break;
-                case View::Normals: hitCol = Vec3<B>(0.5f, 0.5f, 0.5f) + n * B(0.5f); break;
-                case View::Steps: hitCol = stepsRamp(ctx, steps); break;
-                case View::Depth: { B g = hitT / B(s.tmax); hitCol = Vec3<B>(g, g, g); } break;
-            }
-            col = vselect(hit, hitCol, missCol);
+            col = vselect(hit, this->hitColor(n, rd, alb, sha, ao, m.t, m.steps), col);
         }
 
-        alignas(64) float a[16][W];
-        B hitF = select(hit, B(1.0f), B(0.0f));
-        const B batches[16] = {col.x, col.y, col.z, hitT, n.x, n.y, n.z, alb.x, alb.y, alb.z, sha, ao, hitId, steps, shadowSamples, hitF};
-        for (int k = 0; k < 16; ++k) batches[k].store_aligned(a[k]);
-        const unsigned ns = ctx.needNormal ? unsigned(normalSamples(ctx)) : 0u;
-        const unsigned nao = ctx.needAO ? unsigned(s.aoSamples) : 0u;
-        for (int l = 0; l < W; ++l) {
-            SampleRecord& r = out[l];
-            r = SampleRecord();
-            r.color[0] = a[0][l]; r.color[1] = a[1][l]; r.color[2] = a[2][l];
-            r.steps = unsigned(a[13][l]);
-            r.samples[StagePrimary] = r.steps;
-            if (a[15][l] != 0.0f) {
-                r.t = a[3][l];
-                r.normal[0] = a[4][l]; r.normal[1] = a[5][l]; r.normal[2] = a[6][l];
-                r.albedo[0] = a[7][l]; r.albedo[1] = a[8][l]; r.albedo[2] = a[9][l];
-                r.shadow = a[10][l];
-                r.ao = a[11][l];
-                r.id = int32_t(a[12][l]);
-                r.samples[StageNormal] = ns;
-                r.samples[StageShadow] = unsigned(a[14][l]);
-                r.samples[StageAO] = nao;
-            } else {
-                r.t = std::numeric_limits<float>::infinity();
-            }
-        }
+        typename K::LaneRecords rec;
+        const B batches[15] = {col.x, col.y, col.z, m.t, n.x, n.y, n.z, alb.x, alb.y, alb.z, sha, ao, hitId, m.steps, sl.samples};
+        for (int k = 0; k < 15; ++k) batches[k].store_aligned(rec.v[k]);
+        const unsigned hitBits = laneBits<Arch>(hit), ns = this->normalCount(), nao = this->aoCount();
+        for (int l = 0; l < W; ++l) rec.fill(l, (hitBits >> l) & 1u, out[l], ns, nao);
     }
 
     void renderTile(const Tile& tile, const RenderTarget& target) const {
         const int n = ctx.s.aa;
-        const B offX = laneOffsetX(), offY = laneOffsetY();
+        const B offX = K::laneOffsetX(), offY = K::laneOffsetY();
         const B x1 = B(float(tile.x1)), y1 = B(float(tile.y1));
         SampleRecord lanes[W];
         PixelAccum acc[W];
@@ -198,21 +280,420 @@ struct PacketRenderer {
                 for (int j = 0; j < n; ++j)
                     for (int i = 0; i < n; ++i) {
                         renderSamples(x, y, valid, (float(i) + 0.5f) / float(n), (float(j) + 0.5f) / float(n), lanes);
-                        for (int l = 0; l < W; ++l) acc[l].add(lanes[l]);
-                        if (target.samples)
-                            for (int l = 0; l < W; ++l) {
-                                int px = bx + l % BW, py = by + l / BW;
-                                if (px < tile.x1 && py < tile.y1) storeSampleRecord(ctx, target, px, py, j * n + i, lanes[l]);
-                            }
+                        for (int l = 0; l < W; ++l) {
+                            const int px = bx + l % BW, py = by + l / BW;
+                            if (px >= tile.x1 || py >= tile.y1) continue;
+                            accumulate(acc[l], lanes[l]);
+                            storeSampleRecord(ctx, target, px, py, j * n + i, lanes[l]);
+                        }
                     }
                 for (int l = 0; l < W; ++l) {
-                    int px = bx + l % BW, py = by + l / BW;
-                    if (px < tile.x1 && py < tile.y1) {
-                        finishPixel(ctx, target, px, py, acc[l]);
-                        countPixel(stats, acc[l]);
+                    const int px = bx + l % BW, py = by + l / BW;
+                    if (px >= tile.x1 || py >= tile.y1) continue;
+                    finishPixel(ctx, target, px, py, acc[l]);
+                    countPixel(stats, acc[l]);
+                }
+            }
+    }
+};
+
+// Lane refills without a round trip through memory: AVX-512 has expand
+// loads; AVX2 and SSE4 permute a plain load with a table of lane orders.
+template <class Arch>
+struct LaneOps {
+    using B = xsimd::batch<float, Arch>;
+    using M = xsimd::batch_bool<float, Arch>;
+    static constexpr int W = int(B::size);
+
+    // Lane order tables for masks of W bits: entry[m][l] = rank of lane l among the set bits of m.
+    struct Table {
+        alignas(64) int32_t idx[1u << (W < 16 ? W : 1)][W < 16 ? W : 1];
+        Table() {
+            if constexpr (W < 16)
+                for (unsigned m = 0; m < (1u << W); ++m) {
+                    int rank = 0;
+                    for (int l = 0; l < W; ++l) idx[m][l] = (m >> l) & 1u ? rank++ : 0;
+                }
+        }
+    };
+    static const Table& table() {
+        static const Table t;
+        return t;
+    }
+
+    static M fromBits(unsigned bits) {
+        if constexpr (W == 16) {
+            return M(typename M::register_type(bits));
+        } else if constexpr (W == 8) {
+            const __m256i lane = _mm256_setr_epi32(1, 2, 4, 8, 16, 32, 64, 128);
+            return M(_mm256_castsi256_ps(_mm256_cmpeq_epi32(_mm256_and_si256(_mm256_set1_epi32(int(bits)), lane), lane)));
+        } else {
+            const __m128i lane = _mm_setr_epi32(1, 2, 4, 8);
+            return M(_mm_castsi128_ps(_mm_cmpeq_epi32(_mm_and_si128(_mm_set1_epi32(int(bits)), lane), lane)));
+        }
+    }
+
+    // `old` with the lanes of `bits` replaced, in lane order, by src[0], src[1], ...
+    // Reads W floats from src (arrays are padded for it).
+    static B expand(const B& old, unsigned bits, const float* src) {
+        if constexpr (W == 16) {
+            return B(_mm512_mask_expandloadu_ps(old, __mmask16(bits), src));
+        } else if constexpr (W == 8) {
+            const __m256i idx = _mm256_load_si256(reinterpret_cast<const __m256i*>(table().idx[bits]));
+            const __m256 v = _mm256_permutevar8x32_ps(_mm256_loadu_ps(src), idx);
+            return B(_mm256_blendv_ps(old, v, typename M::register_type(fromBits(bits))));
+        } else {
+            const __m128i idx = _mm_load_si128(reinterpret_cast<const __m128i*>(table().idx[bits]));
+            // dword indices to byte shuffle control: 4*i + (0,1,2,3)
+            const __m128i bytes = _mm_add_epi8(_mm_shuffle_epi8(_mm_slli_epi32(idx, 2),
+                                                                _mm_setr_epi8(0, 0, 0, 0, 4, 4, 4, 4, 8, 8, 8, 8, 12, 12, 12, 12)),
+                                               _mm_setr_epi8(0, 1, 2, 3, 0, 1, 2, 3, 0, 1, 2, 3, 0, 1, 2, 3));
+            const __m128 v = _mm_castsi128_ps(_mm_shuffle_epi8(_mm_castps_si128(_mm_loadu_ps(src)), bytes));
+            return B(_mm_blendv_ps(old, v, typename M::register_type(fromBits(bits))));
+        }
+    }
+
+    // The lowest `n` set bits of `bits`.
+    static unsigned lowestBits(unsigned bits, int n) {
+        unsigned out = 0;
+        for (; bits && n > 0; --n, bits &= bits - 1) out |= bits & (0u - bits);
+        return out;
+    }
+};
+
+// Streamed packets: lanes are refilled from the tile's queue of rays as soon
+// as their ray is done, and shading runs on dense queues of hits.
+template <class Scene, class Arch>
+struct StreamPackets : PacketKernel<Scene, Arch> {
+    using K = PacketKernel<Scene, Arch>;
+    using typename K::B;
+    using typename K::M;
+    using K::W; using K::BW; using K::BH; using K::ctx; using K::scene; using K::stats;
+    using L = LaneOps<Arch>;
+
+    // Packets marched side by side: a march step is a chain of dependent
+    // operations (t += d), so one packet alone leaves the core waiting on
+    // latencies; P independent packets in flight let it overlap them.
+    static constexpr int P = W >= 16 ? 3 : 2;
+
+    // The tile's rays in stream order (pixel blocks, then samples, then lanes,
+    // skipping lanes outside the tile), structure of arrays.
+    struct Rays {
+        int n = 0;
+        float *rdx, *rdy, *rdz, *t0, *item;   // camera ray; item[i] = i
+        float *t, *id, *steps;                 // primary march result (id -1: miss)
+        float *cr, *cg, *cb;                   // final colour
+        float *nx, *ny, *nz, *ar, *ag, *ab, *sha, *ao, *shs;  // surface, for the records
+    };
+    // Dense queue of hits (ray indices), with what shading needs.
+    struct Hits {
+        int n = 0;
+        int* ray;
+        float *item, *px, *py, *pz, *ox, *oy, *oz, *nx, *ny, *nz, *ar, *ag, *ab, *ao, *sha, *shs;
+    };
+
+    static std::size_t roundUp(std::size_t v) { return (v + std::size_t(W) - 1) / std::size_t(W) * std::size_t(W); }
+
+    void allocate(int nRays, Rays& r, Hits& h) const {
+        const std::size_t n = roundUp(std::size_t(nRays)) + std::size_t(W);  // padded for full loads
+        float** rayPtrs[] = {&r.rdx, &r.rdy, &r.rdz, &r.t0, &r.item, &r.t, &r.id, &r.steps, &r.cr, &r.cg, &r.cb,
+                             &r.nx, &r.ny, &r.nz, &r.ar, &r.ag, &r.ab, &r.sha, &r.ao, &r.shs};
+        float** hitPtrs[] = {&h.item, &h.px, &h.py, &h.pz, &h.ox, &h.oy, &h.oz, &h.nx, &h.ny, &h.nz,
+                             &h.ar, &h.ag, &h.ab, &h.ao, &h.sha, &h.shs};
+        const std::size_t arrays = sizeof(rayPtrs) / sizeof(rayPtrs[0]) + sizeof(hitPtrs) / sizeof(hitPtrs[0]) + 1;
+        float* mem = threadScratch(n * arrays);
+        std::size_t k = 0;
+        for (float** p : rayPtrs) *p = mem + n * k++;
+        for (float** p : hitPtrs) *p = mem + n * k++;
+        h.ray = reinterpret_cast<int*>(mem + n * k++);
+    }
+
+    // Camera rays for every block and sample of the tile, in packets.
+    void generate(const Tile& tile, Rays& r) const {
+        const int spp = ctx.s.aa * ctx.s.aa;
+        const B offX = K::laneOffsetX(), offY = K::laneOffsetY();
+        const B x1 = B(float(tile.x1)), y1 = B(float(tile.y1));
+        int n = 0;
+        for (int by = tile.y0; by < tile.y1; by += BH)
+            for (int bx = tile.x0; bx < tile.x1; bx += BW) {
+                const B x = B(float(bx)) + offX, y = B(float(by)) + offY;
+                const unsigned valid = laneBits<Arch>((x < x1) && (y < y1));
+                B dither(0.0f);
+                if (ctx.s.dither > 0) dither = B(ctx.s.dither) * ign(x, y);
+                const B t0 = B(ctx.s.tmin) + dither;
+                for (int s = 0; s < spp; ++s) {
+                    const int i = s % ctx.s.aa, j = s / ctx.s.aa;
+                    B u, v;
+                    screenUV(x, y, (float(i) + 0.5f) / float(ctx.s.aa), (float(j) + 0.5f) / float(ctx.s.aa),
+                             ctx.s.width, ctx.s.height, u, v);
+                    const Vec3<B> rd = camRay(ctx.cam, u, v);
+                    alignas(64) float a[4][W];
+                    rd.x.store_aligned(a[0]); rd.y.store_aligned(a[1]); rd.z.store_aligned(a[2]); t0.store_aligned(a[3]);
+                    for (unsigned bits = valid; bits; bits &= bits - 1) {
+                        const int l = __builtin_ctz(bits);
+                        r.rdx[n] = a[0][l]; r.rdy[n] = a[1][l]; r.rdz[n] = a[2][l]; r.t0[n] = a[3][l];
+                        r.item[n] = float(n);
+                        ++n;
                     }
                 }
             }
+        r.n = n;
+    }
+
+    // The primary march as a stream: a lane whose ray is done takes the next
+    // ray at once, so every step works on W live rays until the queue runs out.
+    void marchStream(Rays& r) const {
+        const Vec3<B> ro(ctx.cam.ro);
+        const B omega0(ctx.s.march == MarchMode::Relaxed ? ctx.s.relaxOmega : 1.0f);
+        typename K::MarchLanes m[P];
+        Vec3<B> rd[P];
+        B item[P];
+        M active[P];
+        unsigned free[P];
+#pragma GCC unroll 4
+        for (int p = 0; p < P; ++p) {
+            this->startMarch(m[p], B(0.0f));
+            rd[p] = Vec3<B>(B(0.0f), B(0.0f), B(1.0f));
+            item[p] = B(0.0f);
+            active[p] = M(false);
+            free[p] = (1u << W) - 1u;
+        }
+        int next = 0;
+        for (;;) {
+            bool live = false;
+#pragma GCC unroll 4
+            for (int p = 0; p < P; ++p) {
+                if (free[p] && next < r.n) {  // refill the free lanes from the queue
+                    const unsigned take = L::lowestBits(free[p], r.n - next);
+                    const M fresh = L::fromBits(take);
+                    rd[p].x = L::expand(rd[p].x, take, r.rdx + next);
+                    rd[p].y = L::expand(rd[p].y, take, r.rdy + next);
+                    rd[p].z = L::expand(rd[p].z, take, r.rdz + next);
+                    m[p].t = L::expand(m[p].t, take, r.t0 + next);
+                    item[p] = L::expand(item[p], take, r.item + next);
+                    m[p].steps = select(fresh, B(0.0f), m[p].steps);
+                    m[p].prevD = select(fresh, B(0.0f), m[p].prevD);
+                    m[p].stepLen = select(fresh, B(0.0f), m[p].stepLen);
+                    m[p].omega = select(fresh, omega0, m[p].omega);
+                    next += __builtin_popcount(take);
+                    free[p] &= ~take;
+                    active[p] = active[p] || fresh;
+                }
+                live = live || free[p] != (1u << W) - 1u;
+            }
+            if (!live) break;
+#pragma GCC unroll 4
+            for (int p = 0; p < P; ++p) {
+                if (free[p] == (1u << W) - 1u) continue;
+                M done;
+                B id;
+                const M hit = this->marchStep(m[p], ro, rd[p], active[p], done, id);
+                const unsigned doneBits = laneBits<Arch>(done);
+                if (!doneBits) continue;
+                alignas(64) float t[W], st[W], ids[W], it[W];
+                m[p].t.store_aligned(t);
+                m[p].steps.store_aligned(st);
+                select(hit, id, B(-1.0f)).store_aligned(ids);
+                item[p].store_aligned(it);
+                for (unsigned bits = doneBits; bits; bits &= bits - 1) {
+                    const int l = __builtin_ctz(bits), q = int(it[l]);
+                    r.t[q] = t[l];
+                    r.id[q] = ids[l];
+                    r.steps[q] = st[l];
+                }
+                free[p] |= doneBits;
+                active[p] = active[p] && !done;
+            }
+        }
+    }
+
+    // Compacts the hits into a dense queue.
+    void gatherHits(const Rays& r, Hits& h) const {
+        h.n = 0;
+        for (int i = 0; i < r.n; ++i)
+            if (r.id[i] >= 0.0f) h.ray[h.n++] = i;
+        // Pad the last packet with copies of a real hit so full loads stay finite.
+        for (int k = h.n; k < int(roundUp(std::size_t(h.n))); ++k) h.ray[k] = h.n ? h.ray[0] : 0;
+    }
+
+    B loadGather(const float* src, const int* idx) const {
+        alignas(64) float v[W];
+        for (int l = 0; l < W; ++l) v[l] = src[idx[l]];
+        return B::load_aligned(v);
+    }
+
+    // Normals, albedo, AO and shadow origins on full packets of hits.
+    void surfaceStream(const Rays& r, Hits& h) const {
+        const Vec3<B> ro(ctx.cam.ro);
+        const B off(ctx.s.shadowOffset);
+        for (int k = 0; k < h.n; k += W) {
+            const int* idx = h.ray + k;
+            const Vec3<B> rd(loadGather(r.rdx, idx), loadGather(r.rdy, idx), loadGather(r.rdz, idx));
+            const B t = loadGather(r.t, idx), id = loadGather(r.id, idx);
+            const Vec3<B> p = ro + rd * t;
+            Vec3<B> n, alb;
+            B ao;
+            this->surface(p, id, n, alb, ao);
+            const Vec3<B> o = p + n * off;  // the shadow origin, as the plain renderer computes it
+            alignas(64) float e[W];
+            for (int l = 0; l < W; ++l) e[l] = float(k + l);
+            B::load_aligned(e).store_aligned(h.item + k);
+            o.x.store_aligned(h.ox + k); o.y.store_aligned(h.oy + k); o.z.store_aligned(h.oz + k);
+            n.x.store_aligned(h.nx + k); n.y.store_aligned(h.ny + k); n.z.store_aligned(h.nz + k);
+            alb.x.store_aligned(h.ar + k); alb.y.store_aligned(h.ag + k); alb.z.store_aligned(h.ab + k);
+            ao.store_aligned(h.ao + k);
+            B(1.0f).store_aligned(h.sha + k);
+            B(0.0f).store_aligned(h.shs + k);
+        }
+    }
+
+    // The shadow march as a stream over the hit queue, P packets side by side.
+    void shadowStream(Hits& h) const {
+        const Vec3<B> lig(ctx.lig);
+        typename K::ShadowLanes s[P];
+        Vec3<B> o[P];
+        B item[P];
+        M active[P];
+        unsigned free[P];
+#pragma GCC unroll 4
+        for (int p = 0; p < P; ++p) {
+            this->startShadow(s[p]);
+            o[p] = Vec3<B>();
+            item[p] = B(0.0f);
+            active[p] = M(false);
+            free[p] = (1u << W) - 1u;
+        }
+        const B mint(ctx.s.shadowMint);
+        int next = 0;
+        for (;;) {
+            bool live = false;
+#pragma GCC unroll 4
+            for (int p = 0; p < P; ++p) {
+                if (free[p] && next < h.n) {
+                    const unsigned take = L::lowestBits(free[p], h.n - next);
+                    const M fresh = L::fromBits(take);
+                    o[p].x = L::expand(o[p].x, take, h.ox + next);
+                    o[p].y = L::expand(o[p].y, take, h.oy + next);
+                    o[p].z = L::expand(o[p].z, take, h.oz + next);
+                    item[p] = L::expand(item[p], take, h.item + next);
+                    s[p].t = select(fresh, mint, s[p].t);
+                    s[p].res = select(fresh, B(1.0f), s[p].res);
+                    s[p].samples = select(fresh, B(0.0f), s[p].samples);
+                    s[p].blocked = s[p].blocked && !fresh;
+                    next += __builtin_popcount(take);
+                    free[p] &= ~take;
+                    active[p] = active[p] || fresh;
+                }
+                live = live || free[p] != (1u << W) - 1u;
+            }
+            if (!live) break;
+#pragma GCC unroll 4
+            for (int p = 0; p < P; ++p) {
+                if (free[p] == (1u << W) - 1u) continue;
+                const M done = this->shadowStep(s[p], o[p], lig, active[p]);
+                const unsigned doneBits = laneBits<Arch>(done);
+                if (!doneBits) continue;
+                alignas(64) float v[W], smp[W], it[W];
+                this->shadowValue(s[p]).store_aligned(v);
+                s[p].samples.store_aligned(smp);
+                item[p].store_aligned(it);
+                for (unsigned bits = doneBits; bits; bits &= bits - 1) {
+                    const int l = __builtin_ctz(bits), e = int(it[l]);
+                    h.sha[e] = v[l];
+                    h.shs[e] = smp[l];
+                }
+                free[p] |= doneBits;
+                active[p] = active[p] && !done;
+            }
+        }
+    }
+
+    // Colours: every ray's miss colour, then the hits' colours from the queue.
+    void colourStream(Rays& r, const Hits& h) const {
+        for (int k = 0; k < r.n; k += W) {
+            const Vec3<B> rd(B::load_aligned(r.rdx + k), B::load_aligned(r.rdy + k), B::load_aligned(r.rdz + k));
+            const Vec3<B> c = this->missColor(rd, B::load_aligned(r.steps + k));
+            c.x.store_aligned(r.cr + k); c.y.store_aligned(r.cg + k); c.z.store_aligned(r.cb + k);
+        }
+        for (int k = 0; k < h.n; k += W) {
+            const int* idx = h.ray + k;
+            const Vec3<B> rd(loadGather(r.rdx, idx), loadGather(r.rdy, idx), loadGather(r.rdz, idx));
+            const B t = loadGather(r.t, idx), steps = loadGather(r.steps, idx);
+            const Vec3<B> n(B::load_aligned(h.nx + k), B::load_aligned(h.ny + k), B::load_aligned(h.nz + k));
+            const Vec3<B> alb(B::load_aligned(h.ar + k), B::load_aligned(h.ag + k), B::load_aligned(h.ab + k));
+            const B sha = B::load_aligned(h.sha + k), ao = B::load_aligned(h.ao + k);
+            const Vec3<B> c = this->hitColor(n, rd, alb, sha, ao, t, steps);
+            alignas(64) float cc[3][W];
+            c.x.store_aligned(cc[0]); c.y.store_aligned(cc[1]); c.z.store_aligned(cc[2]);
+            const int m = h.n - k < W ? h.n - k : W;
+            for (int l = 0; l < m; ++l) {
+                const int q = idx[l];
+                r.cr[q] = cc[0][l]; r.cg[q] = cc[1][l]; r.cb[q] = cc[2][l];
+                r.nx[q] = h.nx[k + l]; r.ny[q] = h.ny[k + l]; r.nz[q] = h.nz[k + l];
+                r.ar[q] = h.ar[k + l]; r.ag[q] = h.ag[k + l]; r.ab[q] = h.ab[k + l];
+                r.sha[q] = h.sha[k + l]; r.ao[q] = h.ao[k + l]; r.shs[q] = h.shs[k + l];
+            }
+        }
+    }
+
+    // Pixels in the order the rays were generated: block, sample, lane.
+    void writePixels(const Tile& tile, const Rays& r, const RenderTarget& target) const {
+        const int spp = ctx.s.aa * ctx.s.aa;
+        const unsigned ns = this->normalCount(), nao = this->aoCount();
+        int base = 0;  // stream index of the block's first ray
+        for (int by = tile.y0; by < tile.y1; by += BH)
+            for (int bx = tile.x0; bx < tile.x1; bx += BW) {
+                const int cols = tile.x1 - bx < BW ? tile.x1 - bx : BW, rows = tile.y1 - by < BH ? tile.y1 - by : BH;
+                const int lanes = cols * rows;  // valid lanes of this block, in lane order
+                int rank = 0;
+                for (int l = 0; l < W; ++l) {
+                    const int px = bx + l % BW, py = by + l / BW;
+                    if (px >= tile.x1 || py >= tile.y1) continue;
+                    PixelAccum acc;
+                    for (int s = 0; s < spp; ++s) {
+                        const int q = base + s * lanes + rank;
+                        SampleRecord rec;
+                        rec.color[0] = r.cr[q]; rec.color[1] = r.cg[q]; rec.color[2] = r.cb[q];
+                        rec.steps = unsigned(r.steps[q]);
+                        rec.samples[StagePrimary] = rec.steps;
+                        if (r.id[q] >= 0.0f) {
+                            rec.t = r.t[q];
+                            rec.id = int32_t(r.id[q]);
+                            rec.normal[0] = r.nx[q]; rec.normal[1] = r.ny[q]; rec.normal[2] = r.nz[q];
+                            rec.albedo[0] = r.ar[q]; rec.albedo[1] = r.ag[q]; rec.albedo[2] = r.ab[q];
+                            rec.shadow = r.sha[q];
+                            rec.ao = r.ao[q];
+                            rec.samples[StageNormal] = ns;
+                            rec.samples[StageShadow] = unsigned(r.shs[q]);
+                            rec.samples[StageAO] = nao;
+                        } else {
+                            rec.t = std::numeric_limits<float>::infinity();
+                        }
+                        accumulate(acc, rec);
+                        storeSampleRecord(ctx, target, px, py, s, rec);
+                    }
+                    finishPixel(ctx, target, px, py, acc);
+                    countPixel(stats, acc);
+                    ++rank;
+                }
+                base += lanes * spp;
+            }
+    }
+
+    void renderTile(const Tile& tile, const RenderTarget& target) const {
+        const int blocks = ((tile.width() + BW - 1) / BW) * ((tile.height() + BH - 1) / BH);
+        Rays r;
+        Hits h;
+        allocate(blocks * W * ctx.s.aa * ctx.s.aa, r, h);
+        generate(tile, r);
+        marchStream(r);
+        gatherHits(r, h);
+        if (h.n) {
+            surfaceStream(r, h);
+            if (ctx.needShadow) shadowStream(h);
+        }
+        colourStream(r, h);
+        writePixels(tile, r, target);
     }
 };
 
@@ -225,8 +706,13 @@ template <class Scene, Isa I>
 void packetTile(const Scene& scene, const FrameContext& ctx, const Tile& tile, const RenderTarget& target,
                 RenderStats& stats) {
     static_assert(I == SDFMARCH_ARCH_ISA, "a packet kernel is instantiated only for its own translation unit's ISA");
-    packet::PacketRenderer<Scene, SDFMARCH_ARCH> r{scene, ctx, stats};
-    r.renderTile(tile, target);
+    if (ctx.packets == PacketMode::Plain) {
+        packet::PlainPackets<Scene, SDFMARCH_ARCH> r{{scene, ctx, stats}};
+        r.renderTile(tile, target);
+    } else {
+        packet::StreamPackets<Scene, SDFMARCH_ARCH> r{{scene, ctx, stats}};
+        r.renderTile(tile, target);
+    }
 }
 }  // namespace detail
 }  // namespace sdfmarch

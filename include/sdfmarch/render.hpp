@@ -59,7 +59,8 @@ TileFn tileFunction(const Scene& scene, const FrameContext& ctx, const RenderTar
 template <class Scene>
 RenderStats render(const Scene& scene, const Camera& camera, const RenderSettings& settings,
                    const RenderTarget& target, const RenderOptions& options = {}) {
-    const FrameContext ctx = makeFrameContext(camera, settings);
+    FrameContext ctx = makeFrameContext(camera, settings);
+    ctx.packets = options.packets;
     detail::checkTarget(ctx, target);
     const Isa isa = detail::resolveIsa(options, HasPacketKernels<Scene>::value);
     return detail::runFrame(ctx, options, isa, Tile{0, 0, settings.width, settings.height},
@@ -71,7 +72,8 @@ RenderStats render(const Scene& scene, const Camera& camera, const RenderSetting
 template <class Scene>
 RenderStats renderTile(const Scene& scene, const Camera& camera, const RenderSettings& settings, const Tile& tile,
                        const RenderTarget& target, const RenderOptions& options = {}) {
-    const FrameContext ctx = makeFrameContext(camera, settings);
+    FrameContext ctx = makeFrameContext(camera, settings);
+    ctx.packets = options.packets;
     detail::checkTarget(ctx, target);
     detail::checkTile(ctx, tile);
     const Isa isa = detail::resolveIsa(options, HasPacketKernels<Scene>::value);

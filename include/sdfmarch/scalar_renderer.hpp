@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "sdfmarch/kernels.hpp"
+#include "sdfmarch/pixel_out.hpp"
 
 SDFMARCH_KERNEL_BEGIN
 namespace scalar {
@@ -31,6 +32,44 @@ MarchResult march(const Scene& scene, const FrameContext& ctx, const Vec3<float>
             return r;
         }
         t += h.d;
+        if (t > ctx.s.tmax) return r;
+    }
+    return r;
+}
+
+// Over-relaxed sphere tracing (Keinert et al. 2014): step omega*d while the
+// unbounding spheres of consecutive samples overlap. On a sample whose sphere
+// does not cover the step taken (or that lies inside an object), go back to the
+// previous sample and take its plain step with omega = 1; each accepted step
+// then lets omega grow back by relaxRecover, up to relaxOmega (relaxRecover = 0
+// is Keinert's permanent fallback). Hits use the contract's test, only on
+// samples that passed the overlap check, so they land where plain hits land.
+template <class Scene>
+MarchResult marchRelaxed(const Scene& scene, const FrameContext& ctx, const Vec3<float>& ro, const Vec3<float>& rd,
+                         float t0) {
+    MarchResult r;
+    float t = t0, prevD = 0.0f, stepLen = 0.0f, omega = ctx.s.relaxOmega;
+    for (int i = 0; i < ctx.s.maxSteps; ++i) {
+        Dist<float> h = scene.map(ro + rd * t);
+        r.steps = unsigned(i + 1);
+        if (omega > 1.0f && (h.d < 0.0f || h.d + prevD < stepLen)) {
+            t = t - stepLen + prevD;
+            stepLen = prevD;
+            omega = 1.0f;
+            continue;
+        }
+        if (h.d < ctx.s.surfEps * t) {
+            r.hit = true;
+            r.t = t;
+            r.id = h.id;
+            return r;
+        }
+        float step = omega * h.d;
+        if (omega > 1.0f && t + step > ctx.s.tmax) step = h.d;  // never let relaxation alone end the ray
+        omega = min(omega + ctx.s.relaxRecover, ctx.s.relaxOmega);
+        t += step;
+        stepLen = step;
+        prevD = h.d;
         if (t > ctx.s.tmax) return r;
     }
     return r;
@@ -81,7 +120,7 @@ SampleRecord renderSample(const Scene& scene, const FrameContext& ctx, int px, i
     float t0 = s.tmin;
     if (s.dither > 0) t0 += s.dither * ign(float(px), float(py));
 
-    MarchResult m = march(scene, ctx, ro, rd, t0);
+    MarchResult m = s.march == MarchMode::Relaxed ? marchRelaxed(scene, ctx, ro, rd, t0) : march(scene, ctx, ro, rd, t0);
     rec.steps = m.steps;
     rec.samples[StagePrimary] = m.steps;
 
@@ -142,7 +181,7 @@ void renderTile(const Scene& scene, const FrameContext& ctx, const Tile& tile, c
             for (int j = 0; j < n; ++j)
                 for (int i = 0; i < n; ++i) {
                     SampleRecord r = renderSample(scene, ctx, x, y, (float(i) + 0.5f) / float(n), (float(j) + 0.5f) / float(n));
-                    acc.add(r);
+                    accumulate(acc, r);
                     storeSampleRecord(ctx, target, x, y, j * n + i, r);
                 }
             finishPixel(ctx, target, x, y, acc);

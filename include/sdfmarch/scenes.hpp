@@ -16,7 +16,7 @@ struct HeroScene {
     static Camera defaultCamera();  // out of line: no ISA-specific copy of it can exist
 
     template <class T>
-    Dist<T> map(const Vec3<T>& p) const {
+    SDFMARCH_INLINE Dist<T> map(const Vec3<T>& p) const {
         Dist<T> r{sdPlaneY(p), T(0.0f)};
         T blob = smin(sdSphere(p - Vec3<T>(Float3{0, 1, 0}), 1.0f),
                       sdRoundBox(p - Vec3<T>(Float3{1.15f, 0.65f, 0.55f}), Float3{0.55f, 0.55f, 0.55f}, 0.1f), 0.3f);
@@ -27,7 +27,7 @@ struct HeroScene {
     }
 
     template <class T>
-    Vec3<T> albedoAt(const Vec3<T>& p, const T& id) const {
+    SDFMARCH_INLINE Vec3<T> albedoAt(const Vec3<T>& p, const T& id) const {
         Vec3<T> a = solidAlbedo(p, Float3{0.06f, 0.16f, 0.40f});
         blendWhere(a, id == T(0.0f), [&] { return checkerAlbedo(p); });
         blendWhere(a, id == T(1.0f), [&] { return paletteAlbedo(p); });
@@ -44,7 +44,7 @@ struct SphereGridScene {
     static Camera defaultCamera();
 
     template <class T>
-    Dist<T> map(const Vec3<T>& p) const {
+    SDFMARCH_INLINE Dist<T> map(const Vec3<T>& p) const {
         Dist<T> r{sdPlaneY(p), T(0.0f)};
         Vec3<T> q(opRep(p.x, 2.0f), p.y - T(0.5f), opRep(p.z, 2.0f));
         r = opU(r, Dist<T>{sdSphere(q, 0.45f), T(1.0f)});
@@ -52,7 +52,7 @@ struct SphereGridScene {
     }
 
     template <class T>
-    Vec3<T> albedoAt(const Vec3<T>& p, const T& id) const {
+    SDFMARCH_INLINE Vec3<T> albedoAt(const Vec3<T>& p, const T& id) const {
         Vec3<T> a = checkerAlbedo(p);
         blendWhere(a, id == T(1.0f), [&] { return paletteAlbedo(p); });
         return a;
@@ -67,7 +67,7 @@ struct RingsScene {
     static Camera defaultCamera();
 
     template <class T>
-    Dist<T> map(const Vec3<T>& p) const {
+    SDFMARCH_INLINE Dist<T> map(const Vec3<T>& p) const {
         Dist<T> r{sdPlaneY(p), T(0.0f)};
         T rings = sdTorusY(p - Vec3<T>(Float3{0, 0.25f, 0}), 2.0f, 0.05f);
         for (int i = 1; i < 5; ++i) {
@@ -83,7 +83,7 @@ struct RingsScene {
     }
 
     template <class T>
-    Vec3<T> albedoAt(const Vec3<T>& p, const T& id) const {
+    SDFMARCH_INLINE Vec3<T> albedoAt(const Vec3<T>& p, const T& id) const {
         Vec3<T> a = solidAlbedo(p, Float3{0.06f, 0.16f, 0.40f});
         blendWhere(a, id == T(0.0f), [&] { return checkerAlbedo(p); });
         blendWhere(a, id == T(2.0f), [&] { return stripesAlbedo(p); });

@@ -12,6 +12,10 @@ namespace sdfmarch {
 enum class View { Beauty, Normals, Steps, Depth };
 enum class ShadowMode { Off, Hard, Soft };
 enum class NormalMethod { Tetra, Central };  // calcNormal (4 samples), calcNormalCentral (6)
+// Primary march: the contract's sphere tracing, or over-relaxed sphere tracing
+// (Keinert et al. 2014): step omega*d, and fall back to a plain step when the
+// new sample's unbounding sphere does not cover the step taken.
+enum class MarchMode { Plain, Relaxed };
 
 struct Stages {
     bool diffuse = true;
@@ -43,6 +47,9 @@ struct RenderSettings {
     int maxSteps = 256;
     float surfEps = 0.0005f;          // hit when d < surfEps * t
     float dither = 0.0f;              // start offset dither * ign(x, y)
+    MarchMode march = MarchMode::Plain;
+    float relaxOmega = 1.5f;          // relaxed march: largest step factor, in [1, 2)
+    float relaxRecover = 0.05f;       // relaxed march: omega regained per accepted step
 
     // normals (section 5)
     float normalEps = 0.0005f;
@@ -99,6 +106,8 @@ const char* viewName(View v);
 bool parseView(const std::string& s, View& v);
 const char* shadowModeName(ShadowMode m);
 bool parseShadowMode(const std::string& s, ShadowMode& m);
+const char* marchModeName(MarchMode m);
+bool parseMarchMode(const std::string& s, MarchMode& m);
 const char* normalMethodName(NormalMethod m);
 bool parseNormalMethod(const std::string& s, NormalMethod& m);
 // "all", "none" or a comma list of diffuse,specular,shadows,ao,fog,gamma,materials.

@@ -87,12 +87,21 @@ struct RenderStats {
     void add(const RenderStats& o);
 };
 
+// How packets are fed (not what they compute; both give the same pixels).
+//  plain:  each packet is a block of neighbouring pixels, marched until its slowest ray is done.
+//  stream: a lane whose ray finished takes the tile's next ray at once; shading runs on
+//          compacted queues of hits, and the shadow march is refilled the same way.
+enum class PacketMode { Plain, Stream };
+const char* packetModeName(PacketMode m);
+bool parsePacketMode(const std::string& s, PacketMode& m);
+
 // How to run a render (not what to render).
 struct RenderOptions {
     bool isaAuto = true;          // pick the widest ISA the CPU has
     Isa isa = Isa::Scalar;        // used when isaAuto is false
     int threads = 0;              // 0: run in the caller's TBB arena (all cores by default)
     int tileSize = 32;            // square tiles, a multiple of 4
+    PacketMode packets = PacketMode::Stream;
     // Called after each tile with (tiles done, tiles total); may be called from worker threads.
     std::function<void(int, int)> progress;
 };

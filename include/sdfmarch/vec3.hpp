@@ -38,7 +38,9 @@ template <class T> inline Vec3<T> vmin(const Vec3<T>& a, const T& s) { return {m
 template <class T> inline Vec3<T> vmix(const Vec3<T>& a, const Vec3<T>& b, const T& t) {
     return {mix(a.x, b.x, t), mix(a.y, b.y, t), mix(a.z, b.z, t)};
 }
-template <class T> inline Vec3<T> vpow(const Vec3<T>& a, const T& e) { return {pow(a.x, e), pow(a.y, e), pow(a.z, e)}; }
+template <class T> inline Vec3<T> vpowPositive(const Vec3<T>& a, const T& e) {
+    return {powPositive(a.x, e), powPositive(a.y, e), powPositive(a.z, e)};
+}
 template <class T> inline Vec3<T> vexp(const Vec3<T>& a) { return {exp(a.x), exp(a.y), exp(a.z)}; }
 template <class T> inline Vec3<T> vcos(const Vec3<T>& a) { return {cos(a.x), cos(a.y), cos(a.z)}; }
 template <class T, class M> inline Vec3<T> vselect(const M& m, const Vec3<T>& a, const Vec3<T>& b) {
