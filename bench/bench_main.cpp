@@ -5,7 +5,8 @@
 //
 // Benchmark names (parsed by scripts/bench_table.py, keep them stable):
 //   bare_field/<scene>/<isa>
-//   render/<scene>/<config>/<isa>/<W>x<H>/threads:<n>
+//   render/<scene>/<config>/<isa>/<W>x<H>/threads:<n>[/packets:<mode>][/march:<mode>]
+// (the last two only where they differ from the library's defaults).
 // Every benchmark uses manual time: the wall time of each render call (or of
 // one pass of the bare-field loop), measured with steady_clock.
 #include <benchmark/benchmark.h>
@@ -150,16 +151,26 @@ std::map<std::string, History> g_timings;
 
 // ---------------------------------------------------------------- render cases
 
+// The library's defaults for how packets are fed and how the primary march
+// steps; a case that differs says so in its name.
+const PacketMode kDefaultPackets = RenderOptions().packets;
+const MarchMode kDefaultMarch = RenderSettings().march;
+
 struct RenderCase {
     SceneId scene;
     std::string config;
     Isa isa;
     Size size;
     int threads;
+    PacketMode packets = kDefaultPackets;  // meaningless for scalar, which keeps the default
+    MarchMode march = kDefaultMarch;
 
     std::string name() const {
-        return std::string("render/") + sceneName(scene) + "/" + config + "/" + isaName(isa) + "/" +
-               std::to_string(size.w) + "x" + std::to_string(size.h) + "/threads:" + std::to_string(threads);
+        std::string n = std::string("render/") + sceneName(scene) + "/" + config + "/" + isaName(isa) + "/" +
+                        std::to_string(size.w) + "x" + std::to_string(size.h) + "/threads:" + std::to_string(threads);
+        if (packets != kDefaultPackets) n += std::string("/packets:") + packetModeName(packets);
+        if (march != kDefaultMarch) n += std::string("/march:") + marchModeName(march);
+        return n;
     }
     RenderSettings settings() const {
         RenderSettings s;
@@ -167,6 +178,7 @@ struct RenderCase {
         s.height = size.h;
         s.view = View::Beauty;
         s.stages = configByName(config).stages;
+        s.march = march;
         return s;
     }
     RenderOptions options() const {
@@ -174,6 +186,7 @@ struct RenderCase {
         o.isaAuto = false;
         o.isa = isa;
         o.threads = threads;
+        o.packets = packets;
         return o;
     }
 };
@@ -225,9 +238,10 @@ void BM_Render(benchmark::State& st, RenderCase rc) {
         // References are measured (if need be) before this benchmark's own
         // timing starts, so they never disturb it.
         if (rc.isa != Isa::Scalar) {
-            RenderCase s = rc;
+            RenderCase s = rc;  // same stages, size and march
             s.isa = Isa::Scalar;
             s.threads = 1;
+            s.packets = kDefaultPackets;
             scalarRef = referenceSeconds(s);
         }
         if (rc.threads != 1) {
@@ -445,6 +459,29 @@ void registerAll() {
     if (cores > 2) counts.push_back(cores);
     for (SceneId s : scenes)
         for (int n : counts) addRender({s, "everything", bestIsa(), size, n});
+
+    // The other ways of feeding packets and of marching, side by side with
+    // the defaults above (every stage on, one thread). Scalar comes first
+    // for the march, so the variant's speedup is over scalar marching alike.
+    for (SceneId s : scenes)
+        for (PacketMode p : {PacketMode::Plain, PacketMode::Stream}) {
+            if (p == kDefaultPackets) continue;
+            for (Isa i : isas) {
+                if (i == Isa::Scalar) continue;
+                RenderCase rc{s, "everything", i, size, 1};
+                rc.packets = p;
+                addRender(rc);
+            }
+        }
+    for (SceneId s : scenes)
+        for (MarchMode m : {MarchMode::Plain, MarchMode::Relaxed}) {
+            if (m == kDefaultMarch) continue;
+            for (Isa i : isas) {
+                RenderCase rc{s, "everything", i, size, 1};
+                rc.march = m;
+                addRender(rc);
+            }
+        }
 }
 
 void printUsage() {
@@ -454,7 +491,7 @@ void printUsage() {
         "                 (also SDFMARCH_BENCH_SMOKE=1)\n"
         "  default        --benchmark_min_time=0.1 unless given; steadier runs:\n"
         "                 --benchmark_min_time=2 --benchmark_repetitions=5\n"
-        "  subsets        --benchmark_filter='render/hero/everything' , 'bare_field' , 'threads:2'\n"
+        "  subsets        --benchmark_filter='render/hero/everything' , 'bare_field' , 'threads:2' , 'packets:|march:'\n"
         "  SDFMARCH_MAX_ISA=avx2 hides wider backends (and makes avx2 the default backend)\n"
         "Counters: ns_per_px, Mpx_s, steps_px, {normal,shadow,ao}_spp (field samples per pixel), samples_px,\n"
         "  ns_per_sample, util_{primary,normal,shadow,ao} (lane utilisation, packet backends), speedup (over\n"
@@ -501,6 +538,9 @@ int main(int argc, char** argv) {
     benchmark::AddCustomContext("cpu_model", cpuModel());
     benchmark::AddCustomContext("sdfmarch_backends", backends);
     benchmark::AddCustomContext("sdfmarch_default_backend", isaName(bestIsa()));
+    benchmark::AddCustomContext("sdfmarch_default_packets", packetModeName(kDefaultPackets));
+    benchmark::AddCustomContext("sdfmarch_default_march", marchModeName(kDefaultMarch));
+    benchmark::AddCustomContext("sdfmarch_relax_omega", std::to_string(RenderSettings().relaxOmega));
     benchmark::AddCustomContext("sdfmarch_cores", std::to_string(allCores()));
     benchmark::AddCustomContext("sdfmarch_mode", g_smoke ? "smoke" : "full");
     for (const StageConfig& c : stageConfigs()) benchmark::AddCustomContext(std::string("sdfmarch_stages_") + c.name, c.what);

@@ -5,8 +5,8 @@
 
 Standard library only. Benchmark names are parsed as written by bench/bench_main.cpp:
     bare_field/<scene>/<isa>
-    render/<scene>/<config>/<isa>/<W>x<H>/threads:<n>
-With --benchmark_repetitions the fastest repetition of each benchmark gives all its
+    render/<scene>/<config>/<isa>/<W>x<H>/threads:<n>[/packets:<mode>][/march:<mode>]
+(packets/march only where they differ from the library's defaults). With --benchmark_repetitions the fastest repetition of each benchmark gives all its
 figures (programs sharing the cores only ever add time; the suite's speedup,
 thread and efficiency references are likewise the fastest runs).
 """
@@ -23,7 +23,8 @@ from collections import OrderedDict
 ISAS = ["scalar", "sse4", "avx2", "avx512"]
 CONFIGS = ["primary", "normals", "shadows", "ao", "everything"]
 SCENES = ["hero", "grid", "rings"]
-RENDER_RE = re.compile(r"^render/([^/]+)/([^/]+)/([^/]+)/(\d+)x(\d+)/threads:(\d+)$")
+RENDER_RE = re.compile(r"^render/([^/]+)/([^/]+)/([^/]+)/(\d+)x(\d+)/threads:(\d+)"
+                       r"(?:/packets:([^/]+))?(?:/march:([^/]+))?$")
 BARE_RE = re.compile(r"^bare_field/([^/]+)/([^/]+)$")
 
 
@@ -53,13 +54,18 @@ def load(path):
 
 class Results:
     def __init__(self, figures):
-        self.render = {}  # (scene, config, isa, w, h, threads) -> figures
-        self.bare = {}    # (scene, isa) -> figures
+        self.render = {}    # (scene, config, isa, w, h, threads) -> figures, default packets and march
+        self.variant = {}   # (scene, config, isa, w, h, threads, packets, march) -> figures, other modes
+        self.bare = {}      # (scene, isa) -> figures
         for name, f in figures.items():
             m = RENDER_RE.match(name)
             if m:
-                s, c, i, w, h, t = m.groups()
-                self.render[(s, c, i, int(w), int(h), int(t))] = f
+                s, c, i, w, h, t, pk, mr = m.groups()
+                key = (s, c, i, int(w), int(h), int(t))
+                if pk or mr:
+                    self.variant[key + (pk or "", mr or "")] = f
+                else:
+                    self.render[key] = f
                 continue
             m = BARE_RE.match(name)
             if m:
@@ -77,9 +83,15 @@ class Results:
                             key=lambda z: z[0] * z[1])
         self.thread_counts = sorted({k[5] for k in self.render})
 
-    def get(self, scene, config, isa, size=None, threads=1):
+    def get(self, scene, config, isa, size=None, threads=1, packets="", march=""):
         w, h = size or self.size
+        if packets or march:
+            return self.variant.get((scene, config, isa, w, h, threads, packets, march))
         return self.render.get((scene, config, isa, w, h, threads))
+
+    def variant_modes(self, which):
+        """Non-default packet modes (which=6) or march modes (which=7) that were measured."""
+        return sorted({k[which] for k in self.variant if k[which]})
 
 
 def fmt(v, digits=1, suffix=""):
@@ -219,6 +231,23 @@ def markdown(ctx, res, errors, runs, json_name):
                        for s in res.scenes if res.get(s, "everything", best, threads=t))
         if ts:
             items.append(f"{t} threads over 1 ({best}, every stage): {ts}.")
+    for other in res.variant_modes(7):
+        red = []
+        for s in res.scenes:
+            a, b = res.get(s, "everything", "scalar"), res.get(s, "everything", "scalar", march=other)
+            if counter(a, "steps_px") and counter(b, "steps_px"):
+                red.append(f"{s} {(1 - counter(b, 'steps_px') / counter(a, 'steps_px')) * 100:.1f}%")
+        if red:
+            items.append(f"{other.capitalize()} march, fewer primary steps per pixel: {', '.join(red)}.")
+    for other in res.variant_modes(6):
+        g = []
+        for i in packet:
+            a, b = res.get("hero", "everything", i), res.get("hero", "everything", i, packets=other)
+            if counter(a, "ns_per_px") and counter(b, "ns_per_px"):
+                g.append(f"{i} {counter(b, 'ns_per_px') / counter(a, 'ns_per_px'):.2f}x")
+        if g:
+            items.append(f"Hero, every stage, {ctx.get('sdfmarch_default_packets', 'default')} packets over "
+                         f"{other} packets: {', '.join(g)}.")
     for it in items:
         L.append(f"- {it}")
     L.append("")
@@ -332,6 +361,52 @@ def markdown(ctx, res, errors, runs, json_name):
                     r.append(fmt(counter(f, "thread_speedup"), 2, "x"))
             rows.append(r)
         L.append(table(hdr, rows))
+        L.append("")
+
+    # Packet modes and march modes, side by side with the defaults.
+    dp = ctx.get("sdfmarch_default_packets", "default")
+    for other in res.variant_modes(6):
+        L.append(f"## Packet modes: {dp} (default) and {other}")
+        L.append("")
+        L.append(f"Every stage on: ns per pixel, speedup over scalar, and lane utilisation of the primary and shadow "
+                 f"marches, for each way of feeding packets. Gain: {other} time over {dp} time (above 1: {dp} is faster).")
+        L.append("")
+        rows = []
+        for s in res.scenes:
+            for i in packet:
+                a, b = res.get(s, "everything", i), res.get(s, "everything", i, packets=other)
+                if not (a or b):
+                    continue
+                ratio = counter(b, "ns_per_px") / counter(a, "ns_per_px") if a and b else None
+                rows.append([s, i, fmt(counter(a, "ns_per_px"), 1), fmt(counter(b, "ns_per_px"), 1),
+                             fmt(ratio, 2, "x"), fmt(counter(a, "speedup"), 2, "x"), fmt(counter(b, "speedup"), 2, "x"),
+                             fmt(counter(a, "util_primary"), 3), fmt(counter(b, "util_primary"), 3),
+                             fmt(counter(a, "util_shadow"), 3), fmt(counter(b, "util_shadow"), 3)])
+        L.append(table(["scene", "backend", f"{dp} ns/px", f"{other} ns/px", f"{dp} gain", f"{dp} speedup",
+                        f"{other} speedup", f"{dp} util primary", f"{other} util primary", f"{dp} util shadow",
+                        f"{other} util shadow"], rows, ["l", "l"] + ["r"] * 9))
+        L.append("")
+    dm = ctx.get("sdfmarch_default_march", "default")
+    for other in res.variant_modes(7):
+        omega = ctx.get("sdfmarch_relax_omega")
+        L.append(f"## March modes: {dm} (default) and {other}" + (f" (omega {float(omega):g})" if omega else ""))
+        L.append("")
+        L.append("Every stage on: primary steps per pixel (the same on every backend up to the contract's budget; "
+                 "scalar's shown) and ns per pixel per backend for each march.")
+        L.append("")
+        rows = []
+        for s in res.scenes:
+            a = res.get(s, "everything", "scalar") or next((res.get(s, "everything", i) for i in res.isas), None)
+            b = res.get(s, "everything", "scalar", march=other) or next(
+                (res.get(s, "everything", i, march=other) for i in res.isas), None)
+            sa, sb = counter(a, "steps_px"), counter(b, "steps_px")
+            r = [s, fmt(sa, 2), fmt(sb, 2), f"{(1 - sb / sa) * 100:.1f}%" if sa and sb else "–"]
+            for i in res.isas:
+                r.append(f"{fmt(counter(res.get(s, 'everything', i), 'ns_per_px'), 1)} / "
+                         f"{fmt(counter(res.get(s, 'everything', i, march=other), 'ns_per_px'), 1)}")
+            rows.append(r)
+        L.append(table(["scene", f"{dm} steps/px", f"{other} steps/px", "fewer steps"] +
+                       [f"{i} ns/px ({dm} / {other})" for i in res.isas], rows))
         L.append("")
 
     # Bare field.
