@@ -49,7 +49,7 @@ target_compile_options(sdfmarch PRIVATE ${SDFMARCH_WARNINGS})
 target_link_libraries(sdfmarch PRIVATE PkgConfig::OIIO TBB::tbb)
 set_target_properties(sdfmarch PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0)
 
-add_executable(sdfmarch_cli src/cli/main.cpp src/cli/commands.cpp)
+add_executable(sdfmarch_cli src/cli/main.cpp src/cli/commands.cpp src/cli/options.cpp)
 set_target_properties(sdfmarch_cli PROPERTIES OUTPUT_NAME sdfmarch)
 target_compile_options(sdfmarch_cli PRIVATE ${SDFMARCH_WARNINGS})
 target_link_libraries(sdfmarch_cli PRIVATE sdfmarch CLI11::CLI11)

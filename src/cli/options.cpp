@@ -1,0 +1,356 @@
+#include "options.hpp"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <cctype>
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <sstream>
+#include <stdexcept>
+#include <system_error>
+
+#include "sdfmarch/image.hpp"
+
+namespace sdfmarch::cli {
+
+namespace {
+constexpr double kPi = 3.14159265358979323846;
+
+double round4(double v) {
+    double r = std::round(v * 1e4) / 1e4;
+    return r == 0.0 ? 0.0 : r;  // no "-0" in help texts
+}
+
+bool given(const CLI::Option* o) { return o && o->count() > 0; }
+
+// A validator from a function that throws std::invalid_argument on bad text.
+template <class F>
+CLI::Validator throwingValidator(F f) {
+    return CLI::Validator(
+        [f](std::string& s) -> std::string {
+            try {
+                f(s);
+                return {};
+            } catch (const std::exception& e) {
+                return e.what();
+            }
+        },
+        "");
+}
+
+// "hero 35, grid 30, rings 20" (or just "30" for a single camera).
+template <class F>
+std::string perScene(const std::vector<OrbitDefaults>& cams, F value) {
+    if (cams.size() == 1) return value(cams[0]);
+    std::string s;
+    for (const OrbitDefaults& c : cams) s += (s.empty() ? "" : ", ") + c.label + " " + value(c);
+    return s;
+}
+}  // namespace
+
+std::string numberText(double v) {
+    std::ostringstream o;
+    o << v;
+    return o.str();
+}
+
+std::string vec3Text(const Float3& v) { return numberText(v.x) + "," + numberText(v.y) + "," + numberText(v.z); }
+
+Float3 parseVec3(const std::string& text, const std::string& what) {
+    const std::string prefix = what.empty() ? std::string() : what + ": ";
+    auto bad = [&]() -> std::invalid_argument {
+        return std::invalid_argument(prefix + "expected three comma-separated numbers x,y,z, got '" + text + "'");
+    };
+    float c[3];
+    std::size_t pos = 0;
+    for (int k = 0; k < 3; ++k) {
+        std::size_t end = text.find(',', pos);
+        if ((k < 2) != (end != std::string::npos)) throw bad();  // exactly two commas
+        std::string part = text.substr(pos, k < 2 ? end - pos : std::string::npos);
+        if (part.empty() || std::isspace(static_cast<unsigned char>(part[0]))) throw bad();
+        char* stop = nullptr;
+        errno = 0;
+        c[k] = std::strtof(part.c_str(), &stop);
+        if (stop != part.c_str() + part.size() || errno == ERANGE) throw bad();
+        pos = end + 1;
+    }
+    return {c[0], c[1], c[2]};
+}
+
+OrbitDefaults orbitDefaults(const std::string& label, const Camera& cam) {
+    OrbitDefaults d;
+    d.label = label;
+    d.exact = cam;
+    d.target = cam.ta;
+    const double dx = double(cam.ro.x) - cam.ta.x, dy = double(cam.ro.y) - cam.ta.y, dz = double(cam.ro.z) - cam.ta.z;
+    const double r = std::sqrt(dx * dx + dy * dy + dz * dz);
+    d.radius = float(round4(r));
+    d.pitch = float(round4(std::asin(std::clamp(dy / r, -1.0, 1.0)) * 180.0 / kPi));
+    d.yaw = float(round4(std::atan2(dx, dz) * 180.0 / kPi));
+    d.fov = float(round4(cam.fov));
+    return d;
+}
+
+OrbitDefaults builtinOrbit(SceneId id) { return orbitDefaults(sceneName(id), defaultCamera(id)); }
+
+std::vector<OrbitDefaults> builtinOrbits() {
+    std::vector<OrbitDefaults> v;
+    for (const SceneInfo& s : builtinScenes()) v.push_back(builtinOrbit(s.id));
+    return v;
+}
+
+CLI::Validator isaValidator() {
+    return throwingValidator([](const std::string& s) {
+        bool a = false;
+        Isa i = Isa::Scalar;
+        if (!parseIsa(s, a, i))
+            throw std::invalid_argument("unknown ISA '" + s + "': expected auto, scalar, sse4, avx2 or avx512");
+    });
+}
+
+CLI::Validator sceneValidator() {
+    return throwingValidator([](const std::string& s) {
+        SceneId id{};
+        if (parseScene(s, id)) return;
+        std::string names;
+        for (const SceneInfo& i : builtinScenes()) names += (names.empty() ? "" : ", ") + std::string(i.name);
+        throw std::invalid_argument("unknown scene '" + s + "': expected one of " + names + " (see `sdfmarch scenes`)");
+    });
+}
+
+void RenderArgs::add(CLI::App* app, unsigned groups, const std::vector<OrbitDefaults>& cameras) {
+    groups_ = groups;
+    if (groups & kSceneOpt)
+        app->add_option("--scene", scene, "built-in scene: hero, grid or rings (see `sdfmarch scenes`; default " + scene + ")")
+            ->check(sceneValidator())
+            ->group("Scene and look");
+    if (groups & kLookOpt) {
+        app->add_option("--view", view, "what to show: beauty, normals, steps or depth (default " + view + ")")
+            ->check(throwingValidator([](const std::string& s) {
+                View v;
+                if (!parseView(s, v))
+                    throw std::invalid_argument("unknown view '" + s + "': expected beauty, normals, steps or depth");
+            }))
+            ->group("Scene and look");
+        app->add_option("--stages", stages,
+                        "shading stages that are on: all, none or a comma list of "
+                        "diffuse,specular,shadows,ao,fog,gamma,materials (default " + stages + ")")
+            ->check(throwingValidator([](const std::string& s) { parseStages(s); }))
+            ->group("Scene and look");
+        shadowsOpt_ = app->add_option("--shadows", shadows,
+                                      "shadow mode: soft, hard or off; the mode of the shadows stage when --stages "
+                                      "has it on, off turns it off (default " + shadows + ")")
+                          ->check(throwingValidator([](const std::string& s) {
+                              ShadowMode m;
+                              if (!parseShadowMode(s, m))
+                                  throw std::invalid_argument("unknown shadow mode '" + s + "': expected soft, hard or off");
+                          }))
+                          ->group("Scene and look");
+    }
+    if (groups & kNormalsOpt)
+        app->add_option("--normals", normals,
+                        "normal estimate: tetra (4 field samples) or central (6 samples) (default " + normals + ")")
+            ->check(throwingValidator([](const std::string& s) {
+                NormalMethod m;
+                if (!parseNormalMethod(s, m))
+                    throw std::invalid_argument("unknown normal method '" + s + "': expected tetra or central");
+            }))
+            ->group("Scene and look");
+    if (groups & kNormalsOpt)
+        app->add_option("--march", march,
+                        "primary march: plain (the contract's sphere tracing) or relaxed (over-relaxed sphere "
+                        "tracing, see --relax-omega) (default " + march + ")")
+            ->check(throwingValidator([](const std::string& s) {
+                MarchMode m;
+                if (!parseMarchMode(s, m)) throw std::invalid_argument("unknown march '" + s + "': expected plain or relaxed");
+            }))
+            ->group("Scene and look");
+
+    if (groups & kCameraOpt) {
+        const std::string g = "Camera (orbit around the target unless --look-from is given)";
+        const auto vecCheck = throwingValidator([](const std::string& s) { parseVec3(s, ""); });
+        yawOpt_ = app->add_option("--yaw", yaw_,
+                                  "orbit yaw in degrees, around world-up (default: " +
+                                      perScene(cameras, [](const OrbitDefaults& c) { return numberText(c.yaw); }) + ")")
+                      ->group(g);
+        pitchOpt_ = app->add_option("--pitch", pitch_,
+                                    "orbit pitch in degrees above the target, allowed (-90, 90) (default: " +
+                                        perScene(cameras, [](const OrbitDefaults& c) { return numberText(c.pitch); }) +
+                                        ")")
+                        ->group(g);
+        radiusOpt_ = app->add_option("--radius", radius_,
+                                     "orbit distance from the target, > 0 (default: " +
+                                         perScene(cameras, [](const OrbitDefaults& c) { return numberText(c.radius); }) +
+                                         ")")
+                         ->group(g);
+        fovOpt_ = app->add_option("--fov", fov_,
+                                  "vertical field of view in degrees, allowed (0, 180) (default: " +
+                                      perScene(cameras, [](const OrbitDefaults& c) { return numberText(c.fov); }) + ")")
+                      ->group(g);
+        targetOpt_ = app->add_option("--target", target_,
+                                     "point the camera looks at, x,y,z (default: " +
+                                         perScene(cameras, [](const OrbitDefaults& c) { return vec3Text(c.target); }) +
+                                         ")")
+                         ->type_name("X,Y,Z")
+                         ->check(vecCheck)
+                         ->group(g);
+        lookFromOpt_ = app->add_option("--look-from", lookFrom_,
+                                       "camera position x,y,z for a look-at camera toward --target (replaces the orbit)")
+                           ->type_name("X,Y,Z")
+                           ->check(vecCheck)
+                           ->excludes(yawOpt_)
+                           ->excludes(pitchOpt_)
+                           ->excludes(radiusOpt_)
+                           ->group(g);
+    }
+
+    if (groups & kIsaOpt)
+        app->add_option("--isa", isa,
+                        "instruction set: auto (widest this CPU has), scalar, sse4, avx2 or avx512 (default " + isa + ")")
+            ->check(isaValidator())
+            ->group("Running");
+    if (groups & kRunOpt) {
+        app->add_option("--threads", threads, "worker threads, 0 = all cores (default " + std::to_string(threads) + ")")
+            ->check(CLI::Range(0, 1024))
+            ->group("Running");
+        app->add_option("--tile", tile, "tile size in pixels, a multiple of 4 in [4, 4096] (default " + std::to_string(tile) + ")")
+            ->check(throwingValidator([](const std::string& s) {
+                char* end = nullptr;
+                long v = std::strtol(s.c_str(), &end, 10);
+                if (s.empty() || *end != '\0' || v < 4 || v > 4096 || v % 4 != 0)
+                    throw std::invalid_argument("tile size '" + s + "': allowed a multiple of 4 in [4, 4096]");
+            }))
+            ->group("Running");
+        app->add_option("--packets", packets,
+                        "how SIMD packets are fed: stream (finished lanes take the next ray) or plain (one block "
+                        "of pixels a packet); same pixels either way (default " + packets + ")")
+            ->check(throwingValidator([](const std::string& s) {
+                PacketMode m;
+                if (!parsePacketMode(s, m))
+                    throw std::invalid_argument("unknown packet mode '" + s + "': expected stream or plain");
+            }))
+            ->group("Running");
+    }
+
+    if (groups & kSettingsOpt) {
+        const std::string g = "Render settings (contract constants; checked together before rendering)";
+        for (const SettingField& f : settingFields()) {
+            const std::string name = std::string("--") + f.name;
+            std::string value;
+            if (f.kind == SettingField::Int) value = std::to_string(settings.*(f.intField));
+            else if (f.kind == SettingField::Float) value = numberText(settings.*(f.floatField));
+            else value = vec3Text(settings.*(f.vecField));
+            const std::string desc = std::string(f.help) + " (" + f.rangeText() + "; default " + value + ")";
+            if (f.kind == SettingField::Int) {
+                app->add_option(name, settings.*(f.intField), desc)->group(g);
+            } else if (f.kind == SettingField::Float) {
+                app->add_option(name, settings.*(f.floatField), desc)->group(g);
+            } else {
+                Float3 RenderSettings::*field = f.vecField;
+                const std::string what = name;
+                app->add_option_function<std::string>(
+                       name, [this, field, what](const std::string& s) { settings.*field = parseVec3(s, what); }, desc)
+                    ->type_name("X,Y,Z")
+                    ->check(throwingValidator([](const std::string& s) { parseVec3(s, ""); }))
+                    ->group(g);
+            }
+        }
+    }
+}
+
+SceneId RenderArgs::sceneId() const {
+    SceneId id = SceneId::Hero;
+    if (!parseScene(scene, id)) throw std::invalid_argument("unknown scene '" + scene + "'");
+    return id;
+}
+
+RenderSettings RenderArgs::resolveSettings() const {
+    RenderSettings s = settings;
+    if (groups_ & kLookOpt) {
+        if (!parseView(view, s.view)) throw std::invalid_argument("unknown view '" + view + "'");
+        ShadowMode mode = ShadowMode::Soft;
+        if (!parseShadowMode(shadows, mode)) throw std::invalid_argument("unknown shadow mode '" + shadows + "'");
+        s.stages = parseStages(stages, mode == ShadowMode::Off ? ShadowMode::Soft : mode);
+        if (mode == ShadowMode::Off) s.stages.shadows = ShadowMode::Off;
+    }
+    if ((groups_ & kNormalsOpt) && !parseNormalMethod(normals, s.normals))
+        throw std::invalid_argument("unknown normal method '" + normals + "'");
+    if ((groups_ & kNormalsOpt) && !parseMarchMode(march, s.march)) throw std::invalid_argument("unknown march '" + march + "'");
+    s.validate();
+    return s;
+}
+
+std::string RenderArgs::shadowsNote() const {
+    if (!given(shadowsOpt_) || shadows == "off") return {};
+    if (parseStages(stages).shadows != ShadowMode::Off) return {};
+    return "note: --shadows " + shadows + " has no effect: the shadows stage is not in --stages " + stages;
+}
+
+Camera RenderArgs::resolveCamera(const OrbitDefaults& d) const {
+    Camera c;
+    if (!given(yawOpt_) && !given(pitchOpt_) && !given(radiusOpt_) && !given(fovOpt_) && !given(targetOpt_) &&
+        !given(lookFromOpt_)) {
+        c = d.exact;
+    } else {
+        const Float3 ta = given(targetOpt_) ? parseVec3(target_, "--target") : d.target;
+        const float fov = given(fovOpt_) ? fov_ : d.fov;
+        if (given(lookFromOpt_))
+            c = Camera::lookAt(parseVec3(lookFrom_, "--look-from"), ta, Float3{0, 1, 0}, fov);
+        else
+            c = Camera::orbit(ta, given(radiusOpt_) ? radius_ : d.radius, given(yawOpt_) ? yaw_ : d.yaw,
+                              given(pitchOpt_) ? pitch_ : d.pitch, fov);
+    }
+    cameraBasis(c);  // throws on a degenerate camera, before anything is rendered
+    return c;
+}
+
+RenderOptions RenderArgs::resolveOptions() const {
+    RenderOptions o;
+    o.threads = threads;
+    o.tileSize = tile;
+    if ((groups_ & kRunOpt) && !parsePacketMode(packets, o.packets))
+        throw std::invalid_argument("unknown packet mode '" + packets + "'");
+    if (groups_ & kIsaOpt) {
+        if (!parseIsa(isa, o.isaAuto, o.isa)) throw std::invalid_argument("unknown ISA '" + isa + "'");
+        if (!o.isaAuto && !cpuHasIsa(o.isa))
+            throw std::invalid_argument("--isa " + isa +
+                                        ": not available on this CPU or in this build (see `sdfmarch info`)");
+    }
+    return o;
+}
+
+void checkOutputPath(const std::string& path, const std::string& what) {
+    namespace fs = std::filesystem;
+    if (path.empty()) throw std::runtime_error(what + ": empty file name");
+    try {
+        checkWritableFormat(path);
+    } catch (const std::exception& e) {
+        throw std::runtime_error(what + ": " + e.what() + " (the format follows the extension, e.g. .png or .exr)");
+    }
+    const fs::path p(path);
+    fs::path dir = p.parent_path();
+    if (dir.empty()) dir = ".";
+    std::error_code ec;
+    if (fs::is_directory(p, ec)) throw std::runtime_error(what + ": cannot write '" + path + "': it is a directory");
+    if (!fs::exists(dir, ec))
+        throw std::runtime_error(what + ": cannot write '" + path + "': directory '" + dir.string() + "' does not exist");
+    if (!fs::is_directory(dir, ec))
+        throw std::runtime_error(what + ": cannot write '" + path + "': '" + dir.string() + "' is not a directory");
+    // The image is written beside its final name and renamed, so the directory must be writable.
+    if (::access(dir.c_str(), W_OK | X_OK) != 0)
+        throw std::runtime_error(what + ": cannot write '" + path + "': directory '" + dir.string() + "' is not writable");
+}
+
+void checkAovPath(const std::string& path, const std::string& what) {
+    std::string ext = std::filesystem::path(path).extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char ch) { return char(std::tolower(ch)); });
+    if (ext != ".exr")
+        throw std::runtime_error(what + ": '" + path +
+                                 "' is not an OpenEXR name: AOV files hold many float channels, use a .exr name");
+    checkOutputPath(path, what);
+}
+
+}  // namespace sdfmarch::cli
