@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <stdexcept>
+#include <sstream>
 #include <string>
 
 namespace sdfmarch {
@@ -13,7 +14,13 @@ bool finite3(const Float3& v) { return std::isfinite(v.x) && std::isfinite(v.y) 
 
 void checkFov(float fov) {
     if (!std::isfinite(fov) || !(fov > 0.0f) || !(fov < 180.0f))
-        throw std::invalid_argument("invalid camera: fov = " + std::to_string(fov) + " degrees, allowed (0, 180)");
+        throw std::invalid_argument("invalid camera: fov = " + num(fov) + " degrees, allowed (0, 180)");
+}
+
+std::string num(float v) {
+    std::ostringstream o;
+    o << v;
+    return o.str();
 }
 
 Float3 sub(Float3 a, Float3 b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
@@ -26,9 +33,9 @@ Camera Camera::orbit(Float3 target, float radius, float yawDeg, float pitchDeg, 
     if (!finite3(target) || !std::isfinite(radius) || !std::isfinite(yawDeg) || !std::isfinite(pitchDeg))
         throw std::invalid_argument("invalid camera: every orbit parameter must be a finite number");
     if (!(radius > 0.0f))
-        throw std::invalid_argument("invalid camera: radius = " + std::to_string(radius) + ", allowed > 0");
+        throw std::invalid_argument("invalid camera: radius = " + num(radius) + ", allowed > 0");
     if (!(std::fabs(pitchDeg) < 90.0f))
-        throw std::invalid_argument("invalid camera: pitch = " + std::to_string(pitchDeg) +
+        throw std::invalid_argument("invalid camera: pitch = " + num(pitchDeg) +
                                     " degrees, allowed (-90, 90) (at +-90 the view is parallel to world-up)");
     checkFov(fovDeg);
     const float yaw = float(yawDeg * kPi / 180.0), pitch = float(pitchDeg * kPi / 180.0);

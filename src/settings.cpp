@@ -22,6 +22,7 @@ SettingField vecField(const char* name, const char* help, Float3 RS::*f, double 
 
 std::string num(double v) {
     if (v >= kInf) return "inf";
+    if (v <= -kInf) return "-inf";
     std::ostringstream o;
     o << v;
     return o.str();
