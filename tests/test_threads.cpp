@@ -68,7 +68,7 @@ std::vector<Isa> isasUnderTest() {
     return v;
 }
 
-TEST(Threads, SameBytesForEveryThreadCountAndTileSize) {
+TEST(Determinism, SameBytesForEveryThreadCountAndTileSize) {
     const RenderSettings s = frame();
     const Camera cam = defaultCamera(SceneId::Hero);
     for (Isa isa : isasUnderTest()) {
@@ -95,7 +95,7 @@ TEST(Threads, SameBytesForEveryThreadCountAndTileSize) {
 // The caller's own tiling: odd-sized tiles at odd origins (packet blocks start at
 // each tile's corner, so lanes group differently than in a whole-frame render),
 // rendered in a shuffled order, one call each.
-TEST(Threads, ShuffledTileByTileRenderGivesTheSameBytes) {
+TEST(Determinism, ShuffledTileByTileRenderGivesTheSameBytes) {
     const RenderSettings s = frame();
     const Camera cam = defaultCamera(SceneId::Hero);
     std::vector<Tile> tiles;
@@ -205,7 +205,7 @@ struct SentinelTarget {
     }
 };
 
-TEST(Tiles, TileRenderWritesOnlyInsideItsTile) {
+TEST(TileRender, WritesOnlyInsideItsTile) {
     const RenderSettings s = frame(61, 37, 2);
     const Camera cam = defaultCamera(SceneId::Hero);
     // Odd corners and sizes, one touching the right and bottom edges, one a single pixel.
@@ -230,7 +230,7 @@ TEST(Tiles, TileRenderWritesOnlyInsideItsTile) {
 }
 
 // A strided target gives the same pixels as a packed one.
-TEST(Tiles, StridedTargetMatchesPackedTarget) {
+TEST(TileRender, StridedTargetMatchesPackedTarget) {
     const RenderSettings s = frame(61, 37, 1);
     const Camera cam = defaultCamera(SceneId::Hero);
     for (Isa isa : isasUnderTest()) {
@@ -262,7 +262,7 @@ void expectInvalid(F&& f, const std::string& mustMention, const std::string& wha
     }
 }
 
-TEST(Tiles, InvalidTilesAndOptionsThrow) {
+TEST(TileRender, InvalidTilesAndOptionsThrow) {
     const RenderSettings s = frame(40, 30, 1);
     const Camera cam = defaultCamera(SceneId::Hero);
     Framebuffer fb(s.width, s.height);
@@ -307,7 +307,7 @@ struct EnvGuard {
     }
 };
 
-TEST(Isa, CappedIsaIsRefusedWithAClearMessage) {
+TEST(IsaCap, CappedIsaIsRefusedWithAClearMessage) {
     if (!cpuHasIsa(Isa::SSE4)) GTEST_SKIP() << "no SSE4.2 here, nothing to cap:\n" << cpuIsaReport();
     const RenderSettings s = frame(24, 16, 1);
     const Camera cam = defaultCamera(SceneId::Hero);
@@ -346,7 +346,7 @@ TEST(Isa, CappedIsaIsRefusedWithAClearMessage) {
     }
 }
 
-TEST(Stats, ReportIsaLanesAndThreads) {
+TEST(RenderStatsReport, ReportIsaLanesAndThreads) {
     const RenderSettings s = frame(64, 40, 1);
     const Camera cam = defaultCamera(SceneId::Hero);
     Framebuffer fb(s.width, s.height);
@@ -377,7 +377,7 @@ TEST(Stats, ReportIsaLanesAndThreads) {
     EXPECT_GE(st.threads, 1);
 }
 
-TEST(Stats, LaneUtilisationAndPerStageSamples) {
+TEST(RenderStatsReport, LaneUtilisationAndPerStageSamples) {
     RenderSettings s = frame(160, 90, 1);
     for (SceneId id : {SceneId::Hero, SceneId::Rings}) {
         const Camera cam = defaultCamera(id);

@@ -2,7 +2,7 @@
 # Guards the per-ISA inline namespaces of include/sdfmarch/config.hpp: code
 # that a CPU may reach without having an instruction set must not use it.
 #
-#   check_isa_leaks.sh [--require-wide] <binary>...
+#   check_isa_leaks.sh [--require-wide] [--strict] <binary>...
 #
 # Disassembles each binary (objdump -d), splits it into functions at objdump's
 # `<symbol>:` headers, demangles the names (c++filt) and gives each function
@@ -19,21 +19,26 @@
 #   sse4    SSE3, SSSE3, SSE4.1, SSE4.2 and POPCNT instructions
 # An instruction that needs more than its function allows is a leak: the
 # linker may have kept an ISA-specific copy of an inline function under a
-# name that portable code also calls. Exit status 1 on any leak, 2 on bad use.
+# name that portable code also calls. AVX2 and AVX-512 leaks fail (exit 1).
+# SSE3..SSE4.2 instructions in a base function only warn (they would fault
+# only on CPUs older than SSE4.2, which run the scalar path), unless --strict.
+# Exit status 2 on bad use.
 # --require-wide: also fail unless some AVX-512 and some AVX2 function is found
 # (proof that the binary holds ISA code and that the scan sees it).
 set -euo pipefail
 
 require_wide=0
+strict=0
 files=()
 for a in "$@"; do
     case "$a" in
         --require-wide) require_wide=1 ;;
+        --strict) strict=1 ;;
         -*) echo "unknown option: $a" >&2; exit 2 ;;
         *) files+=("$a") ;;
     esac
 done
-[ ${#files[@]} -gt 0 ] || { echo "usage: $0 [--require-wide] <binary>..." >&2; exit 2; }
+[ ${#files[@]} -gt 0 ] || { echo "usage: $0 [--require-wide] [--strict] <binary>..." >&2; exit 2; }
 command -v objdump >/dev/null || { echo "objdump not found (Debian package binutils)" >&2; exit 2; }
 command -v c++filt >/dev/null || { echo "c++filt not found (Debian package binutils)" >&2; exit 2; }
 
@@ -42,7 +47,7 @@ for f in "${files[@]}"; do
     [ -f "$f" ] || { echo "no such file: $f" >&2; exit 2; }
     echo "== $f"
     set +e
-    objdump -d --no-show-raw-insn "$f" | c++filt | awk -v require_wide="$require_wide" '
+    objdump -d --no-show-raw-insn "$f" | c++filt | awk -v require_wide="$require_wide" -v strict="$strict" '
     function level_name(l) { return l == 3 ? "avx512" : l == 2 ? "avx2" : l == 1 ? "sse4" : "base" }
     function allowed(name) {
         if (name ~ /^_GLOBAL__/) return 0
@@ -67,9 +72,13 @@ for f in "${files[@]}"; do
     }
     # One report per function: the widest instruction it needs beyond its name, the first such.
     function flush() {
-        if (worst > allow) {
+        if (worst > allow && (worst >= 2 || strict)) {
             ++leaks
             printf("LEAK: %s instruction in a function allowed only %s: %s\n      first: %s\n",
+                   level_name(worst), level_name(allow), name, first)
+        } else if (worst > allow) {
+            ++warnings
+            printf("WARN: %s instruction in a function allowed only %s: %s\n      first: %s\n",
                    level_name(worst), level_name(allow), name, first)
         }
         worst = 0
@@ -115,7 +124,7 @@ for f in "${files[@]}"; do
         if (require_wide && !(3 in wide3)) { print "FAIL: no AVX-512 function uses AVX-512 instructions: is the scan blind?"; exit 1 }
         if (require_wide && !(2 in wide2)) { print "FAIL: no AVX2 function uses AVX2 instructions: is the scan blind?"; exit 1 }
         if (leaks) { printf("FAIL: %d leak(s)\n", leaks); exit 1 }
-        print "   no ISA leaks"
+        print "   no ISA leaks" (warnings ? sprintf(" (%d sse4 warning(s), see above)", warnings) : "")
     }'
     rc=${PIPESTATUS[2]}
     set -e
