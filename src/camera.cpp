@@ -12,15 +12,15 @@ constexpr double kPi = 3.14159265358979323846;
 
 bool finite3(const Float3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
 
-void checkFov(float fov) {
-    if (!std::isfinite(fov) || !(fov > 0.0f) || !(fov < 180.0f))
-        throw std::invalid_argument("invalid camera: fov = " + num(fov) + " degrees, allowed (0, 180)");
-}
-
 std::string num(float v) {
     std::ostringstream o;
     o << v;
     return o.str();
+}
+
+void checkFov(float fov) {
+    if (!std::isfinite(fov) || !(fov > 0.0f) || !(fov < 180.0f))
+        throw std::invalid_argument("invalid camera: fov = " + num(fov) + " degrees, allowed (0, 180)");
 }
 
 Float3 sub(Float3 a, Float3 b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
