@@ -12,6 +12,7 @@ option(SDFMARCH_BUILD_TESTS "Build the tests" ON)
 option(SDFMARCH_BUILD_BENCH "Build the benchmarks" ON)
 
 include(GNUInstallDirs)
+set(SDFMARCH_XSIMD_BASELINE_SOURCE ${CMAKE_CURRENT_SOURCE_DIR}/src/xsimd_baseline.cpp)
 include(cmake/sdfmarchPacketScene.cmake)
 
 # Debian's OpenImageIOConfig.cmake names /usr/include/opencv4; pkg-config does not.
@@ -25,11 +26,12 @@ find_path(XSIMD_INCLUDE_DIR xsimd/xsimd.hpp REQUIRED)
 set(SDFMARCH_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wno-unused-parameter)
 
 add_library(sdfmarch SHARED
+  src/xsimd_baseline.cpp  # first: see the file
   src/builtin.cpp
   src/camera.cpp
   src/compare.cpp
   src/frame.cpp
-  src/image_io.cpp
+  src/framebuffer.cpp
   src/isa.cpp
   src/scenes.cpp
   src/settings.cpp
@@ -44,19 +46,27 @@ target_compile_definitions(sdfmarch PRIVATE SDFMARCH_HAVE_SSE4 SDFMARCH_HAVE_AVX
 target_include_directories(sdfmarch PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
-  ${XSIMD_INCLUDE_DIR})
+  $<BUILD_INTERFACE:${XSIMD_INCLUDE_DIR}>)  # the installed config finds xsimd itself
 target_compile_options(sdfmarch PRIVATE ${SDFMARCH_WARNINGS})
-target_link_libraries(sdfmarch PRIVATE PkgConfig::OIIO TBB::tbb)
+target_link_libraries(sdfmarch PRIVATE TBB::tbb)
 set_target_properties(sdfmarch PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0)
+
+# Image files through OpenImageIO, apart from the render core: Debian's
+# OpenImageIO pulls in some 260 shared libraries (0.3 s at every start).
+add_library(sdfmarch_image SHARED src/image_io.cpp)
+add_library(sdfmarch::image ALIAS sdfmarch_image)
+set_target_properties(sdfmarch_image PROPERTIES EXPORT_NAME image VERSION ${PROJECT_VERSION} SOVERSION 0)
+target_compile_options(sdfmarch_image PRIVATE ${SDFMARCH_WARNINGS})
+target_link_libraries(sdfmarch_image PUBLIC sdfmarch PRIVATE PkgConfig::OIIO)
 
 add_executable(sdfmarch_cli src/cli/main.cpp src/cli/commands.cpp src/cli/options.cpp)
 set_target_properties(sdfmarch_cli PROPERTIES OUTPUT_NAME sdfmarch)
 target_compile_options(sdfmarch_cli PRIVATE ${SDFMARCH_WARNINGS})
-target_link_libraries(sdfmarch_cli PRIVATE sdfmarch CLI11::CLI11)
+target_link_libraries(sdfmarch_cli PRIVATE sdfmarch sdfmarch_image CLI11::CLI11)
 
 # The installed CLI finds the installed library wherever the prefix is (CMake drops the build RPATH).
 set_target_properties(sdfmarch_cli PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
-install(TARGETS sdfmarch sdfmarch_cli EXPORT sdfmarchTargets
+install(TARGETS sdfmarch sdfmarch_image sdfmarch_cli EXPORT sdfmarchTargets
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
@@ -67,7 +77,7 @@ configure_package_config_file(cmake/sdfmarchConfig.cmake.in ${CMAKE_CURRENT_BINA
   INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/sdfmarch)
 write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/sdfmarchConfigVersion.cmake COMPATIBILITY SameMajorVersion)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/sdfmarchConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/sdfmarchConfigVersion.cmake
-  cmake/sdfmarchPacketScene.cmake DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/sdfmarch)
+  cmake/sdfmarchPacketScene.cmake src/xsimd_baseline.cpp DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/sdfmarch)
 
 if(SDFMARCH_BUILD_TESTS)
   enable_testing()

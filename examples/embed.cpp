@@ -26,8 +26,6 @@ int main() {
     target.rgba8 = rgba.data();
     RenderStats st = render(Snowman{}, Camera::orbit({0, 0.9f, 0}, 5, 30, 15, 45), s, target);
     std::printf("%dx%d, %s, %.1f primary steps per pixel\n", s.width, s.height, isaName(st.isa), st.stepsPerPixel());
-    Framebuffer fb(s.width, s.height);
-    fb.rgba8 = rgba;  // writeImage takes a Framebuffer: PNG from its 8-bit buffer
-    writeImage("embed.png", fb);
+    writeImage("embed.png", s.width, s.height, rgba.data());  // PNG from the buffer (library sdfmarch::image)
     return 0;
 }

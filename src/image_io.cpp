@@ -11,45 +11,6 @@ namespace sdfmarch {
 
 namespace OIIO = OIIO_NAMESPACE;
 
-Framebuffer::Framebuffer(int w, int h, bool withAovs, bool withSamples, int aa_)
-    : width(w), height(h), aa(aa_) {
-    if (w < 1 || h < 1 || w > 16384 || h > 16384)
-        throw std::invalid_argument("framebuffer size " + std::to_string(w) + "x" + std::to_string(h) +
-                                    " outside 1..16384");
-    const std::size_t n = std::size_t(w) * std::size_t(h);
-    rgba8.assign(n * 4, 0);
-    rgb.assign(n * 3, 0.0f);
-    if (withAovs) {
-        t.assign(n, 0.0f);
-        normal.assign(n * 3, 0.0f);
-        albedo.assign(n * 3, 0.0f);
-        shadow.assign(n, 0.0f);
-        ao.assign(n, 0.0f);
-        id.assign(n, -1);
-        steps.assign(n, 0);
-        for (auto& s : samples) s.assign(n, 0);
-    }
-    if (withSamples) records.assign(n * std::size_t(aa) * std::size_t(aa), SampleRecord());
-}
-
-RenderTarget Framebuffer::target() {
-    RenderTarget tg;
-    tg.rgba8 = rgba8.data();
-    tg.rgb = rgb.data();
-    if (hasAovs()) {
-        tg.aov.t = t.data();
-        tg.aov.normal = normal.data();
-        tg.aov.albedo = albedo.data();
-        tg.aov.shadow = shadow.data();
-        tg.aov.ao = ao.data();
-        tg.aov.id = id.data();
-        tg.aov.steps = steps.data();
-        for (int k = 0; k < StageCount; ++k) tg.aov.samples[k] = samples[k].data();
-    }
-    if (!records.empty()) tg.samples = records.data();
-    return tg;
-}
-
 namespace {
 
 std::unique_ptr<OIIO::ImageOutput> createOutput(const std::string& path) {
@@ -95,11 +56,24 @@ void writeImage(const std::string& path, const Framebuffer& fb) {
         writeWhole(path, *out, spec, OIIO::TypeDesc::FLOAT, fb.rgb.data());
         return;
     }
-    // 8-bit formats get the contract's rounding, from the RGBA buffer (alpha dropped).
-    std::vector<uint8_t> rgb8(std::size_t(fb.width) * std::size_t(fb.height) * 3);
-    for (std::size_t i = 0, n = rgb8.size() / 3; i < n; ++i)
-        for (int k = 0; k < 3; ++k) rgb8[i * 3 + k] = fb.rgba8[i * 4 + k];
-    OIIO::ImageSpec spec(fb.width, fb.height, 3, OIIO::TypeDesc::UINT8);
+    // 8-bit formats get the contract's rounding, from the RGBA buffer.
+    writeImage(path, fb.width, fb.height, fb.rgba8.data(), 0);
+}
+
+void writeImage(const std::string& path, int width, int height, const uint8_t* rgba8, std::size_t stride) {
+    if (width < 1 || height < 1 || !rgba8)
+        throw std::invalid_argument("writeImage: an image needs a buffer and a size of at least 1x1");
+    const std::size_t rowBytes = stride ? stride : std::size_t(width) * 4;
+    if (rowBytes < std::size_t(width) * 4)
+        throw std::invalid_argument("writeImage: stride " + std::to_string(stride) + " is below width * 4");
+    auto out = createOutput(path);
+    std::vector<uint8_t> rgb8(std::size_t(width) * std::size_t(height) * 3);
+    for (int y = 0; y < height; ++y)
+        for (int x = 0; x < width; ++x)
+            for (int k = 0; k < 3; ++k)
+                rgb8[(std::size_t(y) * std::size_t(width) + std::size_t(x)) * 3 + std::size_t(k)] =
+                    rgba8[std::size_t(y) * rowBytes + std::size_t(x) * 4 + std::size_t(k)];
+    OIIO::ImageSpec spec(width, height, 3, OIIO::TypeDesc::UINT8);
     writeWhole(path, *out, spec, OIIO::TypeDesc::UINT8, rgb8.data());
 }
 

@@ -6,7 +6,9 @@ file(GLOB SDFMARCH_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/te
 foreach(src ${SDFMARCH_TEST_SOURCES})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
-  target_link_libraries(${name} PRIVATE sdfmarch GTest::gtest_main)
+  # --as-needed: only the tests that touch image files load OpenImageIO.
+  target_link_libraries(${name} PRIVATE sdfmarch sdfmarch_image GTest::gtest_main)
+  target_link_options(${name} PRIVATE -Wl,--as-needed)
   target_compile_options(${name} PRIVATE ${SDFMARCH_WARNINGS})
   target_compile_definitions(${name} PRIVATE
     SDFMARCH_CLI_PATH="$<TARGET_FILE:sdfmarch_cli>"

@@ -30,6 +30,8 @@
 // zmm register, since all are caller-saved). Scenes may use it on map too.
 #if defined(__GNUC__)
 #define SDFMARCH_INLINE inline __attribute__((always_inline))
+#define SDFMARCH_LAMBDA_INLINE __attribute__((always_inline))
 #else
 #define SDFMARCH_INLINE inline
+#define SDFMARCH_LAMBDA_INLINE
 #endif

@@ -1,5 +1,7 @@
 #pragma once
-// Owning frame buffers and image files (OpenImageIO).
+// Owning frame buffers (library sdfmarch) and image files (library
+// sdfmarch_image, target sdfmarch::image, which links OpenImageIO; the render
+// core itself does not, so embedding it loads no image libraries).
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -34,6 +36,10 @@ struct Framebuffer {
 // Throws std::runtime_error with a clear message on an unknown extension or
 // an unwritable path.
 void writeImage(const std::string& path, const Framebuffer& fb);
+
+// Writes a caller's own 8-bit RGBA buffer (alpha dropped; `stride` bytes per
+// row, 0 meaning width * 4), format by extension, whole or not at all.
+void writeImage(const std::string& path, int width, int height, const uint8_t* rgba8, std::size_t stride = 0);
 
 // Writes an OpenEXR file with colour (R,G,B) and every per-pixel channel:
 // Z, N.x/N.y/N.z, albedo.R/G/B, ao, shadow, steps, id, samples.primary,

@@ -9,7 +9,7 @@ SDFMARCH_KERNEL_BEGIN
 
 // Screen coordinates of pixel (x, y) at sub-pixel offset (ox, oy) (section 1).
 template <class T>
-inline void screenUV(const T& x, const T& y, float ox, float oy, int W, int H, T& u, T& v) {
+SDFMARCH_INLINE void screenUV(const T& x, const T& y, float ox, float oy, int W, int H, T& u, T& v) {
     const T fw = T(float(W)), fh = T(float(H));
     u = (T(2.0f) * (x + T(ox)) - fw) / fh;
     v = (fh - T(2.0f) * (y + T(oy))) / fh;
@@ -17,18 +17,18 @@ inline void screenUV(const T& x, const T& y, float ox, float oy, int W, int H, T
 
 // rd = normalize(u*right + v*up + fl*forward).
 template <class T>
-inline Vec3<T> camRay(const CameraBasis& cb, const T& u, const T& v) {
+SDFMARCH_INLINE Vec3<T> camRay(const CameraBasis& cb, const T& u, const T& v) {
     return normalize(Vec3<T>(cb.right) * u + Vec3<T>(cb.up) * v + Vec3<T>(cb.forward) * T(cb.fl));
 }
 
 // Interleaved gradient noise on integer pixel coordinates (for the start dither).
 template <class T>
-inline T ign(const T& x, const T& y) {
+SDFMARCH_INLINE T ign(const T& x, const T& y) {
     return fract(T(52.9829189f) * fract(T(0.06711056f) * x + T(0.00583715f) * y));
 }
 
 template <class T>
-inline Vec3<T> normalizeOrUp(const Vec3<T>& n) {
+SDFMARCH_INLINE Vec3<T> normalizeOrUp(const Vec3<T>& n) {
     T l2 = dot(n, n);
     auto zero = l2 == T(0.0f);
     T inv = T(1.0f) / sqrt(select(zero, T(1.0f), l2));
@@ -37,7 +37,7 @@ inline Vec3<T> normalizeOrUp(const Vec3<T>& n) {
 
 // Tetrahedron normal: 4 field samples.
 template <class Scene, class T>
-inline Vec3<T> calcNormal(const Scene& scene, const Vec3<T>& p, float normalEps) {
+SDFMARCH_INLINE Vec3<T> calcNormal(const Scene& scene, const Vec3<T>& p, float normalEps) {
     const float e = 0.5773f * normalEps;
     T d0 = scene.map(p + Vec3<T>(Float3{e, -e, -e})).d;
     T d1 = scene.map(p + Vec3<T>(Float3{-e, -e, e})).d;
@@ -49,7 +49,7 @@ inline Vec3<T> calcNormal(const Scene& scene, const Vec3<T>& p, float normalEps)
 
 // Central differences: 6 field samples.
 template <class Scene, class T>
-inline Vec3<T> calcNormalCentral(const Scene& scene, const Vec3<T>& p, float h) {
+SDFMARCH_INLINE Vec3<T> calcNormalCentral(const Scene& scene, const Vec3<T>& p, float h) {
     T dx = scene.map(p + Vec3<T>(Float3{h, 0, 0})).d - scene.map(p - Vec3<T>(Float3{h, 0, 0})).d;
     T dy = scene.map(p + Vec3<T>(Float3{0, h, 0})).d - scene.map(p - Vec3<T>(Float3{0, h, 0})).d;
     T dz = scene.map(p + Vec3<T>(Float3{0, 0, h})).d - scene.map(p - Vec3<T>(Float3{0, 0, h})).d;
@@ -59,7 +59,7 @@ inline Vec3<T> calcNormalCentral(const Scene& scene, const Vec3<T>& p, float h) 
 inline int normalSamples(const FrameContext& ctx) { return ctx.s.normals == NormalMethod::Central ? 6 : 4; }
 
 template <class Scene, class T>
-inline Vec3<T> surfaceNormal(const Scene& scene, const FrameContext& ctx, const Vec3<T>& p) {
+SDFMARCH_INLINE Vec3<T> surfaceNormal(const Scene& scene, const FrameContext& ctx, const Vec3<T>& p) {
     return ctx.s.normals == NormalMethod::Central ? calcNormalCentral(scene, p, ctx.s.normalEps)
                                                   : calcNormal(scene, p, ctx.s.normalEps);
 }
@@ -67,7 +67,7 @@ inline Vec3<T> surfaceNormal(const Scene& scene, const FrameContext& ctx, const 
 // Ambient occlusion: the shortfall of the field against the distance walked
 // along the normal, over aoSamples steps (section 7).
 template <class Scene, class T>
-inline T calcAO(const Scene& scene, const FrameContext& ctx, const Vec3<T>& p, const Vec3<T>& n) {
+SDFMARCH_INLINE T calcAO(const Scene& scene, const FrameContext& ctx, const Vec3<T>& p, const Vec3<T>& n) {
     T occ(0.0f);
     float sca = 1.0f;
     for (int i = 0; i < ctx.s.aoSamples; ++i) {
@@ -80,7 +80,7 @@ inline T calcAO(const Scene& scene, const FrameContext& ctx, const Vec3<T>& p, c
 
 // Lighting of a hit (section 8), before fog and gamma. `alb` is the albedo in use.
 template <class T>
-inline Vec3<T> shadeHit(const FrameContext& ctx, const Vec3<T>& n, const Vec3<T>& rd, const Vec3<T>& alb,
+SDFMARCH_INLINE Vec3<T> shadeHit(const FrameContext& ctx, const Vec3<T>& n, const Vec3<T>& rd, const Vec3<T>& alb,
                         const T& sha, const T& ao) {
     const Stages& st = ctx.s.stages;
     Vec3<T> lig(ctx.lig);
@@ -100,19 +100,19 @@ inline Vec3<T> shadeHit(const FrameContext& ctx, const Vec3<T>& n, const Vec3<T>
 }
 
 template <class T>
-inline Vec3<T> applyFog(const FrameContext& ctx, const Vec3<T>& col, const T& t) {
+SDFMARCH_INLINE Vec3<T> applyFog(const FrameContext& ctx, const Vec3<T>& col, const T& t) {
     if (!ctx.s.stages.fog) return col;
     return vmix(col, Vec3<T>(ctx.s.fogCol), T(1.0f) - exp(T(-ctx.s.fogDensity) * t * t * t));
 }
 
 template <class T>
-inline Vec3<T> shadeMiss(const FrameContext& ctx, const Vec3<T>& rd) {
+SDFMARCH_INLINE Vec3<T> shadeMiss(const FrameContext& ctx, const Vec3<T>& rd) {
     if (!ctx.s.stages.lit()) return Vec3<T>();
     return Vec3<T>(ctx.s.bgCol) - Vec3<T>(Float3{1, 1, 1}) * (T(ctx.s.bgFade) * max(rd.y, T(0.0f)));
 }
 
 template <class T>
-inline Vec3<T> applyGamma(const FrameContext& ctx, const Vec3<T>& col) {
+SDFMARCH_INLINE Vec3<T> applyGamma(const FrameContext& ctx, const Vec3<T>& col) {
     if (!ctx.s.stages.gamma) return col;
     return vpowPositive(vmax(col, T(0.0f)), T(1.0f / ctx.s.gammaValue));
 }
@@ -120,7 +120,7 @@ inline Vec3<T> applyGamma(const FrameContext& ctx, const Vec3<T>& col) {
 // The steps view's fixed colour ramp: x = clamp(steps / stepsRampMax, 0, 1)
 // through black, deep blue, magenta, orange and white at x = 0, .25, .5, .75, 1.
 template <class T>
-inline Vec3<T> stepsRamp(const FrameContext& ctx, const T& steps) {
+SDFMARCH_INLINE Vec3<T> stepsRamp(const FrameContext& ctx, const T& steps) {
     static const Float3 stops[5] = {{0, 0, 0}, {0.10f, 0.10f, 0.60f}, {0.80f, 0.10f, 0.50f}, {1.00f, 0.60f, 0.00f}, {1, 1, 1}};
     T x = clamp01(steps / T(float(ctx.s.stepsRampMax))) * T(4.0f);
     Vec3<T> col(stops[0]);

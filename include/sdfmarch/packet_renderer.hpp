@@ -9,6 +9,7 @@
 // Include this header only in a translation unit compiled for one ISA (see
 // SDFMARCH_INSTANTIATE_PACKET and the CMake function sdfmarch_add_packet_scene).
 #include <limits>
+#include <utility>
 
 #include <immintrin.h>
 #include <xsimd/xsimd.hpp>
@@ -353,6 +354,25 @@ struct LaneOps {
         }
     }
 
+    // base[index[l]] = v[l] on the lanes of `bits` (indices carried as floats).
+    // A few lanes finish per step, so a loop over them beats a hardware scatter
+    // (microcoded and slow on some AVX-512 cores).
+    static void scatter(float* base, const B& index, unsigned bits, const B& v) {
+        if (!bits) return;
+        alignas(64) float iv[W], vv[W];
+        index.store_aligned(iv);
+        v.store_aligned(vv);
+        for (; bits; bits &= bits - 1) {
+            const int l = __builtin_ctz(bits);
+            base[int(iv[l])] = vv[l];
+        }
+    }
+
+    // The free lanes a refill takes: all of them, or the lowest `left` at the queue's end.
+    static unsigned takeLanes(unsigned freeBits, int left) {
+        return __builtin_popcount(freeBits) <= left ? freeBits : lowestBits(freeBits, left);
+    }
+
     // The lowest `n` set bits of `bits`.
     static unsigned lowestBits(unsigned bits, int n) {
         unsigned out = 0;
@@ -427,6 +447,13 @@ struct StreamPackets : PacketKernel<Scene, Arch> {
                     screenUV(x, y, (float(i) + 0.5f) / float(ctx.s.aa), (float(j) + 0.5f) / float(ctx.s.aa),
                              ctx.s.width, ctx.s.height, u, v);
                     const Vec3<B> rd = camRay(ctx.cam, u, v);
+                    if (valid == (1u << W) - 1u) {  // a whole block: lanes go to the stream as they are
+                        rd.x.store_unaligned(r.rdx + n); rd.y.store_unaligned(r.rdy + n); rd.z.store_unaligned(r.rdz + n);
+                        t0.store_unaligned(r.t0 + n);
+                        for (int l = 0; l < W; ++l) r.item[n + l] = float(n + l);
+                        n += W;
+                        continue;
+                    }
                     alignas(64) float a[4][W];
                     rd.x.store_aligned(a[0]); rd.y.store_aligned(a[1]); rd.z.store_aligned(a[2]); t0.store_aligned(a[3]);
                     for (unsigned bits = valid; bits; bits &= bits - 1) {
@@ -440,6 +467,18 @@ struct StreamPackets : PacketKernel<Scene, Arch> {
         r.n = n;
     }
 
+    // Runs f(integral_constant<int, p>) for p = 0..P-1 as straight-line code,
+    // so each packet's state has fixed names (registers, not a stack array).
+    template <class F, int... I>
+    static SDFMARCH_INLINE void forEachPacket(F&& f, std::integer_sequence<int, I...>) {
+        (f(std::integral_constant<int, I>{}), ...);
+    }
+    template <class F>
+    static SDFMARCH_INLINE void forPackets(F&& f) {
+        forEachPacket(f, std::make_integer_sequence<int, P>{});
+    }
+    static constexpr unsigned allLanes = (1u << W) - 1u;
+
     // The primary march as a stream: a lane whose ray is done takes the next
     // ray at once, so every step works on W live rays until the queue runs out.
     void marchStream(Rays& r) const {
@@ -450,21 +489,21 @@ struct StreamPackets : PacketKernel<Scene, Arch> {
         B item[P];
         M active[P];
         unsigned free[P];
-#pragma GCC unroll 4
-        for (int p = 0; p < P; ++p) {
+        forPackets([&](auto pc) SDFMARCH_LAMBDA_INLINE {
+            constexpr int p = decltype(pc)::value;
             this->startMarch(m[p], B(0.0f));
             rd[p] = Vec3<B>(B(0.0f), B(0.0f), B(1.0f));
             item[p] = B(0.0f);
             active[p] = M(false);
-            free[p] = (1u << W) - 1u;
-        }
+            free[p] = allLanes;
+        });
         int next = 0;
         for (;;) {
-            bool live = false;
-#pragma GCC unroll 4
-            for (int p = 0; p < P; ++p) {
+            unsigned busy = 0;
+            forPackets([&](auto pc) SDFMARCH_LAMBDA_INLINE {
+                constexpr int p = decltype(pc)::value;
                 if (free[p] && next < r.n) {  // refill the free lanes from the queue
-                    const unsigned take = L::lowestBits(free[p], r.n - next);
+                    const unsigned take = L::takeLanes(free[p], r.n - next);
                     const M fresh = L::fromBits(take);
                     rd[p].x = L::expand(rd[p].x, take, r.rdx + next);
                     rd[p].y = L::expand(rd[p].y, take, r.rdy + next);
@@ -479,31 +518,22 @@ struct StreamPackets : PacketKernel<Scene, Arch> {
                     free[p] &= ~take;
                     active[p] = active[p] || fresh;
                 }
-                live = live || free[p] != (1u << W) - 1u;
-            }
-            if (!live) break;
-#pragma GCC unroll 4
-            for (int p = 0; p < P; ++p) {
-                if (free[p] == (1u << W) - 1u) continue;
+                busy |= allLanes & ~free[p];
+            });
+            if (!busy) break;
+            forPackets([&](auto pc) SDFMARCH_LAMBDA_INLINE {
+                constexpr int p = decltype(pc)::value;
+                if (free[p] == allLanes) return;
                 M done;
                 B id;
                 const M hit = this->marchStep(m[p], ro, rd[p], active[p], done, id);
                 const unsigned doneBits = laneBits<Arch>(done);
-                if (!doneBits) continue;
-                alignas(64) float t[W], st[W], ids[W], it[W];
-                m[p].t.store_aligned(t);
-                m[p].steps.store_aligned(st);
-                select(hit, id, B(-1.0f)).store_aligned(ids);
-                item[p].store_aligned(it);
-                for (unsigned bits = doneBits; bits; bits &= bits - 1) {
-                    const int l = __builtin_ctz(bits), q = int(it[l]);
-                    r.t[q] = t[l];
-                    r.id[q] = ids[l];
-                    r.steps[q] = st[l];
-                }
+                L::scatter(r.t, item[p], doneBits, m[p].t);
+                L::scatter(r.id, item[p], doneBits, select(hit, id, B(-1.0f)));
+                L::scatter(r.steps, item[p], doneBits, m[p].steps);
                 free[p] |= doneBits;
                 active[p] = active[p] && !done;
-            }
+            });
         }
     }
 
@@ -555,22 +585,22 @@ struct StreamPackets : PacketKernel<Scene, Arch> {
         B item[P];
         M active[P];
         unsigned free[P];
-#pragma GCC unroll 4
-        for (int p = 0; p < P; ++p) {
+        forPackets([&](auto pc) SDFMARCH_LAMBDA_INLINE {
+            constexpr int p = decltype(pc)::value;
             this->startShadow(s[p]);
             o[p] = Vec3<B>();
             item[p] = B(0.0f);
             active[p] = M(false);
-            free[p] = (1u << W) - 1u;
-        }
+            free[p] = allLanes;
+        });
         const B mint(ctx.s.shadowMint);
         int next = 0;
         for (;;) {
-            bool live = false;
-#pragma GCC unroll 4
-            for (int p = 0; p < P; ++p) {
+            unsigned busy = 0;
+            forPackets([&](auto pc) SDFMARCH_LAMBDA_INLINE {
+                constexpr int p = decltype(pc)::value;
                 if (free[p] && next < h.n) {
-                    const unsigned take = L::lowestBits(free[p], h.n - next);
+                    const unsigned take = L::takeLanes(free[p], h.n - next);
                     const M fresh = L::fromBits(take);
                     o[p].x = L::expand(o[p].x, take, h.ox + next);
                     o[p].y = L::expand(o[p].y, take, h.oy + next);
@@ -584,27 +614,19 @@ struct StreamPackets : PacketKernel<Scene, Arch> {
                     free[p] &= ~take;
                     active[p] = active[p] || fresh;
                 }
-                live = live || free[p] != (1u << W) - 1u;
-            }
-            if (!live) break;
-#pragma GCC unroll 4
-            for (int p = 0; p < P; ++p) {
-                if (free[p] == (1u << W) - 1u) continue;
+                busy |= allLanes & ~free[p];
+            });
+            if (!busy) break;
+            forPackets([&](auto pc) SDFMARCH_LAMBDA_INLINE {
+                constexpr int p = decltype(pc)::value;
+                if (free[p] == allLanes) return;
                 const M done = this->shadowStep(s[p], o[p], lig, active[p]);
                 const unsigned doneBits = laneBits<Arch>(done);
-                if (!doneBits) continue;
-                alignas(64) float v[W], smp[W], it[W];
-                this->shadowValue(s[p]).store_aligned(v);
-                s[p].samples.store_aligned(smp);
-                item[p].store_aligned(it);
-                for (unsigned bits = doneBits; bits; bits &= bits - 1) {
-                    const int l = __builtin_ctz(bits), e = int(it[l]);
-                    h.sha[e] = v[l];
-                    h.shs[e] = smp[l];
-                }
+                L::scatter(h.sha, item[p], doneBits, this->shadowValue(s[p]));
+                L::scatter(h.shs, item[p], doneBits, s[p].samples);
                 free[p] |= doneBits;
                 active[p] = active[p] && !done;
-            }
+            });
         }
     }
 

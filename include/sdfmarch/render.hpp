@@ -15,6 +15,7 @@
 #include <type_traits>
 
 #include "sdfmarch/frame.hpp"
+#include "sdfmarch/materials.hpp"  // scenes use the material functions too
 #include "sdfmarch/scalar_renderer.hpp"
 
 namespace sdfmarch {

@@ -186,6 +186,7 @@ void renderTile(const Scene& scene, const FrameContext& ctx, const Tile& tile, c
                 }
             finishPixel(ctx, target, x, y, acc);
             countPixel(stats, acc);
+            for (int k = 0; k < StageCount; ++k) stats.stage[k].laneSlots += acc.samples[k];  // one lane
         }
 }
 

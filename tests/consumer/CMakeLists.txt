@@ -7,7 +7,7 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 find_package(sdfmarch REQUIRED)
 
 add_executable(consumer main.cpp)
-target_link_libraries(consumer PRIVATE sdfmarch::sdfmarch)
+target_link_libraries(consumer PRIVATE sdfmarch::sdfmarch sdfmarch::image)
 # The scene's packet kernels, one translation unit per ISA.
 sdfmarch_add_packet_scene(consumer HEADER my_scene.hpp TYPE consumer::TwoSpheres)
 
@@ -15,5 +15,5 @@ sdfmarch_add_packet_scene(consumer HEADER my_scene.hpp TYPE consumer::TwoSpheres
 set(SDFMARCH_EMBED_EXAMPLE "" CACHE FILEPATH "path of examples/embed.cpp")
 if(SDFMARCH_EMBED_EXAMPLE)
   add_executable(embed "${SDFMARCH_EMBED_EXAMPLE}")
-  target_link_libraries(embed PRIVATE sdfmarch::sdfmarch)
+  target_link_libraries(embed PRIVATE sdfmarch::sdfmarch sdfmarch::image)
 endif()

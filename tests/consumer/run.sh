@@ -22,7 +22,7 @@ missing=()
 for h in "$SRC"/include/sdfmarch/*.hpp; do
     [ -f "$PREFIX/include/sdfmarch/$(basename "$h")" ] || missing+=("include/sdfmarch/$(basename "$h")")
 done
-for f in "$LIBDIR/libsdfmarch.so" "$LIBDIR/libsdfmarch.so.0" \
+for f in "$LIBDIR/libsdfmarch.so" "$LIBDIR/libsdfmarch.so.0" "$LIBDIR/libsdfmarch_image.so" "$LIBDIR/libsdfmarch_image.so.0" \
          "$LIBDIR/cmake/sdfmarch/sdfmarchConfig.cmake" "$LIBDIR/cmake/sdfmarch/sdfmarchConfigVersion.cmake" \
          "$LIBDIR/cmake/sdfmarch/sdfmarchTargets.cmake" "$LIBDIR/cmake/sdfmarch/sdfmarchPacketScene.cmake" \
          "bin/sdfmarch"; do
@@ -30,7 +30,7 @@ for f in "$LIBDIR/libsdfmarch.so" "$LIBDIR/libsdfmarch.so.0" \
 done
 [ ${#missing[@]} -eq 0 ] || fail "missing from the install: ${missing[*]}"
 # Nothing but the library, its headers, its CMake package and the CLI: no test binaries or fixtures.
-extra=$(cd "$PREFIX" && find . -type f | grep -v -e '^./include/sdfmarch/' -e "^./$LIBDIR/libsdfmarch\.so" \
+extra=$(cd "$PREFIX" && find . -type f | grep -v -e '^./include/sdfmarch/' -e "^./$LIBDIR/libsdfmarch\.so" -e "^./$LIBDIR/libsdfmarch_image\.so" \
         -e "^./$LIBDIR/cmake/sdfmarch/" -e '^./bin/sdfmarch$' || true)
 [ -z "$extra" ] || fail "unexpected files installed: $extra"
 echo "   $(cd "$PREFIX" && find . -type f | wc -l) files, all expected ones present"
