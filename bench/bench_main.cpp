@@ -133,17 +133,19 @@ struct Timing {
 
 // Every call of a benchmark in this process, by name. A reference (the scalar
 // time behind a speedup, the one-thread time, the bare-field rate) is the
-// fastest call that ran long enough to be reported: programs sharing the
-// cores only ever add time, and scripts/bench_table.py likewise shows each
-// benchmark's fastest repetition, so the table and the counters agree.
+// fastest of the calls that Google Benchmark reports: those with the most
+// iterations (its sizing calls have fewer; repetitions reuse the final
+// count). Programs sharing the cores only ever add time, and
+// scripts/bench_table.py likewise shows each benchmark's fastest repetition,
+// so the table and the counters agree.
 struct History {
     std::vector<Timing> calls;
     bool empty() const { return calls.empty(); }
     double best() const {
-        double b = 0;
-        for (int pass = 0; pass < 2 && b == 0; ++pass)  // pass 1: any call, if none was long enough
-            for (const Timing& t : calls)
-                if ((pass == 1 || t.seconds >= 0.9 * g_refMinTime) && (b == 0 || t.mean() < b)) b = t.mean();
+        double most = 0, b = 0;
+        for (const Timing& t : calls) most = std::max(most, t.iterations);
+        for (const Timing& t : calls)
+            if (t.iterations == most && (b == 0 || t.mean() < b)) b = t.mean();
         return b;
     }
 };
@@ -303,7 +305,7 @@ void BM_Render(benchmark::State& st, RenderCase rc) {
 
 // Points along primary rays of the frame, where the contract's sphere tracer
 // (section 4) samples the field: the same mix of near, far and grazing points
-// the renderer sees, without its control flow.
+// the renderer sees, in the same order along each ray, without its control flow.
 struct PointSet {
     std::vector<float> x, y, z;
 };
@@ -315,36 +317,38 @@ PointSet collectPoints(const Scene& scene, SceneId id) {
     s.width = sz.w;
     s.height = sz.h;
     const FrameContext ctx = makeFrameContext(defaultCamera(id), s);
-    const int stride = g_smoke ? 2 : 4;  // every stride-th pixel in x and y
     const std::size_t cap = g_smoke ? 4096 : 65536;  // 768 KB of points: stays in L2/L3, not DRAM
-    PointSet all;
-    for (int py = 0; py < sz.h; py += stride)
-        for (int px = 0; px < sz.w; px += stride) {
+    std::vector<std::vector<Float3>> rays;            // every pixel's ray, row by row
+    std::size_t total = 0;
+    for (int py = 0; py < sz.h; ++py)
+        for (int px = 0; px < sz.w; ++px) {
             float u, v;
             screenUV(float(px), float(py), 0.5f, 0.5f, sz.w, sz.h, u, v);
             const Vec3<float> ro(ctx.cam.ro);
             const Vec3<float> rd = camRay(ctx.cam, u, v);
+            std::vector<Float3> pts;
             float t = s.tmin;
             for (int i = 0; i < s.maxSteps; ++i) {
                 const Vec3<float> p = ro + rd * t;
-                all.x.push_back(p.x);
-                all.y.push_back(p.y);
-                all.z.push_back(p.z);
+                pts.push_back({p.x, p.y, p.z});
                 const float d = scene.map(p).d;
                 if (d < s.surfEps * t) break;
                 t += d;
                 if (t > s.tmax) break;
             }
+            total += pts.size();
+            rays.push_back(std::move(pts));
         }
-    // An even subsample, cut to a multiple of 16 lanes.
-    const std::size_t step = (all.x.size() + cap - 1) / cap;
+    // Whole rays, evenly spread over the frame, until the cap; cut to a multiple of 16 lanes.
+    const std::size_t every = std::max<std::size_t>(1, (total + cap - 1) / cap);
     PointSet out;
-    for (std::size_t i = 0; i < all.x.size(); i += step) {
-        out.x.push_back(all.x[i]);
-        out.y.push_back(all.y[i]);
-        out.z.push_back(all.z[i]);
-    }
-    const std::size_t n = out.x.size() - out.x.size() % 16;
+    for (std::size_t r = 0; r < rays.size(); r += every)
+        for (const Float3& p : rays[r]) {
+            out.x.push_back(p.x);
+            out.y.push_back(p.y);
+            out.z.push_back(p.z);
+        }
+    const std::size_t n = std::min(out.x.size(), cap) - std::min(out.x.size(), cap) % 16;
     if (n == 0) throw std::runtime_error("bare field: no points collected");
     out.x.resize(n);
     out.y.resize(n);

@@ -347,6 +347,12 @@ def markdown(ctx, res, errors, runs, json_name):
         L.append("## Threads")
         L.append("")
         L.append(f"Default backend ({best}), every stage: ms per frame, Mpx/s, and speedup over one thread.")
+        load = ctx.get("load_avg", [])
+        cores = int(ctx.get("sdfmarch_cores", ctx.get("num_cpus", 0)) or 0)
+        if load and cores and load[0] > 0.5:
+            L.append(f"The 1-minute load average was {load[0]:.2f} on {cores} cores when the run started: "
+                     "where other programs keep cores busy, extra threads find no free core and the speedup "
+                     "shows the sharing, not the renderer.")
         L.append("")
         hdr = ["scene"]
         for t in res.thread_counts:
