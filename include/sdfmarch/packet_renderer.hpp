@@ -338,7 +338,8 @@ struct LaneOps {
     // Reads W floats from src (arrays are padded for it).
     static B expand(const B& old, unsigned bits, const float* src) {
         if constexpr (W == 16) {
-            return B(_mm512_mask_expandloadu_ps(old, __mmask16(bits), src));
+            // A plain load and the register form: the memory form is microcoded on some cores.
+            return B(_mm512_mask_expand_ps(old, __mmask16(bits), _mm512_loadu_ps(src)));
         } else if constexpr (W == 8) {
             const __m256i idx = _mm256_load_si256(reinterpret_cast<const __m256i*>(table().idx[bits]));
             const __m256 v = _mm256_permutevar8x32_ps(_mm256_loadu_ps(src), idx);
@@ -403,28 +404,28 @@ struct StreamPackets : PacketKernel<Scene, Arch> {
         float *rdx, *rdy, *rdz, *t0, *item;   // camera ray; item[i] = i
         float *t, *id, *steps;                 // primary march result (id -1: miss)
         float *cr, *cg, *cb;                   // final colour
-        float *nx, *ny, *nz, *ar, *ag, *ab, *sha, *ao, *shs;  // surface, for the records
+        int* hitOf;                            // index in the hit queue, -1 for a miss
     };
-    // Dense queue of hits (ray indices), with what shading needs.
+    // Dense queue of hits: what shading needs, copied out of the rays once.
     struct Hits {
         int n = 0;
         int* ray;
-        float *item, *px, *py, *pz, *ox, *oy, *oz, *nx, *ny, *nz, *ar, *ag, *ab, *ao, *sha, *shs;
+        float *item, *rdx, *rdy, *rdz, *t, *id, *steps, *ox, *oy, *oz, *nx, *ny, *nz, *ar, *ag, *ab, *ao, *sha, *shs;
     };
 
     static std::size_t roundUp(std::size_t v) { return (v + std::size_t(W) - 1) / std::size_t(W) * std::size_t(W); }
 
     void allocate(int nRays, Rays& r, Hits& h) const {
         const std::size_t n = roundUp(std::size_t(nRays)) + std::size_t(W);  // padded for full loads
-        float** rayPtrs[] = {&r.rdx, &r.rdy, &r.rdz, &r.t0, &r.item, &r.t, &r.id, &r.steps, &r.cr, &r.cg, &r.cb,
-                             &r.nx, &r.ny, &r.nz, &r.ar, &r.ag, &r.ab, &r.sha, &r.ao, &r.shs};
-        float** hitPtrs[] = {&h.item, &h.px, &h.py, &h.pz, &h.ox, &h.oy, &h.oz, &h.nx, &h.ny, &h.nz,
-                             &h.ar, &h.ag, &h.ab, &h.ao, &h.sha, &h.shs};
-        const std::size_t arrays = sizeof(rayPtrs) / sizeof(rayPtrs[0]) + sizeof(hitPtrs) / sizeof(hitPtrs[0]) + 1;
+        float** rayPtrs[] = {&r.rdx, &r.rdy, &r.rdz, &r.t0, &r.item, &r.t, &r.id, &r.steps, &r.cr, &r.cg, &r.cb};
+        float** hitPtrs[] = {&h.item, &h.rdx, &h.rdy, &h.rdz, &h.t, &h.id, &h.steps, &h.ox, &h.oy, &h.oz,
+                             &h.nx, &h.ny, &h.nz, &h.ar, &h.ag, &h.ab, &h.ao, &h.sha, &h.shs};
+        const std::size_t arrays = sizeof(rayPtrs) / sizeof(rayPtrs[0]) + sizeof(hitPtrs) / sizeof(hitPtrs[0]) + 2;
         float* mem = threadScratch(n * arrays);
         std::size_t k = 0;
         for (float** p : rayPtrs) *p = mem + n * k++;
         for (float** p : hitPtrs) *p = mem + n * k++;
+        r.hitOf = reinterpret_cast<int*>(mem + n * k++);
         h.ray = reinterpret_cast<int*>(mem + n * k++);
     }
 
@@ -537,37 +538,42 @@ struct StreamPackets : PacketKernel<Scene, Arch> {
         }
     }
 
-    // Compacts the hits into a dense queue.
-    void gatherHits(const Rays& r, Hits& h) const {
-        h.n = 0;
-        for (int i = 0; i < r.n; ++i)
-            if (r.id[i] >= 0.0f) h.ray[h.n++] = i;
-        // Pad the last packet with copies of a real hit so full loads stay finite.
-        for (int k = h.n; k < int(roundUp(std::size_t(h.n))); ++k) h.ray[k] = h.n ? h.ray[0] : 0;
-    }
-
-    B loadGather(const float* src, const int* idx) const {
-        alignas(64) float v[W];
-        for (int l = 0; l < W; ++l) v[l] = src[idx[l]];
-        return B::load_aligned(v);
+    // Compacts the hits into a dense queue, with their rays.
+    void gatherHits(Rays& r, Hits& h) const {
+        int n = 0;
+        for (int i = 0; i < r.n; ++i) {
+            if (r.id[i] < 0.0f) {
+                r.hitOf[i] = -1;
+                continue;
+            }
+            r.hitOf[i] = n;
+            h.ray[n] = i;
+            h.item[n] = float(n);
+            h.rdx[n] = r.rdx[i]; h.rdy[n] = r.rdy[i]; h.rdz[n] = r.rdz[i];
+            h.t[n] = r.t[i]; h.id[n] = r.id[i]; h.steps[n] = r.steps[i];
+            ++n;
+        }
+        h.n = n;
+        // Pad the last packet with copies of the first hit so full loads stay finite.
+        for (int k = n; n && k < int(roundUp(std::size_t(n))); ++k) {
+            h.ray[k] = h.ray[0];
+            h.rdx[k] = h.rdx[0]; h.rdy[k] = h.rdy[0]; h.rdz[k] = h.rdz[0];
+            h.t[k] = h.t[0]; h.id[k] = h.id[0]; h.steps[k] = h.steps[0];
+        }
     }
 
     // Normals, albedo, AO and shadow origins on full packets of hits.
-    void surfaceStream(const Rays& r, Hits& h) const {
+    void surfaceStream(Hits& h) const {
         const Vec3<B> ro(ctx.cam.ro);
         const B off(ctx.s.shadowOffset);
         for (int k = 0; k < h.n; k += W) {
-            const int* idx = h.ray + k;
-            const Vec3<B> rd(loadGather(r.rdx, idx), loadGather(r.rdy, idx), loadGather(r.rdz, idx));
-            const B t = loadGather(r.t, idx), id = loadGather(r.id, idx);
+            const Vec3<B> rd(B::load_aligned(h.rdx + k), B::load_aligned(h.rdy + k), B::load_aligned(h.rdz + k));
+            const B t = B::load_aligned(h.t + k), id = B::load_aligned(h.id + k);
             const Vec3<B> p = ro + rd * t;
             Vec3<B> n, alb;
             B ao;
             this->surface(p, id, n, alb, ao);
             const Vec3<B> o = p + n * off;  // the shadow origin, as the plain renderer computes it
-            alignas(64) float e[W];
-            for (int l = 0; l < W; ++l) e[l] = float(k + l);
-            B::load_aligned(e).store_aligned(h.item + k);
             o.x.store_aligned(h.ox + k); o.y.store_aligned(h.oy + k); o.z.store_aligned(h.oz + k);
             n.x.store_aligned(h.nx + k); n.y.store_aligned(h.ny + k); n.z.store_aligned(h.nz + k);
             alb.x.store_aligned(h.ar + k); alb.y.store_aligned(h.ag + k); alb.z.store_aligned(h.ab + k);
@@ -638,9 +644,8 @@ struct StreamPackets : PacketKernel<Scene, Arch> {
             c.x.store_aligned(r.cr + k); c.y.store_aligned(r.cg + k); c.z.store_aligned(r.cb + k);
         }
         for (int k = 0; k < h.n; k += W) {
-            const int* idx = h.ray + k;
-            const Vec3<B> rd(loadGather(r.rdx, idx), loadGather(r.rdy, idx), loadGather(r.rdz, idx));
-            const B t = loadGather(r.t, idx), steps = loadGather(r.steps, idx);
+            const Vec3<B> rd(B::load_aligned(h.rdx + k), B::load_aligned(h.rdy + k), B::load_aligned(h.rdz + k));
+            const B t = B::load_aligned(h.t + k), steps = B::load_aligned(h.steps + k);
             const Vec3<B> n(B::load_aligned(h.nx + k), B::load_aligned(h.ny + k), B::load_aligned(h.nz + k));
             const Vec3<B> alb(B::load_aligned(h.ar + k), B::load_aligned(h.ag + k), B::load_aligned(h.ab + k));
             const B sha = B::load_aligned(h.sha + k), ao = B::load_aligned(h.ao + k);
@@ -649,17 +654,14 @@ struct StreamPackets : PacketKernel<Scene, Arch> {
             c.x.store_aligned(cc[0]); c.y.store_aligned(cc[1]); c.z.store_aligned(cc[2]);
             const int m = h.n - k < W ? h.n - k : W;
             for (int l = 0; l < m; ++l) {
-                const int q = idx[l];
+                const int q = h.ray[k + l];
                 r.cr[q] = cc[0][l]; r.cg[q] = cc[1][l]; r.cb[q] = cc[2][l];
-                r.nx[q] = h.nx[k + l]; r.ny[q] = h.ny[k + l]; r.nz[q] = h.nz[k + l];
-                r.ar[q] = h.ar[k + l]; r.ag[q] = h.ag[k + l]; r.ab[q] = h.ab[k + l];
-                r.sha[q] = h.sha[k + l]; r.ao[q] = h.ao[k + l]; r.shs[q] = h.shs[k + l];
             }
         }
     }
 
     // Pixels in the order the rays were generated: block, sample, lane.
-    void writePixels(const Tile& tile, const Rays& r, const RenderTarget& target) const {
+    void writePixels(const Tile& tile, const Rays& r, const Hits& h, const RenderTarget& target) const {
         const int spp = ctx.s.aa * ctx.s.aa;
         const unsigned ns = this->normalCount(), nao = this->aoCount();
         int base = 0;  // stream index of the block's first ray
@@ -678,15 +680,16 @@ struct StreamPackets : PacketKernel<Scene, Arch> {
                         rec.color[0] = r.cr[q]; rec.color[1] = r.cg[q]; rec.color[2] = r.cb[q];
                         rec.steps = unsigned(r.steps[q]);
                         rec.samples[StagePrimary] = rec.steps;
-                        if (r.id[q] >= 0.0f) {
-                            rec.t = r.t[q];
-                            rec.id = int32_t(r.id[q]);
-                            rec.normal[0] = r.nx[q]; rec.normal[1] = r.ny[q]; rec.normal[2] = r.nz[q];
-                            rec.albedo[0] = r.ar[q]; rec.albedo[1] = r.ag[q]; rec.albedo[2] = r.ab[q];
-                            rec.shadow = r.sha[q];
-                            rec.ao = r.ao[q];
+                        const int e = r.hitOf[q];
+                        if (e >= 0) {
+                            rec.t = h.t[e];
+                            rec.id = int32_t(h.id[e]);
+                            rec.normal[0] = h.nx[e]; rec.normal[1] = h.ny[e]; rec.normal[2] = h.nz[e];
+                            rec.albedo[0] = h.ar[e]; rec.albedo[1] = h.ag[e]; rec.albedo[2] = h.ab[e];
+                            rec.shadow = h.sha[e];
+                            rec.ao = h.ao[e];
                             rec.samples[StageNormal] = ns;
-                            rec.samples[StageShadow] = unsigned(r.shs[q]);
+                            rec.samples[StageShadow] = unsigned(h.shs[e]);
                             rec.samples[StageAO] = nao;
                         } else {
                             rec.t = std::numeric_limits<float>::infinity();
@@ -711,11 +714,11 @@ struct StreamPackets : PacketKernel<Scene, Arch> {
         marchStream(r);
         gatherHits(r, h);
         if (h.n) {
-            surfaceStream(r, h);
+            surfaceStream(h);
             if (ctx.needShadow) shadowStream(h);
         }
         colourStream(r, h);
-        writePixels(tile, r, target);
+        writePixels(tile, r, h, target);
     }
 };
 
