@@ -27,6 +27,7 @@ struct Case {
     SceneId scene = SceneId::Hero;
     Camera cam = Camera::heroDefault();
     RenderSettings s;
+    PacketMode packets = PacketMode::Stream;  // how the packet side feeds its lanes
 };
 
 RenderSettings base(int w = 160, int h = 90) {
@@ -65,12 +66,14 @@ Stages allBut(const char* which) {
 
 std::vector<Case> cases() {
     std::vector<Case> v;
-    auto add = [&](std::string name, RenderSettings s, Camera cam = Camera::heroDefault(), SceneId id = SceneId::Hero) {
+    auto add = [&](std::string name, RenderSettings s, Camera cam = Camera::heroDefault(), SceneId id = SceneId::Hero,
+                   PacketMode packets = PacketMode::Stream) {
         Case c;
         c.name = std::move(name);
         c.scene = id;
         c.cam = cam;
         c.s = s;
+        c.packets = packets;
         v.push_back(c);
     };
     // Stages: each alone, each left out, all, none. "Alone" with shadows or
@@ -168,6 +171,35 @@ std::vector<Case> cases() {
         s.view = View::Steps;
         add("scene_grid_steps", s, defaultCamera(SceneId::Grid), SceneId::Grid);
     }
+    // Modes: the relaxed march (scalar oracle relaxed too) and plain packets
+    // (one pixel block a packet) against the oracle, on both packet feeds.
+    for (PacketMode pm : {PacketMode::Stream, PacketMode::Plain}) {
+        const std::string feed = std::string("_") + packetModeName(pm);
+        RenderSettings relaxed = base();
+        relaxed.march = MarchMode::Relaxed;
+        add("mode_relaxed" + feed, relaxed, Camera::heroDefault(), SceneId::Hero, pm);
+        RenderSettings relaxedSteps = relaxed;
+        relaxedSteps.view = View::Steps;
+        add("mode_relaxed_steps" + feed, relaxedSteps, Camera::heroDefault(), SceneId::Hero, pm);
+        RenderSettings relaxedAa = base(37, 23);
+        relaxedAa.march = MarchMode::Relaxed;
+        relaxedAa.aa = 2;
+        relaxedAa.dither = 0.5f;
+        add("mode_relaxed_aa2_dither_37x23" + feed, relaxedAa, Camera::heroDefault(), SceneId::Hero, pm);
+        RenderSettings keinert = relaxed;
+        keinert.relaxOmega = 1.9f;
+        keinert.relaxRecover = 0.0f;  // Keinert's permanent fallback
+        add("mode_relaxed_keinert" + feed, keinert, Camera::heroDefault(), SceneId::Hero, pm);
+        add("mode_relaxed_grid" + feed, relaxed, defaultCamera(SceneId::Grid), SceneId::Grid, pm);
+        add("mode_relaxed_rings" + feed, relaxed, defaultCamera(SceneId::Rings), SceneId::Rings, pm);
+        add("mode_relaxed_grazing" + feed, relaxed, Camera::orbit({0, 0.05f, 0}, 8, 35, 1, 45), SceneId::Hero, pm);
+    }
+    add("mode_plain_all", base(), Camera::heroDefault(), SceneId::Hero, PacketMode::Plain);
+    add("mode_plain_37x23_aa2", [] { RenderSettings s = base(37, 23); s.aa = 2; return s; }(), Camera::heroDefault(),
+        SceneId::Hero, PacketMode::Plain);
+    add("mode_plain_1x1", base(1, 1), Camera::heroDefault(), SceneId::Hero, PacketMode::Plain);
+    add("mode_plain_hardshadows_rings", [] { RenderSettings s = base(); s.stages.shadows = ShadowMode::Hard; return s; }(),
+        defaultCamera(SceneId::Rings), SceneId::Rings, PacketMode::Plain);
     return v;
 }
 
@@ -196,9 +228,10 @@ std::string groupOf(const std::string& name) {
     if (name.rfind("aa2", 0) == 0 || name.rfind("size_", 0) == 0 || name.rfind("dither", 0) == 0) return "sampling";
     if (name.rfind("cam_", 0) == 0) return "cameras";
     if (name.rfind("scene_", 0) == 0) return "scenes";
+    if (name.rfind("mode_", 0) == 0) return "modes";
     return "stages";
 }
-const std::vector<std::string> kGroups = {"stages", "views", "sampling", "cameras", "scenes"};
+const std::vector<std::string> kGroups = {"stages", "views", "sampling", "cameras", "scenes", "modes"};
 
 using Param = std::tuple<Isa, std::string>;
 
@@ -212,7 +245,9 @@ TEST_P(Equivalence, WithinBudget) {
     for (const Case& c : cases()) {
         if (groupOf(c.name) != group) continue;
         SCOPED_TRACE(std::string(isaName(isa)) + "/" + c.name);
-        const CompareReport r = compareBuiltin(c.scene, c.cam, c.s, scalarOpts(), isaOpts(isa));
+        RenderOptions packetOpts = isaOpts(isa);
+        packetOpts.packets = c.packets;
+        const CompareReport r = compareBuiltin(c.scene, c.cam, c.s, scalarOpts(), packetOpts);
         const std::string text = r.text();
         std::cout << "[ figures  ] " << isaName(isa) << "/" << c.name << " " << c.s.width << "x" << c.s.height << " aa"
                   << c.s.aa << ": " << text << std::endl;
@@ -387,3 +422,34 @@ INSTANTIATE_TEST_SUITE_P(Isas, AovAgreement, ::testing::ValuesIn(kIsas),
                          [](const ::testing::TestParamInfo<Isa>& p) { return std::string(isaName(p.param)); });
 
 }  // namespace
+
+// The relaxed march against the contract's plain march, same backend. Hits
+// land anywhere within the surface epsilon, so where a material or shadow
+// edge crosses that sliver a pixel can change a lot; the figures say how
+// often. Plain stays the default because these images are not equal within
+// the section-10 budget (their step counts differ by design, too).
+TEST(RelaxedMarch, AgainstPlainMarch) {
+    for (SceneId id : {SceneId::Hero, SceneId::Grid, SceneId::Rings}) {
+        RenderSettings plain = base(320, 180), relaxed = plain;
+        relaxed.march = MarchMode::Relaxed;
+        Framebuffer fp(plain.width, plain.height, false, true), fr(plain.width, plain.height, false, true);
+        const RenderStats sp = renderBuiltin(id, defaultCamera(id), plain, fp.target(), scalarOpts());
+        const RenderStats sr = renderBuiltin(id, defaultCamera(id), relaxed, fr.target(), scalarOpts());
+        const CompareReport r = compareFramebuffers(fp, fr);
+        std::size_t within2 = 0;
+        for (std::size_t i = 0; i < fp.rgba8.size(); i += 4) {
+            int worst = 0;
+            for (int k = 0; k < 3; ++k) worst = std::max(worst, std::abs(int(fp.rgba8[i + k]) - int(fr.rgba8[i + k])));
+            within2 += worst <= 2;
+        }
+        const double fewer = 1.0 - sr.stepsPerPixel() / sp.stepsPerPixel();
+        const double share = double(within2) / double(fp.rgba8.size() / 4);
+        std::cout << "[ figures  ] relaxed vs plain " << sceneName(id) << ": steps/px " << sp.stepsPerPixel() << " -> "
+                  << sr.stepsPerPixel() << " (" << 100.0 * fewer << "% fewer), pixels within 2 levels "
+                  << 100.0 * share << "%, " << r.text() << std::endl;
+        EXPECT_LE(r.hitIdMismatch, r.allowedHitIdMismatch()) << r.text();
+        EXPECT_GT(share, 0.99) << r.text();  // measured: hero 99.86%, grid 99.89%, rings 99.24%
+        EXPECT_LT(r.meanDiff, 0.5) << r.text();
+        EXPECT_GT(fewer, 0.10) << "the relaxed march should save steps on " << sceneName(id);
+    }
+}
