@@ -228,13 +228,49 @@ double referenceSeconds(const RenderCase& rc) {
     return g_timings[key].best();
 }
 
+// The one-thread frame time behind a thread speedup, measured right before
+// the multi-thread run (a machine's speed drifts over minutes) with the
+// calling thread pinned to each core in turn (at most 8): the cores of a
+// virtual machine need not be equally fast, and a one-thread run that lands
+// on a slow one would make two threads look better than twice as fast.
+// Returns the fastest core's time; `slowest` gets the slowest core's.
+double oneThreadPerCore(const RenderCase& one, double& slowest) {
+    cpu_set_t orig;
+    const bool canPin = sched_getaffinity(0, sizeof(orig), &orig) == 0;
+    std::vector<int> cpus;
+    for (int c = 0; canPin && c < CPU_SETSIZE && cpus.size() < 8; ++c)
+        if (CPU_ISSET(c, &orig)) cpus.push_back(c);
+    if (cpus.empty()) cpus.push_back(-1);  // no pinning: wherever the scheduler puts it
+    Frame f(one);
+    double fastest = 0;
+    slowest = 0;
+    for (int c : cpus) {
+        if (c >= 0) {
+            cpu_set_t only;
+            CPU_ZERO(&only);
+            CPU_SET(c, &only);
+            sched_setaffinity(0, sizeof(only), &only);
+        }
+        Timing t;
+        do {
+            const Clock::time_point a = Clock::now();
+            f.render();
+            t.add(seconds(a, Clock::now()));
+        } while (t.seconds < g_refMinTime);
+        fastest = fastest == 0 ? t.mean() : std::min(fastest, t.mean());
+        slowest = std::max(slowest, t.mean());
+    }
+    if (canPin) sched_setaffinity(0, sizeof(orig), &orig);
+    return fastest;
+}
+
 double bareFieldRate(SceneId scene, Isa isa);  // field samples per second, below
 
 void BM_Render(benchmark::State& st, RenderCase rc) {
     const uint64_t pixels = uint64_t(rc.size.w) * uint64_t(rc.size.h);
     Timing mine;
     RenderStats last;
-    double scalarRef = 0, oneThreadRef = 0, bareRate = 0;
+    double scalarRef = 0, oneThreadRef = 0, slowestCoreRef = 0, bareRate = 0;
     try {
         Frame f(rc);
         // References are measured (if need be) before this benchmark's own
@@ -249,7 +285,7 @@ void BM_Render(benchmark::State& st, RenderCase rc) {
         if (rc.threads != 1) {
             RenderCase one = rc;
             one.threads = 1;
-            oneThreadRef = referenceSeconds(one);
+            oneThreadRef = oneThreadPerCore(one, slowestCoreRef);
         } else {
             bareRate = bareFieldRate(rc.scene, rc.isa);
         }
@@ -296,7 +332,11 @@ void BM_Render(benchmark::State& st, RenderCase rc) {
     } else {
         c["speedup"] = 1.0;
     }
-    if (rc.threads != 1) c["thread_speedup"] = oneThreadRef / per;
+    if (rc.threads != 1) {
+        c["thread_speedup"] = oneThreadRef / per;
+        c["ref_1thread_ms"] = oneThreadRef * 1e3;
+        c["ref_1thread_slowest_core_ms"] = slowestCoreRef * 1e3;
+    }
     // Field samples per second while rendering, over the bare-field ceiling.
     if (bareRate > 0) c["efficiency"] = (samples / per) / bareRate;
 }
@@ -499,8 +539,9 @@ void printUsage() {
         "  SDFMARCH_MAX_ISA=avx2 hides wider backends (and makes avx2 the default backend)\n"
         "Counters: ns_per_px, Mpx_s, steps_px, {normal,shadow,ao}_spp (field samples per pixel), samples_px,\n"
         "  ns_per_sample, util_{primary,normal,shadow,ao} (lane utilisation, packet backends), speedup (over\n"
-        "  scalar, same configuration, same run), thread_speedup (over 1 thread), efficiency (renderer field\n"
-        "  samples/s over the bare field's, same scene and ISA).\n"
+        "  scalar, same configuration, same run), thread_speedup (over 1 thread on the fastest core, timed\n"
+        "  right before: ref_1thread_ms; ref_1thread_slowest_core_ms), efficiency (renderer field samples/s\n"
+        "  over the bare field's, same scene and ISA).\n"
         "Stage configurations:\n");
     for (const StageConfig& c : stageConfigs()) std::printf("  %-11s %s\n", c.name, c.what);
     std::printf("\n");

@@ -12,6 +12,7 @@ thread and efficiency references are likewise the fastest runs).
 """
 import argparse
 import json
+import math
 import os
 import re
 import shutil
@@ -346,25 +347,34 @@ def markdown(ctx, res, errors, runs, json_name):
         best = ctx.get("sdfmarch_default_backend", packet[-1] if packet else "scalar")
         L.append("## Threads")
         L.append("")
-        L.append(f"Default backend ({best}), every stage: ms per frame, Mpx/s, and speedup over one thread.")
+        L.append(f"Default backend ({best}), every stage: ms per frame and Mpx/s per thread count, and the speedup "
+                 "over one thread. Each multi-thread benchmark first times one thread again, pinned to each core in "
+                 "turn, and divides the fastest core's time by its own: the speedup is over the best single core, "
+                 "measured minutes closer than the matrix's 1T run. A slowest core well behind the fastest means "
+                 "unequal cores (a virtual machine's vCPUs can be), which also makes the matrix's 1T figures depend "
+                 "on where the scheduler ran them.")
         load = ctx.get("load_avg", [])
         cores = int(ctx.get("sdfmarch_cores", ctx.get("num_cpus", 0)) or 0)
         if load and cores and load[0] > 0.5:
-            L.append(f"The 1-minute load average was {load[0]:.2f} on {cores} cores when the run started: "
-                     "where other programs keep cores busy, extra threads find no free core and the speedup "
-                     "shows the sharing, not the renderer.")
+            L.append(f"The 1-minute load average was {load[0]:.2f} on {cores} cores when the suite started (a build "
+                     "just before it counts too). Where other programs keep cores busy, extra threads find no free "
+                     "core and the speedup shows the sharing, not the renderer.")
         L.append("")
         hdr = ["scene"]
         for t in res.thread_counts:
-            hdr += [f"{t}T ms", f"{t}T Mpx/s"] + ([f"{t}T speedup"] if t != 1 else [])
+            hdr += [f"{t}T ms", f"{t}T Mpx/s"] if t == 1 else ["1T ms: fastest / slowest core", f"{t}T ms",
+                                                              f"{t}T Mpx/s", f"{t}T speedup"]
         rows = []
         for s in res.scenes:
             r = [s]
             for t in res.thread_counts:
                 f = res.get(s, "everything", best, threads=t)
-                r += [fmt(ms(f), 1), fmt(counter(f, "Mpx_s"), 2)]
-                if t != 1:
-                    r.append(fmt(counter(f, "thread_speedup"), 2, "x"))
+                if t == 1:
+                    r += [fmt(ms(f), 1), fmt(counter(f, "Mpx_s"), 2)]
+                else:
+                    r += [f"{fmt(counter(f, 'ref_1thread_ms'), 1)} / {fmt(counter(f, 'ref_1thread_slowest_core_ms'), 1)}",
+                          fmt(ms(f), 1), fmt(counter(f, "Mpx_s"), 2),
+                          fmt(counter(f, "thread_speedup"), 2, "x")]
             rows.append(r)
         L.append(table(hdr, rows))
         L.append("")
@@ -484,17 +494,26 @@ def plot(res, png):
              "set key top left",
              "set xtics nomirror",
              "set ytics nomirror"]
+        def values(s, isas, key):
+            vs = [counter(res.get(s, c, i), key) for c in res.configs for i in isas]
+            return [v for v in vs if v]
+
         for s in res.scenes:
             plots = ", ".join(f"'{tmp}/{s}_ns.dat' using {k + 2}:xtic(1) title columnheader({k + 2}) "
                               f"lc rgb '{colors.get(i, '#000000')}'" for k, i in enumerate(res.isas))
+            vs = values(s, res.isas, "ns_per_px") or [1.0]
+            # Whole decades, with headroom above the tallest bar for the key.
+            lo = 10 ** math.floor(math.log10(min(vs)))
+            hi = 10 ** math.ceil(math.log10(max(vs) * 3))
             g += [f"set title '{s}: ns per pixel (log scale)'", "set logscale y", "set ylabel 'ns per pixel'",
-                  "set yrange [*:*]", f"plot {plots}"]
+                  f"set yrange [{lo:g}:{hi:g}]", f"plot {plots}"]
         for s in res.scenes:
             if packet:
                 plots = ", ".join(f"'{tmp}/{s}_sp.dat' using {k + 2}:xtic(1) title columnheader({k + 2}) "
                                   f"lc rgb '{colors.get(i, '#000000')}'" for k, i in enumerate(packet))
+                top = max(values(s, packet, "speedup") or [1.0]) * 1.3
                 g += [f"set title '{s}: speedup over scalar'", "unset logscale y", "set ylabel 'x scalar'",
-                      "set yrange [0:*]", f"plot {plots}"]
+                      f"set yrange [0:{top:.2f}]", f"plot {plots}"]
         g.append("unset multiplot")
         script = os.path.join(tmp, "bench.gp")
         with open(script, "w") as f:
