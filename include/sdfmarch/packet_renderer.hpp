@@ -480,41 +480,28 @@ struct StreamPackets : PacketKernel<Scene, Arch> {
     }
     static constexpr unsigned allLanes = (1u << W) - 1u;
 
-    // The primary march as a stream: a lane whose ray is done takes the next
-    // ray at once, so every step works on W live rays until the queue runs out.
-    void marchStream(Rays& r) const {
-        const Vec3<B> ro(ctx.cam.ro);
-        const B omega0(ctx.s.march == MarchMode::Relaxed ? ctx.s.relaxOmega : 1.0f);
-        typename K::MarchLanes m[P];
-        Vec3<B> rd[P];
-        B item[P];
+    // Feeds P packets from a queue of n items until the queue and the lanes
+    // are empty. refill(p, take, fresh, first) loads items first.. into the
+    // lanes `take` of packet p (`fresh` is their mask); step(p, active)
+    // advances packet p one step, stores what its finished lanes found, and
+    // returns them. A lane that finishes is refilled before the next step.
+    template <class Refill, class Step>
+    SDFMARCH_INLINE void runStream(int n, Refill&& refill, Step&& step) const {
         M active[P];
         unsigned free[P];
         forPackets([&](auto pc) SDFMARCH_LAMBDA_INLINE {
-            constexpr int p = decltype(pc)::value;
-            this->startMarch(m[p], B(0.0f));
-            rd[p] = Vec3<B>(B(0.0f), B(0.0f), B(1.0f));
-            item[p] = B(0.0f);
-            active[p] = M(false);
-            free[p] = allLanes;
+            active[decltype(pc)::value] = M(false);
+            free[decltype(pc)::value] = allLanes;
         });
         int next = 0;
         for (;;) {
             unsigned busy = 0;
             forPackets([&](auto pc) SDFMARCH_LAMBDA_INLINE {
                 constexpr int p = decltype(pc)::value;
-                if (free[p] && next < r.n) {  // refill the free lanes from the queue
-                    const unsigned take = L::takeLanes(free[p], r.n - next);
+                if (free[p] && next < n) {
+                    const unsigned take = L::takeLanes(free[p], n - next);
                     const M fresh = L::fromBits(take);
-                    rd[p].x = L::expand(rd[p].x, take, r.rdx + next);
-                    rd[p].y = L::expand(rd[p].y, take, r.rdy + next);
-                    rd[p].z = L::expand(rd[p].z, take, r.rdz + next);
-                    m[p].t = L::expand(m[p].t, take, r.t0 + next);
-                    item[p] = L::expand(item[p], take, r.item + next);
-                    m[p].steps = select(fresh, B(0.0f), m[p].steps);
-                    m[p].prevD = select(fresh, B(0.0f), m[p].prevD);
-                    m[p].stepLen = select(fresh, B(0.0f), m[p].stepLen);
-                    m[p].omega = select(fresh, omega0, m[p].omega);
+                    refill(pc, take, fresh, next);
                     next += __builtin_popcount(take);
                     free[p] &= ~take;
                     active[p] = active[p] || fresh;
@@ -525,17 +512,51 @@ struct StreamPackets : PacketKernel<Scene, Arch> {
             forPackets([&](auto pc) SDFMARCH_LAMBDA_INLINE {
                 constexpr int p = decltype(pc)::value;
                 if (free[p] == allLanes) return;
-                M done;
-                B id;
-                const M hit = this->marchStep(m[p], ro, rd[p], active[p], done, id);
-                const unsigned doneBits = laneBits<Arch>(done);
-                L::scatter(r.t, item[p], doneBits, m[p].t);
-                L::scatter(r.id, item[p], doneBits, select(hit, id, B(-1.0f)));
-                L::scatter(r.steps, item[p], doneBits, m[p].steps);
-                free[p] |= doneBits;
+                const M done = step(pc, active[p]);
+                free[p] |= laneBits<Arch>(done);
                 active[p] = active[p] && !done;
             });
         }
+    }
+
+    // The primary march as a stream: a lane whose ray is done takes the next
+    // ray at once, so every step works on W live rays until the queue runs out.
+    void marchStream(Rays& r) const {
+        const Vec3<B> ro(ctx.cam.ro);
+        const B omega0(ctx.s.march == MarchMode::Relaxed ? ctx.s.relaxOmega : 1.0f);
+        typename K::MarchLanes m[P];
+        Vec3<B> rd[P];
+        B item[P];
+        forPackets([&](auto pc) SDFMARCH_LAMBDA_INLINE {
+            constexpr int p = decltype(pc)::value;
+            this->startMarch(m[p], B(0.0f));
+            rd[p] = Vec3<B>(B(0.0f), B(0.0f), B(1.0f));
+            item[p] = B(0.0f);
+        });
+        auto refill = [&](auto pc, unsigned take, const M& fresh, int first) SDFMARCH_LAMBDA_INLINE {
+            constexpr int p = decltype(pc)::value;
+            rd[p].x = L::expand(rd[p].x, take, r.rdx + first);
+            rd[p].y = L::expand(rd[p].y, take, r.rdy + first);
+            rd[p].z = L::expand(rd[p].z, take, r.rdz + first);
+            m[p].t = L::expand(m[p].t, take, r.t0 + first);
+            item[p] = L::expand(item[p], take, r.item + first);
+            m[p].steps = select(fresh, B(0.0f), m[p].steps);
+            m[p].prevD = select(fresh, B(0.0f), m[p].prevD);
+            m[p].stepLen = select(fresh, B(0.0f), m[p].stepLen);
+            m[p].omega = select(fresh, omega0, m[p].omega);
+        };
+        auto step = [&](auto pc, const M& active) SDFMARCH_LAMBDA_INLINE {
+            constexpr int p = decltype(pc)::value;
+            M done;
+            B id;
+            const M hit = this->marchStep(m[p], ro, rd[p], active, done, id);
+            const unsigned doneBits = laneBits<Arch>(done);
+            L::scatter(r.t, item[p], doneBits, m[p].t);
+            L::scatter(r.id, item[p], doneBits, select(hit, id, B(-1.0f)));
+            L::scatter(r.steps, item[p], doneBits, m[p].steps);
+            return done;
+        };
+        runStream(r.n, refill, step);
     }
 
     // Compacts the hits into a dense queue, with their rays.
@@ -583,57 +604,39 @@ struct StreamPackets : PacketKernel<Scene, Arch> {
         }
     }
 
-    // The shadow march as a stream over the hit queue, P packets side by side.
+    // The shadow march as a stream over the hit queue.
     void shadowStream(Hits& h) const {
         const Vec3<B> lig(ctx.lig);
+        const B mint(ctx.s.shadowMint);
         typename K::ShadowLanes s[P];
         Vec3<B> o[P];
         B item[P];
-        M active[P];
-        unsigned free[P];
         forPackets([&](auto pc) SDFMARCH_LAMBDA_INLINE {
             constexpr int p = decltype(pc)::value;
             this->startShadow(s[p]);
             o[p] = Vec3<B>();
             item[p] = B(0.0f);
-            active[p] = M(false);
-            free[p] = allLanes;
         });
-        const B mint(ctx.s.shadowMint);
-        int next = 0;
-        for (;;) {
-            unsigned busy = 0;
-            forPackets([&](auto pc) SDFMARCH_LAMBDA_INLINE {
-                constexpr int p = decltype(pc)::value;
-                if (free[p] && next < h.n) {
-                    const unsigned take = L::takeLanes(free[p], h.n - next);
-                    const M fresh = L::fromBits(take);
-                    o[p].x = L::expand(o[p].x, take, h.ox + next);
-                    o[p].y = L::expand(o[p].y, take, h.oy + next);
-                    o[p].z = L::expand(o[p].z, take, h.oz + next);
-                    item[p] = L::expand(item[p], take, h.item + next);
-                    s[p].t = select(fresh, mint, s[p].t);
-                    s[p].res = select(fresh, B(1.0f), s[p].res);
-                    s[p].samples = select(fresh, B(0.0f), s[p].samples);
-                    s[p].blocked = s[p].blocked && !fresh;
-                    next += __builtin_popcount(take);
-                    free[p] &= ~take;
-                    active[p] = active[p] || fresh;
-                }
-                busy |= allLanes & ~free[p];
-            });
-            if (!busy) break;
-            forPackets([&](auto pc) SDFMARCH_LAMBDA_INLINE {
-                constexpr int p = decltype(pc)::value;
-                if (free[p] == allLanes) return;
-                const M done = this->shadowStep(s[p], o[p], lig, active[p]);
-                const unsigned doneBits = laneBits<Arch>(done);
-                L::scatter(h.sha, item[p], doneBits, this->shadowValue(s[p]));
-                L::scatter(h.shs, item[p], doneBits, s[p].samples);
-                free[p] |= doneBits;
-                active[p] = active[p] && !done;
-            });
-        }
+        auto refill = [&](auto pc, unsigned take, const M& fresh, int first) SDFMARCH_LAMBDA_INLINE {
+            constexpr int p = decltype(pc)::value;
+            o[p].x = L::expand(o[p].x, take, h.ox + first);
+            o[p].y = L::expand(o[p].y, take, h.oy + first);
+            o[p].z = L::expand(o[p].z, take, h.oz + first);
+            item[p] = L::expand(item[p], take, h.item + first);
+            s[p].t = select(fresh, mint, s[p].t);
+            s[p].res = select(fresh, B(1.0f), s[p].res);
+            s[p].samples = select(fresh, B(0.0f), s[p].samples);
+            s[p].blocked = s[p].blocked && !fresh;
+        };
+        auto step = [&](auto pc, const M& active) SDFMARCH_LAMBDA_INLINE {
+            constexpr int p = decltype(pc)::value;
+            const M done = this->shadowStep(s[p], o[p], lig, active);
+            const unsigned doneBits = laneBits<Arch>(done);
+            L::scatter(h.sha, item[p], doneBits, this->shadowValue(s[p]));
+            L::scatter(h.shs, item[p], doneBits, s[p].samples);
+            return done;
+        };
+        runStream(h.n, refill, step);
     }
 
     // Colours: every ray's miss colour, then the hits' colours from the queue.
