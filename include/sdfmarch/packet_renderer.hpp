@@ -667,6 +667,7 @@ struct StreamPackets : PacketKernel<Scene, Arch> {
     void writePixels(const Tile& tile, const Rays& r, const Hits& h, const RenderTarget& target) const {
         const int spp = ctx.s.aa * ctx.s.aa;
         const unsigned ns = this->normalCount(), nao = this->aoCount();
+        const bool records = wantsRecords(target);
         int base = 0;  // stream index of the block's first ray
         for (int by = tile.y0; by < tile.y1; by += BH)
             for (int bx = tile.x0; bx < tile.x1; bx += BW) {
@@ -676,6 +677,30 @@ struct StreamPackets : PacketKernel<Scene, Arch> {
                 for (int l = 0; l < W; ++l) {
                     const int px = bx + l % BW, py = by + l / BW;
                     if (px >= tile.x1 || py >= tile.y1) continue;
+                    if (!records) {  // colour only: sum the samples, skip the records
+                        float sum[3] = {0.0f, 0.0f, 0.0f};
+                        uint64_t steps = 0, shadowSamples = 0, hits = 0;
+                        for (int s = 0; s < spp; ++s) {
+                            const int q = base + s * lanes + rank;
+                            sum[0] += r.cr[q]; sum[1] += r.cg[q]; sum[2] += r.cb[q];
+                            steps += uint64_t(r.steps[q]);
+                            const int e = r.hitOf[q];
+                            if (e >= 0) {
+                                ++hits;
+                                shadowSamples += uint64_t(h.shs[e]);
+                            }
+                        }
+                        writeColour(ctx, target, px, py, sum, spp);
+                        stats.pixels += 1;
+                        stats.raySamples += uint64_t(spp);
+                        stats.primarySteps += steps;
+                        stats.stage[StagePrimary].samples += steps;
+                        stats.stage[StageNormal].samples += hits * ns;
+                        stats.stage[StageShadow].samples += shadowSamples;
+                        stats.stage[StageAO].samples += hits * nao;
+                        ++rank;
+                        continue;
+                    }
                     PixelAccum acc;
                     for (int s = 0; s < spp; ++s) {
                         const int q = base + s * lanes + rank;

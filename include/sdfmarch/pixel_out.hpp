@@ -25,13 +25,12 @@ inline void accumulate(PixelAccum& acc, const SampleRecord& r) {
     ++acc.count;
 }
 
-// Writes every output the target asks for at pixel (x, y): the average
-// colour, its 8-bit form and the per-pixel channels.
-inline void finishPixel(const FrameContext& ctx, const RenderTarget& tg, int x, int y, const PixelAccum& acc) {
+// Writes the average colour of a pixel's samples (their sum over n) and its
+// 8-bit form at pixel (x, y).
+inline void writeColour(const FrameContext& ctx, const RenderTarget& tg, int x, int y, const float* colorSum, int n) {
     const std::size_t W = std::size_t(ctx.s.width);
-    const std::size_t i = std::size_t(y) * W + std::size_t(x);
     float col[3];
-    for (int k = 0; k < 3; ++k) col[k] = acc.colorSum[k] / float(acc.count);
+    for (int k = 0; k < 3; ++k) col[k] = colorSum[k] / float(n);
     if (tg.rgba8) {
         uint8_t* p = tg.rgba8 + std::size_t(y) * (tg.rgba8Stride ? tg.rgba8Stride : W * 4) + std::size_t(x) * 4;
         p[0] = toByte8(col[0]);
@@ -45,6 +44,21 @@ inline void finishPixel(const FrameContext& ctx, const RenderTarget& tg, int x, 
         p[1] = col[1];
         p[2] = col[2];
     }
+}
+
+// True when the target wants more than colour: per-pixel channels or sample records.
+inline bool wantsRecords(const RenderTarget& tg) {
+    const AovBuffers& a = tg.aov;
+    bool any = tg.samples || a.t || a.normal || a.id || a.albedo || a.shadow || a.ao || a.steps;
+    for (int k = 0; k < StageCount; ++k) any = any || a.samples[k];
+    return any;
+}
+
+// Writes every output the target asks for at pixel (x, y): the average
+// colour, its 8-bit form and the per-pixel channels.
+inline void finishPixel(const FrameContext& ctx, const RenderTarget& tg, int x, int y, const PixelAccum& acc) {
+    writeColour(ctx, tg, x, y, acc.colorSum, acc.count);
+    const std::size_t i = std::size_t(y) * std::size_t(ctx.s.width) + std::size_t(x);
     const AovBuffers& a = tg.aov;
     const SampleRecord& f = acc.first;
     if (a.t) a.t[i] = f.t;
