@@ -39,10 +39,10 @@ SDFMARCH_INLINE Vec3<T> normalizeOrUp(const Vec3<T>& n) {
 template <class Scene, class T>
 SDFMARCH_INLINE Vec3<T> calcNormal(const Scene& scene, const Vec3<T>& p, float normalEps) {
     const float e = 0.5773f * normalEps;
-    T d0 = scene.map(p + Vec3<T>(Float3{e, -e, -e})).d;
-    T d1 = scene.map(p + Vec3<T>(Float3{-e, -e, e})).d;
-    T d2 = scene.map(p + Vec3<T>(Float3{-e, e, -e})).d;
-    T d3 = scene.map(p + Vec3<T>(Float3{e, e, e})).d;
+    T d0 = fieldDistance(scene, p + Vec3<T>(Float3{e, -e, -e}));
+    T d1 = fieldDistance(scene, p + Vec3<T>(Float3{-e, -e, e}));
+    T d2 = fieldDistance(scene, p + Vec3<T>(Float3{-e, e, -e}));
+    T d3 = fieldDistance(scene, p + Vec3<T>(Float3{e, e, e}));
     Vec3<T> n(d0 - d1 - d2 + d3, -d0 - d1 + d2 + d3, -d0 + d1 - d2 + d3);
     return normalizeOrUp(n);
 }
@@ -50,9 +50,9 @@ SDFMARCH_INLINE Vec3<T> calcNormal(const Scene& scene, const Vec3<T>& p, float n
 // Central differences: 6 field samples.
 template <class Scene, class T>
 SDFMARCH_INLINE Vec3<T> calcNormalCentral(const Scene& scene, const Vec3<T>& p, float h) {
-    T dx = scene.map(p + Vec3<T>(Float3{h, 0, 0})).d - scene.map(p - Vec3<T>(Float3{h, 0, 0})).d;
-    T dy = scene.map(p + Vec3<T>(Float3{0, h, 0})).d - scene.map(p - Vec3<T>(Float3{0, h, 0})).d;
-    T dz = scene.map(p + Vec3<T>(Float3{0, 0, h})).d - scene.map(p - Vec3<T>(Float3{0, 0, h})).d;
+    T dx = fieldDistance(scene, p + Vec3<T>(Float3{h, 0, 0})) - fieldDistance(scene, p - Vec3<T>(Float3{h, 0, 0}));
+    T dy = fieldDistance(scene, p + Vec3<T>(Float3{0, h, 0})) - fieldDistance(scene, p - Vec3<T>(Float3{0, h, 0}));
+    T dz = fieldDistance(scene, p + Vec3<T>(Float3{0, 0, h})) - fieldDistance(scene, p - Vec3<T>(Float3{0, 0, h}));
     return normalizeOrUp(Vec3<T>(dx, dy, dz));
 }
 
@@ -72,7 +72,7 @@ SDFMARCH_INLINE T calcAO(const Scene& scene, const FrameContext& ctx, const Vec3
     float sca = 1.0f;
     for (int i = 0; i < ctx.s.aoSamples; ++i) {
         float h = ctx.s.aoStart + ctx.aoStep * float(i);
-        occ += (T(h) - scene.map(p + n * T(h)).d) * T(sca);
+        occ += (T(h) - fieldDistance(scene, p + n * T(h))) * T(sca);
         sca *= ctx.s.aoFalloff;
     }
     return clamp01(T(1.0f) - T(ctx.s.aoStrength) * occ);

@@ -119,7 +119,7 @@ struct PacketKernel {
     }
     // One shadow step (hard or soft, section 6); returns the lanes that are finished.
     SDFMARCH_INLINE M shadowStep(ShadowLanes& s, const Vec3<B>& o, const Vec3<B>& lig, const M& active) const {
-        B h = scene.map(o + lig * s.t).d;
+        B h = fieldDistance(scene, o + lig * s.t);
         stats.stage[StageShadow].laneSlots += W;
         s.samples = s.samples + count(active);
         const B tmax(ctx.s.shadowTmax);

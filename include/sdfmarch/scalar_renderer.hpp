@@ -81,7 +81,7 @@ float calcHardShadow(const Scene& scene, const FrameContext& ctx, const Vec3<flo
                      unsigned& samples) {
     float t = ctx.s.shadowMint;
     for (int i = 0; i < ctx.s.shadowSteps; ++i) {
-        float h = scene.map(o + lig * t).d;
+        float h = fieldDistance(scene, o + lig * t);
         ++samples;
         if (h < ctx.s.shadowHitEps) return 0.0f;
         t += h;
@@ -97,7 +97,7 @@ float calcSoftShadow(const Scene& scene, const FrameContext& ctx, const Vec3<flo
     float res = 1.0f;
     float t = ctx.s.shadowMint;
     for (int i = 0; i < ctx.s.shadowSteps; ++i) {
-        float h = scene.map(o + lig * t).d;
+        float h = fieldDistance(scene, o + lig * t);
         ++samples;
         res = min(res, ctx.s.shadowK * h / t);
         if (res < ctx.s.softStop) break;

@@ -2,6 +2,8 @@
 // The library's scenes. A scene is any type with
 //   template <class T> Dist<T> map(const Vec3<T>& p) const;          // distance, material id
 //   template <class T> Vec3<T> albedoAt(const Vec3<T>& p, const T& id) const;
+// and optionally, for the stages that need no material (normals, shadows, AO),
+//   template <class T> T dist(const Vec3<T>& p) const;               // must equal map(p).d
 // instantiated for T = float by the scalar renderer and for xsimd batches by
 // the packet renderer (see SDFMARCH_PACKET_SCENE in render.hpp).
 #include "sdfmarch/camera.hpp"
@@ -15,15 +17,34 @@ struct HeroScene {
     static constexpr const char* name = "hero";
     static Camera defaultCamera();  // out of line: no ISA-specific copy of it can exist
 
+    // The objects' distances, in id order; map and dist both come from here.
+    template <class T>
+    struct Parts {
+        T ground, blob, torus, capsule;
+    };
+    template <class T>
+    SDFMARCH_INLINE Parts<T> parts(const Vec3<T>& p) const {
+        return {sdPlaneY(p),
+                smin(sdSphere(p - Vec3<T>(Float3{0, 1, 0}), 1.0f),
+                     sdRoundBox(p - Vec3<T>(Float3{1.15f, 0.65f, 0.55f}), Float3{0.55f, 0.55f, 0.55f}, 0.1f), 0.3f),
+                sdTorusY(p - Vec3<T>(Float3{-2.1f, 0.3f, 0.9f}), 0.75f, 0.3f),
+                sdCapsule(p, Float3{2.2f, 0.35f, -1.6f}, Float3{1.4f, 1.6f, -2.3f}, 0.35f)};
+    }
+
     template <class T>
     SDFMARCH_INLINE Dist<T> map(const Vec3<T>& p) const {
-        Dist<T> r{sdPlaneY(p), T(0.0f)};
-        T blob = smin(sdSphere(p - Vec3<T>(Float3{0, 1, 0}), 1.0f),
-                      sdRoundBox(p - Vec3<T>(Float3{1.15f, 0.65f, 0.55f}), Float3{0.55f, 0.55f, 0.55f}, 0.1f), 0.3f);
-        r = opU(r, Dist<T>{blob, T(1.0f)});
-        r = opU(r, Dist<T>{sdTorusY(p - Vec3<T>(Float3{-2.1f, 0.3f, 0.9f}), 0.75f, 0.3f), T(2.0f)});
-        r = opU(r, Dist<T>{sdCapsule(p, Float3{2.2f, 0.35f, -1.6f}, Float3{1.4f, 1.6f, -2.3f}, 0.35f), T(3.0f)});
+        const Parts<T> o = parts(p);
+        Dist<T> r{o.ground, T(0.0f)};
+        r = opU(r, Dist<T>{o.blob, T(1.0f)});
+        r = opU(r, Dist<T>{o.torus, T(2.0f)});
+        r = opU(r, Dist<T>{o.capsule, T(3.0f)});
         return r;
+    }
+    // The distance alone (equal to map(p).d: the union's min without the ids).
+    template <class T>
+    SDFMARCH_INLINE T dist(const Vec3<T>& p) const {
+        const Parts<T> o = parts(p);
+        return min(min(min(o.ground, o.blob), o.torus), o.capsule);
     }
 
     template <class T>
@@ -44,11 +65,16 @@ struct SphereGridScene {
     static Camera defaultCamera();
 
     template <class T>
+    SDFMARCH_INLINE T spheres(const Vec3<T>& p) const {
+        return sdSphere(Vec3<T>(opRep(p.x, 2.0f), p.y - T(0.5f), opRep(p.z, 2.0f)), 0.45f);
+    }
+    template <class T>
     SDFMARCH_INLINE Dist<T> map(const Vec3<T>& p) const {
-        Dist<T> r{sdPlaneY(p), T(0.0f)};
-        Vec3<T> q(opRep(p.x, 2.0f), p.y - T(0.5f), opRep(p.z, 2.0f));
-        r = opU(r, Dist<T>{sdSphere(q, 0.45f), T(1.0f)});
-        return r;
+        return opU(Dist<T>{sdPlaneY(p), T(0.0f)}, Dist<T>{spheres(p), T(1.0f)});
+    }
+    template <class T>
+    SDFMARCH_INLINE T dist(const Vec3<T>& p) const {
+        return min(sdPlaneY(p), spheres(p));
     }
 
     template <class T>
@@ -67,19 +93,30 @@ struct RingsScene {
     static Camera defaultCamera();
 
     template <class T>
-    SDFMARCH_INLINE Dist<T> map(const Vec3<T>& p) const {
-        Dist<T> r{sdPlaneY(p), T(0.0f)};
-        T rings = sdTorusY(p - Vec3<T>(Float3{0, 0.25f, 0}), 2.0f, 0.05f);
+    SDFMARCH_INLINE T rings(const Vec3<T>& p) const {
+        T d = sdTorusY(p - Vec3<T>(Float3{0, 0.25f, 0}), 2.0f, 0.05f);
         for (int i = 1; i < 5; ++i) {
             float fi = float(i);
-            rings = min(rings, sdTorusY(p - Vec3<T>(Float3{0, 0.25f + 0.4f * fi, 0}), 2.0f - 0.38f * fi, 0.05f));
+            d = min(d, sdTorusY(p - Vec3<T>(Float3{0, 0.25f + 0.4f * fi, 0}), 2.0f - 0.38f * fi, 0.05f));
         }
-        r = opU(r, Dist<T>{rings, T(2.0f)});
-        T spokes = sdCapsule(p, Float3{2.0f, 0.25f, 0}, Float3{0.48f, 1.85f, 0}, 0.03f);
-        spokes = min(spokes, sdCapsule(p, Float3{-1.0f, 0.25f, 1.732f}, Float3{-0.24f, 1.85f, 0.416f}, 0.03f));
-        spokes = min(spokes, sdCapsule(p, Float3{-1.0f, 0.25f, -1.732f}, Float3{-0.24f, 1.85f, -0.416f}, 0.03f));
-        r = opU(r, Dist<T>{spokes, T(3.0f)});
+        return d;
+    }
+    template <class T>
+    SDFMARCH_INLINE T spokes(const Vec3<T>& p) const {
+        T d = sdCapsule(p, Float3{2.0f, 0.25f, 0}, Float3{0.48f, 1.85f, 0}, 0.03f);
+        d = min(d, sdCapsule(p, Float3{-1.0f, 0.25f, 1.732f}, Float3{-0.24f, 1.85f, 0.416f}, 0.03f));
+        return min(d, sdCapsule(p, Float3{-1.0f, 0.25f, -1.732f}, Float3{-0.24f, 1.85f, -0.416f}, 0.03f));
+    }
+    template <class T>
+    SDFMARCH_INLINE Dist<T> map(const Vec3<T>& p) const {
+        Dist<T> r{sdPlaneY(p), T(0.0f)};
+        r = opU(r, Dist<T>{rings(p), T(2.0f)});
+        r = opU(r, Dist<T>{spokes(p), T(3.0f)});
         return r;
+    }
+    template <class T>
+    SDFMARCH_INLINE T dist(const Vec3<T>& p) const {
+        return min(min(sdPlaneY(p), rings(p)), spokes(p));
     }
 
     template <class T>

@@ -19,6 +19,19 @@ inline Dist<T> opU(const Dist<T>& a, const Dist<T>& b) {
     return {select(nearer, b.d, a.d), select(nearer, b.id, a.id)};
 }
 
+// The distance alone, where no material is needed (normals, shadows, AO): a
+// scene's dist(p) when it has one (it must equal map(p).d), else map(p).d.
+template <class Scene, class T, class = void>
+struct HasDist : std::false_type {};
+template <class Scene, class T>
+struct HasDist<Scene, T, std::void_t<decltype(std::declval<const Scene&>().dist(std::declval<const Vec3<T>&>()))>>
+    : std::true_type {};
+template <class Scene, class T>
+SDFMARCH_INLINE T fieldDistance(const Scene& scene, const Vec3<T>& p) {
+    if constexpr (HasDist<Scene, T>::value) return scene.dist(p);
+    else return scene.map(p).d;
+}
+
 template <class T> inline T sdSphere(const Vec3<T>& p, float r) { return length(p) - T(r); }
 template <class T> inline T sdPlaneY(const Vec3<T>& p) { return p.y; }
 
