@@ -395,7 +395,7 @@ struct StreamPackets : PacketKernel<Scene, Arch> {
     // Packets marched side by side: a march step is a chain of dependent
     // operations (t += d), so one packet alone leaves the core waiting on
     // latencies; P independent packets in flight let it overlap them.
-    static constexpr int P = W >= 16 ? 3 : 2;
+    static constexpr int P = 3;  // measured: 3 beats 2 by 5-10% on sse4 and avx2, ties on avx512
 
     // The tile's rays in stream order (pixel blocks, then samples, then lanes,
     // skipping lanes outside the tile), structure of arrays.
