@@ -25,6 +25,16 @@ namespace sdfmarch::cli {
 
 namespace {
 
+// A sheet's figures: the cells' work summed, the backend of the last cell.
+void addSheetCell(RenderStats& total, double& seconds, const RenderStats& cell) {
+    total.add(cell);
+    total.isa = cell.isa;
+    total.lanes = cell.lanes;
+    total.threads = cell.threads;
+    seconds += cell.seconds;
+}
+
+
 // ---------------------------------------------------------------- progress
 
 // A progress bar on stderr, drawn only when stderr is a terminal. Tiles finish
@@ -224,11 +234,7 @@ struct StagesCmd {
             s.stages = list[i].stages;
             Framebuffer cell(s.width, s.height, false, false, s.aa);
             const RenderStats st = renderBuiltin(id, cam, s, cell.target(), opt);
-            total.add(st);
-            total.isa = st.isa;
-            total.lanes = st.lanes;
-            total.threads = st.threads;
-            seconds += st.seconds;
+            addSheetCell(total, seconds, st);
             placeCell(sheet, L, int(i), cell, list[i].label);
         }
         writeImage(out, sheet);
@@ -316,11 +322,7 @@ struct MaterialsCmd {
             scene.kind = panels[i].kind;
             Framebuffer cell(s.width, s.height, false, false, s.aa);
             const RenderStats st = render(scene, cam, s, cell.target(), opt);
-            total.add(st);
-            total.isa = st.isa;
-            total.lanes = st.lanes;
-            total.threads = st.threads;
-            seconds += st.seconds;
+            addSheetCell(total, seconds, st);
             placeCell(sheet, L, i, cell, panels[i].label);
         }
         writeImage(out, sheet);
