@@ -123,6 +123,12 @@ std::vector<Case> cases() {
         s.aa = 2;
         add("aa2_37x23", s);
     }
+    {
+        // aa 16: a 32x32 tile holds 262,144 rays, so the stream renders it in 16x16 parts.
+        RenderSettings s = base(23, 13);
+        s.aa = 16;
+        add("aa16_23x13", s);
+    }
     add("size_37x23", base(37, 23));
     add("size_1x1", base(1, 1));
     add("size_5x3", base(5, 3));

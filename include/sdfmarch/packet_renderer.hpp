@@ -733,7 +733,20 @@ struct StreamPackets : PacketKernel<Scene, Arch> {
             }
     }
 
+    // One stream covers at most 64x64 pixels at aa 1..4 (fewer at higher aa),
+    // at most 65,536 rays: scratch stays under 9 MB a thread whatever the
+    // tile size. Pixels do not depend on how the tile is cut.
     void renderTile(const Tile& tile, const RenderTarget& target) const {
+        const int spp = ctx.s.aa * ctx.s.aa;
+        const int side = spp <= 16 ? 64 : (spp <= 64 ? 32 : 16);
+        for (int y = tile.y0; y < tile.y1; y += side)
+            for (int x = tile.x0; x < tile.x1; x += side) {
+                const Tile part{x, y, x + side < tile.x1 ? x + side : tile.x1, y + side < tile.y1 ? y + side : tile.y1};
+                renderStream(part, target);
+            }
+    }
+
+    void renderStream(const Tile& tile, const RenderTarget& target) const {
         const int blocks = ((tile.width() + BW - 1) / BW) * ((tile.height() + BH - 1) / BH);
         Rays r;
         Hits h;
