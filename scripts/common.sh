@@ -5,7 +5,7 @@ set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 BUILD_DIR="${BUILD_DIR:-$ROOT/build}"
 PACKAGES=(cmake g++ make pkg-config libxsimd-dev xtl-dev libopenimageio-dev openimageio-tools libtbb-dev
-          libcli11-dev libgtest-dev libbenchmark-dev gnuplot-nox)
+          libcli11-dev libgtest-dev libbenchmark-dev gnuplot-nox python3 binutils)
 
 missing_packages() {
     local p missing=()
@@ -24,7 +24,7 @@ install_packages() {
         export DEBIAN_FRONTEND=noninteractive
         apt-get update -qq
         # shellcheck disable=SC2086
-        apt-get install -y -qq --no-install-recommends $missing >/dev/null
+        apt-get install -y -qq $missing >/dev/null  # as verified on these machines (with recommends)
     else
         echo "Missing Debian packages. Run as root:" >&2
         echo "  apt-get update && apt-get install -y $missing" >&2
