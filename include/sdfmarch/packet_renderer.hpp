@@ -73,36 +73,48 @@ struct PacketKernel {
         m.omega = B(ctx.s.march == MarchMode::Relaxed ? ctx.s.relaxOmega : 1.0f);
     }
 
+    // The march's settings as batches, made once per loop: kept in locals,
+    // they stay in registers (a load through ctx could alias every store the
+    // loop makes, so the compiler would reload and broadcast them each step).
+    struct MarchConsts {
+        B surfEps, tmax, maxSteps, recover, omegaMax;
+        bool relaxed;
+    };
+    MarchConsts marchConsts() const {
+        return {B(ctx.s.surfEps), B(ctx.s.tmax), B(float(ctx.s.maxSteps)), B(ctx.s.relaxRecover), B(ctx.s.relaxOmega),
+                ctx.s.march == MarchMode::Relaxed};
+    }
+
     // One sphere-tracing step on the active lanes (plain, or relaxed as in
     // scalar::marchRelaxed). Returns the lanes that hit now and, in `done`, the
     // lanes that are finished (hit or miss); `id` takes the sample's material.
-    SDFMARCH_INLINE M marchStep(MarchLanes& m, const Vec3<B>& ro, const Vec3<B>& rd, const M& active, M& done, B& id) const {
+    // `slots` counts the lanes evaluated.
+    SDFMARCH_INLINE M marchStep(const MarchConsts& c, MarchLanes& m, const Vec3<B>& ro, const Vec3<B>& rd,
+                                const M& active, M& done, B& id, uint64_t& slots) const {
         Dist<B> h = scene.map(ro + rd * m.t);
-        stats.stage[StagePrimary].laneSlots += W;
+        slots += W;
         m.steps = m.steps + count(active);
-        const B tmax(ctx.s.tmax);
         M hit, go;
-        if (ctx.s.march == MarchMode::Plain) {
-            hit = active && (h.d < B(ctx.s.surfEps) * m.t);
+        if (!c.relaxed) {
+            hit = active && (h.d < c.surfEps * m.t);
             go = active && !hit;
             m.t = select(go, m.t + h.d, m.t);
         } else {
             const M relaxing = m.omega > B(1.0f);
             const M fail = active && relaxing && ((h.d < B(0.0f)) || (h.d + m.prevD < m.stepLen));
             const M ok = active && !fail;
-            hit = ok && (h.d < B(ctx.s.surfEps) * m.t);
+            hit = ok && (h.d < c.surfEps * m.t);
             go = ok && !hit;
             B step = m.omega * h.d;
-            step = select(relaxing && (m.t + step > tmax), h.d, step);
+            step = select(relaxing && (m.t + step > c.tmax), h.d, step);
             const B tBack = m.t - m.stepLen + m.prevD;
             m.t = select(fail, tBack, select(go, m.t + step, m.t));
             m.stepLen = select(fail, m.prevD, select(go, step, m.stepLen));
             m.prevD = select(go, h.d, m.prevD);
-            m.omega = select(fail, B(1.0f),
-                             select(go, min(m.omega + B(ctx.s.relaxRecover), B(ctx.s.relaxOmega)), m.omega));
+            m.omega = select(fail, B(1.0f), select(go, min(m.omega + c.recover, c.omegaMax), m.omega));
         }
         id = h.id;
-        done = hit || (go && (m.t > tmax)) || (active && !hit && (m.steps >= B(float(ctx.s.maxSteps))));
+        done = hit || (go && (m.t > c.tmax)) || (active && !hit && (m.steps >= c.maxSteps));
         return hit;
     }
 
@@ -117,27 +129,37 @@ struct PacketKernel {
         s.samples = B(0.0f);
         s.blocked = M(false);
     }
+    // The shadow march's settings as batches, made once per loop (see MarchConsts).
+    struct ShadowConsts {
+        B tmax, hitEps, k, stop, stepMin, stepMax, maxSteps;
+        bool hard;
+    };
+    ShadowConsts shadowConsts() const {
+        return {B(ctx.s.shadowTmax), B(ctx.s.shadowHitEps), B(ctx.s.shadowK), B(ctx.s.softStop), B(ctx.s.softStepMin),
+                B(ctx.s.softStepMax), B(float(ctx.s.shadowSteps)), ctx.s.stages.shadows == ShadowMode::Hard};
+    }
+
     // One shadow step (hard or soft, section 6); returns the lanes that are finished.
-    SDFMARCH_INLINE M shadowStep(ShadowLanes& s, const Vec3<B>& o, const Vec3<B>& lig, const M& active) const {
+    SDFMARCH_INLINE M shadowStep(const ShadowConsts& c, ShadowLanes& s, const Vec3<B>& o, const Vec3<B>& lig,
+                                 const M& active, uint64_t& slots) const {
         B h = fieldDistance(scene, o + lig * s.t);
-        stats.stage[StageShadow].laneSlots += W;
+        slots += W;
         s.samples = s.samples + count(active);
-        const B tmax(ctx.s.shadowTmax);
         M stop;
-        if (ctx.s.stages.shadows == ShadowMode::Hard) {
-            const M nowBlocked = active && (h < B(ctx.s.shadowHitEps));
+        if (c.hard) {
+            const M nowBlocked = active && (h < c.hitEps);
             s.blocked = s.blocked || nowBlocked;
             const M go = active && !nowBlocked;
             s.t = select(go, s.t + h, s.t);
-            stop = nowBlocked || (go && (s.t > tmax));
+            stop = nowBlocked || (go && (s.t > c.tmax));
         } else {
-            s.res = select(active, min(s.res, B(ctx.s.shadowK) * h / s.t), s.res);
-            const M dark = active && (s.res < B(ctx.s.softStop));
+            s.res = select(active, min(s.res, c.k * h / s.t), s.res);
+            const M dark = active && (s.res < c.stop);
             const M go = active && !dark;
-            s.t = select(go, s.t + clamp(h, ctx.s.softStepMin, ctx.s.softStepMax), s.t);
-            stop = dark || (go && (s.t > tmax));
+            s.t = select(go, s.t + min(max(h, c.stepMin), c.stepMax), s.t);
+            stop = dark || (go && (s.t > c.tmax));
         }
-        return stop || (active && (s.samples >= B(float(ctx.s.shadowSteps))));
+        return stop || (active && (s.samples >= c.maxSteps));
     }
     SDFMARCH_INLINE B shadowValue(const ShadowLanes& s) const {
         if (ctx.s.stages.shadows == ShadowMode::Hard) return select(s.blocked, B(0.0f), B(1.0f));
@@ -236,13 +258,16 @@ struct PlainPackets : PacketKernel<Scene, Arch> {
         this->startMarch(m, t0);
         M active = valid, hit(false);
         B hitId(-1.0f), id;
+        const typename K::MarchConsts mc = this->marchConsts();
+        uint64_t slots = 0;
         while (any(active)) {
             M done;
-            const M nowHit = this->marchStep(m, ro, rd, active, done, id);
+            const M nowHit = this->marchStep(mc, m, ro, rd, active, done, id, slots);
             hitId = select(nowHit, id, hitId);
             hit = hit || nowHit;
             active = active && !done;
         }
+        stats.stage[StagePrimary].laneSlots += slots;
 
         Vec3<B> col = this->missColor(rd, m.steps), n, alb;
         B sha(1.0f), ao(1.0f);
@@ -254,7 +279,10 @@ struct PlainPackets : PacketKernel<Scene, Arch> {
             if (ctx.needShadow) {
                 const Vec3<B> o = p + n * B(s.shadowOffset), lig(ctx.lig);
                 M act = hit;
-                while (any(act)) act = act && !this->shadowStep(sl, o, lig, act);
+                const typename K::ShadowConsts sc = this->shadowConsts();
+                uint64_t shadowSlots = 0;
+                while (any(act)) act = act && !this->shadowStep(sc, sl, o, lig, act, shadowSlots);
+                stats.stage[StageShadow].laneSlots += shadowSlots;
                 sha = this->shadowValue(sl);
             }
             col = vselect(hit, this->hitColor(n, rd, alb, sha, ao, m.t, m.steps), col);
@@ -545,11 +573,13 @@ struct StreamPackets : PacketKernel<Scene, Arch> {
             m[p].stepLen = select(fresh, B(0.0f), m[p].stepLen);
             m[p].omega = select(fresh, omega0, m[p].omega);
         };
+        const typename K::MarchConsts mc = this->marchConsts();
+        uint64_t slots = 0;
         auto step = [&](auto pc, const M& active) SDFMARCH_LAMBDA_INLINE {
             constexpr int p = decltype(pc)::value;
             M done;
             B id;
-            const M hit = this->marchStep(m[p], ro, rd[p], active, done, id);
+            const M hit = this->marchStep(mc, m[p], ro, rd[p], active, done, id, slots);
             const unsigned doneBits = laneBits<Arch>(done);
             L::scatter(r.t, item[p], doneBits, m[p].t);
             L::scatter(r.id, item[p], doneBits, select(hit, id, B(-1.0f)));
@@ -557,6 +587,7 @@ struct StreamPackets : PacketKernel<Scene, Arch> {
             return done;
         };
         runStream(r.n, refill, step);
+        stats.stage[StagePrimary].laneSlots += slots;
     }
 
     // Compacts the hits into a dense queue, with their rays.
@@ -628,15 +659,18 @@ struct StreamPackets : PacketKernel<Scene, Arch> {
             s[p].samples = select(fresh, B(0.0f), s[p].samples);
             s[p].blocked = s[p].blocked && !fresh;
         };
+        const typename K::ShadowConsts sc = this->shadowConsts();
+        uint64_t slots = 0;
         auto step = [&](auto pc, const M& active) SDFMARCH_LAMBDA_INLINE {
             constexpr int p = decltype(pc)::value;
-            const M done = this->shadowStep(s[p], o[p], lig, active);
+            const M done = this->shadowStep(sc, s[p], o[p], lig, active, slots);
             const unsigned doneBits = laneBits<Arch>(done);
             L::scatter(h.sha, item[p], doneBits, this->shadowValue(s[p]));
             L::scatter(h.shs, item[p], doneBits, s[p].samples);
             return done;
         };
         runStream(h.n, refill, step);
+        stats.stage[StageShadow].laneSlots += slots;
     }
 
     // Colours: every ray's miss colour, then the hits' colours from the queue.
