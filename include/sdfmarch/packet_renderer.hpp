@@ -702,6 +702,7 @@ struct StreamPackets : PacketKernel<Scene, Arch> {
         const int spp = ctx.s.aa * ctx.s.aa;
         const unsigned ns = this->normalCount(), nao = this->aoCount();
         const bool records = wantsRecords(target);
+        uint64_t pixels = 0, steps = 0, hits = 0, shadowSamples = 0;  // colour-only cost, summed here once
         int base = 0;  // stream index of the block's first ray
         for (int by = tile.y0; by < tile.y1; by += BH)
             for (int bx = tile.x0; bx < tile.x1; bx += BW) {
@@ -713,7 +714,6 @@ struct StreamPackets : PacketKernel<Scene, Arch> {
                     if (px >= tile.x1 || py >= tile.y1) continue;
                     if (!records) {  // colour only: sum the samples, skip the records
                         float sum[3] = {0.0f, 0.0f, 0.0f};
-                        uint64_t steps = 0, shadowSamples = 0, hits = 0;
                         for (int s = 0; s < spp; ++s) {
                             const int q = base + s * lanes + rank;
                             sum[0] += r.cr[q]; sum[1] += r.cg[q]; sum[2] += r.cb[q];
@@ -725,13 +725,7 @@ struct StreamPackets : PacketKernel<Scene, Arch> {
                             }
                         }
                         writeColour(ctx, target, px, py, sum, spp);
-                        stats.pixels += 1;
-                        stats.raySamples += uint64_t(spp);
-                        stats.primarySteps += steps;
-                        stats.stage[StagePrimary].samples += steps;
-                        stats.stage[StageNormal].samples += hits * ns;
-                        stats.stage[StageShadow].samples += shadowSamples;
-                        stats.stage[StageAO].samples += hits * nao;
+                        ++pixels;
                         ++rank;
                         continue;
                     }
@@ -765,6 +759,13 @@ struct StreamPackets : PacketKernel<Scene, Arch> {
                 }
                 base += lanes * spp;
             }
+        stats.pixels += pixels;
+        stats.raySamples += pixels * uint64_t(spp);
+        stats.primarySteps += steps;
+        stats.stage[StagePrimary].samples += steps;
+        stats.stage[StageNormal].samples += hits * ns;
+        stats.stage[StageShadow].samples += shadowSamples;
+        stats.stage[StageAO].samples += hits * nao;
     }
 
     // One stream covers at most 64x64 pixels at aa 1..4 (fewer at higher aa),

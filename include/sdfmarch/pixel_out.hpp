@@ -30,7 +30,7 @@ inline void accumulate(PixelAccum& acc, const SampleRecord& r) {
 inline void writeColour(const FrameContext& ctx, const RenderTarget& tg, int x, int y, const float* colorSum, int n) {
     const std::size_t W = std::size_t(ctx.s.width);
     float col[3];
-    for (int k = 0; k < 3; ++k) col[k] = colorSum[k] / float(n);
+    for (int k = 0; k < 3; ++k) col[k] = n == 1 ? colorSum[k] : colorSum[k] / float(n);  // x / 1 == x
     if (tg.rgba8) {
         uint8_t* p = tg.rgba8 + std::size_t(y) * (tg.rgba8Stride ? tg.rgba8Stride : W * 4) + std::size_t(x) * 4;
         p[0] = toByte8(col[0]);
