@@ -383,17 +383,18 @@ struct LaneOps {
         }
     }
 
-    // base[index[l]] = v[l] on the lanes of `bits` (indices carried as floats).
-    // A few lanes finish per step, so a loop over them beats a hardware scatter
-    // (microcoded and slow on some AVX-512 cores).
-    static void scatter(float* base, const B& index, unsigned bits, const B& v) {
+    // dst[k][index[l]] = v[k][l] on the lanes of `bits` (indices carried as
+    // floats), for K arrays at once. A few lanes finish per step, so a loop
+    // over them beats a hardware scatter (microcoded and slow on some cores).
+    template <int K>
+    static void scatter(float* const (&dst)[K], const B& index, unsigned bits, const B (&v)[K]) {
         if (!bits) return;
-        alignas(64) float iv[W], vv[W];
+        alignas(64) float iv[W], vv[K][W];
         index.store_aligned(iv);
-        v.store_aligned(vv);
+        for (int k = 0; k < K; ++k) v[k].store_aligned(vv[k]);
         for (; bits; bits &= bits - 1) {
-            const int l = __builtin_ctz(bits);
-            base[int(iv[l])] = vv[l];
+            const int l = __builtin_ctz(bits), i = int(iv[l]);
+            for (int k = 0; k < K; ++k) dst[k][i] = vv[k][l];
         }
     }
 
@@ -580,10 +581,7 @@ struct StreamPackets : PacketKernel<Scene, Arch> {
             M done;
             B id;
             const M hit = this->marchStep(mc, m[p], ro, rd[p], active, done, id, slots);
-            const unsigned doneBits = laneBits<Arch>(done);
-            L::scatter(r.t, item[p], doneBits, m[p].t);
-            L::scatter(r.id, item[p], doneBits, select(hit, id, B(-1.0f)));
-            L::scatter(r.steps, item[p], doneBits, m[p].steps);
+            L::scatter({r.t, r.id, r.steps}, item[p], laneBits<Arch>(done), {m[p].t, select(hit, id, B(-1.0f)), m[p].steps});
             return done;
         };
         runStream(r.n, refill, step);
@@ -664,9 +662,7 @@ struct StreamPackets : PacketKernel<Scene, Arch> {
         auto step = [&](auto pc, const M& active) SDFMARCH_LAMBDA_INLINE {
             constexpr int p = decltype(pc)::value;
             const M done = this->shadowStep(sc, s[p], o[p], lig, active, slots);
-            const unsigned doneBits = laneBits<Arch>(done);
-            L::scatter(h.sha, item[p], doneBits, this->shadowValue(s[p]));
-            L::scatter(h.shs, item[p], doneBits, s[p].samples);
+            L::scatter({h.sha, h.shs}, item[p], laneBits<Arch>(done), {this->shadowValue(s[p]), s[p].samples});
             return done;
         };
         runStream(h.n, refill, step);
