@@ -52,7 +52,6 @@ FrameContext makeFrameContext(const Camera& cam, const RenderSettings& s) {
     c.needShadow = beauty && s.stages.shadows != ShadowMode::Off;
     c.needAO = beauty && s.stages.ao;
     c.needNormal = s.view == View::Normals || (beauty && (s.stages.lit() || c.needShadow || c.needAO));
-    c.shade = beauty;
     return c;
 }
 

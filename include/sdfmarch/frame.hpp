@@ -12,7 +12,7 @@ struct FrameContext {
     float aoStep = 0;      // distance between AO samples
     // Which stages run: derived from the view and the stage switches only,
     // never from the outputs asked for, so every backend does the same work.
-    bool needNormal = false, needShadow = false, needAO = false, shade = false;
+    bool needNormal = false, needShadow = false, needAO = false;
     PacketMode packets = PacketMode::Stream;  // copied from the render options
 };
 
