@@ -211,6 +211,17 @@ struct Frame {
     RenderStats render() const { return renderBuiltin(c.scene, cam, s, target, opt); }
 };
 
+// Renders the frame until at least g_refMinTime seconds have passed.
+Timing timeFrame(Frame& f) {
+    Timing t;
+    do {
+        const Clock::time_point a = Clock::now();
+        f.render();
+        t.add(seconds(a, Clock::now()));
+    } while (t.seconds < g_refMinTime);
+    return t;
+}
+
 // The frame time of `rc` (see History): from its own benchmark if that ran
 // earlier in this process, else measured here (when a filter left it out).
 double referenceSeconds(const RenderCase& rc) {
@@ -218,13 +229,7 @@ double referenceSeconds(const RenderCase& rc) {
     auto it = g_timings.find(key);
     if (it != g_timings.end() && !it->second.empty()) return it->second.best();
     Frame f(rc);
-    Timing t;
-    do {
-        const Clock::time_point a = Clock::now();
-        f.render();
-        t.add(seconds(a, Clock::now()));
-    } while (t.seconds < g_refMinTime);
-    g_timings[key].calls.push_back(t);
+    g_timings[key].calls.push_back(timeFrame(f));
     return g_timings[key].best();
 }
 
@@ -251,12 +256,7 @@ double oneThreadPerCore(const RenderCase& one, double& slowest) {
             CPU_SET(c, &only);
             sched_setaffinity(0, sizeof(only), &only);
         }
-        Timing t;
-        do {
-            const Clock::time_point a = Clock::now();
-            f.render();
-            t.add(seconds(a, Clock::now()));
-        } while (t.seconds < g_refMinTime);
+        const Timing t = timeFrame(f);
         fastest = fastest == 0 ? t.mean() : std::min(fastest, t.mean());
         slowest = std::max(slowest, t.mean());
     }
