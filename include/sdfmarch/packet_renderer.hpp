@@ -89,13 +89,16 @@ struct PacketKernel {
     // scalar::marchRelaxed). Returns the lanes that hit now and, in `done`, the
     // lanes that are finished (hit or miss); `id` takes the sample's material.
     // `slots` counts the lanes evaluated.
+    // Relaxed is a template parameter so that the plain march keeps none of the
+    // relaxed state alive: with three packets in flight, registers are scarce.
+    template <bool Relaxed>
     SDFMARCH_INLINE M marchStep(const MarchConsts& c, MarchLanes& m, const Vec3<B>& ro, const Vec3<B>& rd,
                                 const M& active, M& done, B& id, uint64_t& slots) const {
         Dist<B> h = scene.map(ro + rd * m.t);
         slots += W;
         m.steps = m.steps + count(active);
         M hit, go;
-        if (!c.relaxed) {
+        if constexpr (!Relaxed) {
             hit = active && (h.d < c.surfEps * m.t);
             go = active && !hit;
             m.t = select(go, m.t + h.d, m.t);
@@ -260,13 +263,17 @@ struct PlainPackets : PacketKernel<Scene, Arch> {
         B hitId(-1.0f), id;
         const typename K::MarchConsts mc = this->marchConsts();
         uint64_t slots = 0;
-        while (any(active)) {
-            M done;
-            const M nowHit = this->marchStep(mc, m, ro, rd, active, done, id, slots);
-            hitId = select(nowHit, id, hitId);
-            hit = hit || nowHit;
-            active = active && !done;
-        }
+        auto march = [&](auto relaxed) SDFMARCH_LAMBDA_INLINE {
+            while (any(active)) {
+                M done;
+                const M nowHit = this->template marchStep<decltype(relaxed)::value>(mc, m, ro, rd, active, done, id, slots);
+                hitId = select(nowHit, id, hitId);
+                hit = hit || nowHit;
+                active = active && !done;
+            }
+        };
+        if (mc.relaxed) march(std::true_type{});
+        else march(std::false_type{});
         stats.stage[StagePrimary].laneSlots += slots;
 
         Vec3<B> col = this->missColor(rd, m.steps), n, alb;
@@ -334,20 +341,38 @@ struct LaneOps {
     using M = xsimd::batch_bool<float, Arch>;
     static constexpr int W = int(B::size);
 
-    // Lane order tables for masks of W bits: entry[m][l] = rank of lane l among the set bits of m.
+    // Lane order tables for masks of W bits (AVX2 and SSE4; AVX-512 has the
+    // instructions): expand[m][l] = rank of lane l among the set bits of m,
+    // compress[m][k] = the lane of the k-th set bit of m.
     struct Table {
-        alignas(64) int32_t idx[1u << (W < 16 ? W : 1)][W < 16 ? W : 1];
+        static constexpr unsigned N = W < 16 ? W : 1;
+        alignas(64) int32_t expand[1u << N][N];
+        alignas(64) int32_t compress[1u << N][N];
         Table() {
             if constexpr (W < 16)
                 for (unsigned m = 0; m < (1u << W); ++m) {
                     int rank = 0;
-                    for (int l = 0; l < W; ++l) idx[m][l] = (m >> l) & 1u ? rank++ : 0;
+                    for (int l = 0; l < W; ++l) expand[m][l] = compress[m][l] = 0;
+                    for (int l = 0; l < W; ++l)
+                        if ((m >> l) & 1u) {
+                            compress[m][rank] = l;
+                            expand[m][l] = rank++;
+                        }
                 }
         }
     };
     static const Table& table() {
         static const Table t;
         return t;
+    }
+
+    // SSE4 has no variable dword permute: dword indices become a byte shuffle control, 4*i + (0,1,2,3).
+    static __m128 permute4(const __m128& v, const int32_t* idx4) {
+        const __m128i idx = _mm_load_si128(reinterpret_cast<const __m128i*>(idx4));
+        const __m128i bytes = _mm_add_epi8(_mm_shuffle_epi8(_mm_slli_epi32(idx, 2),
+                                                            _mm_setr_epi8(0, 0, 0, 0, 4, 4, 4, 4, 8, 8, 8, 8, 12, 12, 12, 12)),
+                                           _mm_setr_epi8(0, 1, 2, 3, 0, 1, 2, 3, 0, 1, 2, 3, 0, 1, 2, 3));
+        return _mm_castsi128_ps(_mm_shuffle_epi8(_mm_castps_si128(v), bytes));
     }
 
     static M fromBits(unsigned bits) {
@@ -369,45 +394,54 @@ struct LaneOps {
             // A plain load and the register form: the memory form is microcoded on some cores.
             return B(_mm512_mask_expand_ps(old, __mmask16(bits), _mm512_loadu_ps(src)));
         } else if constexpr (W == 8) {
-            const __m256i idx = _mm256_load_si256(reinterpret_cast<const __m256i*>(table().idx[bits]));
+            const __m256i idx = _mm256_load_si256(reinterpret_cast<const __m256i*>(table().expand[bits]));
             const __m256 v = _mm256_permutevar8x32_ps(_mm256_loadu_ps(src), idx);
             return B(_mm256_blendv_ps(old, v, typename M::register_type(fromBits(bits))));
         } else {
-            const __m128i idx = _mm_load_si128(reinterpret_cast<const __m128i*>(table().idx[bits]));
-            // dword indices to byte shuffle control: 4*i + (0,1,2,3)
-            const __m128i bytes = _mm_add_epi8(_mm_shuffle_epi8(_mm_slli_epi32(idx, 2),
-                                                                _mm_setr_epi8(0, 0, 0, 0, 4, 4, 4, 4, 8, 8, 8, 8, 12, 12, 12, 12)),
-                                               _mm_setr_epi8(0, 1, 2, 3, 0, 1, 2, 3, 0, 1, 2, 3, 0, 1, 2, 3));
-            const __m128 v = _mm_castsi128_ps(_mm_shuffle_epi8(_mm_castps_si128(_mm_loadu_ps(src)), bytes));
+            const __m128 v = permute4(_mm_loadu_ps(src), table().expand[bits]);
             return B(_mm_blendv_ps(old, v, typename M::register_type(fromBits(bits))));
         }
     }
 
-    // dst[k][index[l]] = v[k][l] on the lanes of `bits` (indices carried as
-    // floats), for K arrays at once. A few lanes finish per step, so a loop
-    // over them beats a hardware scatter (microcoded and slow on some cores).
-    template <int K>
-    static void scatter(float* const (&dst)[K], const B& index, unsigned bits, const B (&v)[K]) {
-        if (!bits) return;
-        alignas(64) float iv[W], vv[K][W];
-        index.store_aligned(iv);
-        for (int k = 0; k < K; ++k) v[k].store_aligned(vv[k]);
-        for (; bits; bits &= bits - 1) {
-            const int l = __builtin_ctz(bits), i = int(iv[l]);
-            for (int k = 0; k < K; ++k) dst[k][i] = vv[k][l];
+    // The lanes of `bits` of v, in lane order, in the lowest lanes (the others unspecified).
+    static B compress(const B& v, unsigned bits) {
+        if constexpr (W == 16) {
+            return B(_mm512_maskz_compress_ps(__mmask16(bits), v));  // register form (the store form is microcoded)
+        } else if constexpr (W == 8) {
+            const __m256i idx = _mm256_load_si256(reinterpret_cast<const __m256i*>(table().compress[bits]));
+            return B(_mm256_permutevar8x32_ps(v, idx));
+        } else {
+            return B(permute4(v, table().compress[bits]));
         }
+    }
+
+    // Appends the lanes of `bits` of every v[k], in lane order, to log[k] at
+    // `at`, without a branch: a whole vector is stored (logs are padded by W)
+    // and the caller advances `at` by the number of lanes. Lanes finish at
+    // random, so a branch on them would be mispredicted about every other step.
+    template <int K>
+    static SDFMARCH_INLINE void append(float* const (&log)[K], int at, unsigned bits, const B (&v)[K]) {
+        for (int k = 0; k < K; ++k) compress(v[k], bits).store_unaligned(log[k] + at);
     }
 
     // The free lanes a refill takes: all of them, or the lowest `left` at the queue's end.
     static unsigned takeLanes(unsigned freeBits, int left) {
+#if defined(__BMI2__)
+        const int k = __builtin_popcount(freeBits);
+        return lowestBits(freeBits, k < left ? k : left);
+#endif
         return __builtin_popcount(freeBits) <= left ? freeBits : lowestBits(freeBits, left);
     }
 
     // The lowest `n` set bits of `bits`.
     static unsigned lowestBits(unsigned bits, int n) {
+#if defined(__BMI2__)
+        return n >= 32 ? bits : _pdep_u32((1u << n) - 1u, bits);
+#else
         unsigned out = 0;
         for (; bits && n > 0; --n, bits &= bits - 1) out |= bits & (0u - bits);
         return out;
+#endif
     }
 };
 
@@ -433,6 +467,7 @@ struct StreamPackets : PacketKernel<Scene, Arch> {
         float *rdx, *rdy, *rdz, *t0, *item;   // camera ray; item[i] = i
         float *t, *id, *steps;                 // primary march result (id -1: miss)
         float *cr, *cg, *cb;                   // final colour
+        float *logItem, *logT, *logId, *logSteps;  // march results in the order rays finished
         int* hitOf;                            // index in the hit queue, -1 for a miss
     };
     // Dense queue of hits: what shading needs, copied out of the rays once.
@@ -440,15 +475,18 @@ struct StreamPackets : PacketKernel<Scene, Arch> {
         int n = 0;
         int* ray;
         float *item, *rdx, *rdy, *rdz, *t, *id, *steps, *ox, *oy, *oz, *nx, *ny, *nz, *ar, *ag, *ab, *ao, *sha, *shs;
+        float *logItem, *logSha, *logShs;  // shadow results in the order shadow rays finished
     };
 
     static std::size_t roundUp(std::size_t v) { return (v + std::size_t(W) - 1) / std::size_t(W) * std::size_t(W); }
 
     void allocate(int nRays, Rays& r, Hits& h) const {
         const std::size_t n = roundUp(std::size_t(nRays)) + std::size_t(W);  // padded for full loads
-        float** rayPtrs[] = {&r.rdx, &r.rdy, &r.rdz, &r.t0, &r.item, &r.t, &r.id, &r.steps, &r.cr, &r.cg, &r.cb};
+        float** rayPtrs[] = {&r.rdx, &r.rdy, &r.rdz, &r.t0, &r.item, &r.t, &r.id, &r.steps, &r.cr, &r.cg, &r.cb,
+                             &r.logItem, &r.logT, &r.logId, &r.logSteps};
         float** hitPtrs[] = {&h.item, &h.rdx, &h.rdy, &h.rdz, &h.t, &h.id, &h.steps, &h.ox, &h.oy, &h.oz,
-                             &h.nx, &h.ny, &h.nz, &h.ar, &h.ag, &h.ab, &h.ao, &h.sha, &h.shs};
+                             &h.nx, &h.ny, &h.nz, &h.ar, &h.ag, &h.ab, &h.ao, &h.sha, &h.shs,
+                             &h.logItem, &h.logSha, &h.logShs};
         const std::size_t arrays = sizeof(rayPtrs) / sizeof(rayPtrs[0]) + sizeof(hitPtrs) / sizeof(hitPtrs[0]) + 2;
         float* mem = threadScratch(n * arrays);
         std::size_t k = 0;
@@ -512,22 +550,30 @@ struct StreamPackets : PacketKernel<Scene, Arch> {
     // Feeds P packets from a queue of n items until the queue and the lanes
     // are empty. refill(p, take, fresh, first) loads items first.. into the
     // lanes `take` of packet p (`fresh` is their mask); step(p, active)
-    // advances packet p one step, stores what its finished lanes found, and
-    // returns them. A lane that finishes is refilled before the next step.
-    template <class Refill, class Step>
-    SDFMARCH_INLINE void runStream(int n, Refill&& refill, Step&& step) const {
+    // advances packet p one step and returns the lanes that finished;
+    // retire(p, bits) records what the finished lanes `bits` of packet p found.
+    // A lane that finishes is refilled before the next step. Finished lanes
+    // keep their state (steps only change active lanes), so they are retired
+    // just before they are refilled, and the rest at the end: retiring inside
+    // the refill's branch costs nothing on the steps where no lane finished
+    // (about half of them), where an unconditional retire would.
+    template <class Refill, class Step, class Retire>
+    SDFMARCH_INLINE void runStream(int n, Refill&& refill, Step&& step, Retire&& retire) const {
         M active[P];
-        unsigned free[P];
+        unsigned free[P], finished[P];
         forPackets([&](auto pc) SDFMARCH_LAMBDA_INLINE {
             active[decltype(pc)::value] = M(false);
             free[decltype(pc)::value] = allLanes;
+            finished[decltype(pc)::value] = 0;
         });
         int next = 0;
         for (;;) {
             unsigned busy = 0;
             forPackets([&](auto pc) SDFMARCH_LAMBDA_INLINE {
                 constexpr int p = decltype(pc)::value;
-                if (free[p] && next < n) {
+                if (free[p] && next < n) {  // refilling on every step without this test is slower
+                    retire(pc, finished[p]);
+                    finished[p] = 0;
                     const unsigned take = L::takeLanes(free[p], n - next);
                     const M fresh = L::fromBits(take);
                     refill(pc, take, fresh, next);
@@ -542,25 +588,29 @@ struct StreamPackets : PacketKernel<Scene, Arch> {
                 constexpr int p = decltype(pc)::value;
                 if (free[p] == allLanes) return;
                 const M done = step(pc, active[p]);
-                free[p] |= laneBits<Arch>(done);
+                const unsigned bits = laneBits<Arch>(done);
+                free[p] |= bits;
+                finished[p] |= bits;
                 active[p] = active[p] && !done;
             });
         }
+        forPackets([&](auto pc) SDFMARCH_LAMBDA_INLINE { retire(pc, finished[decltype(pc)::value]); });
     }
 
     // The primary march as a stream: a lane whose ray is done takes the next
     // ray at once, so every step works on W live rays until the queue runs out.
+    template <bool Relaxed>
     void marchStream(Rays& r) const {
         const Vec3<B> ro(ctx.cam.ro);
         const B omega0(ctx.s.march == MarchMode::Relaxed ? ctx.s.relaxOmega : 1.0f);
         typename K::MarchLanes m[P];
         Vec3<B> rd[P];
-        B item[P];
+        B item[P], hitId[P];  // hitId: the material of the lane's hit, -1 until it hits
         forPackets([&](auto pc) SDFMARCH_LAMBDA_INLINE {
             constexpr int p = decltype(pc)::value;
             this->startMarch(m[p], B(0.0f));
             rd[p] = Vec3<B>(B(0.0f), B(0.0f), B(1.0f));
-            item[p] = B(0.0f);
+            item[p] = hitId[p] = B(0.0f);
         });
         auto refill = [&](auto pc, unsigned take, const M& fresh, int first) SDFMARCH_LAMBDA_INLINE {
             constexpr int p = decltype(pc)::value;
@@ -570,22 +620,37 @@ struct StreamPackets : PacketKernel<Scene, Arch> {
             m[p].t = L::expand(m[p].t, take, r.t0 + first);
             item[p] = L::expand(item[p], take, r.item + first);
             m[p].steps = select(fresh, B(0.0f), m[p].steps);
-            m[p].prevD = select(fresh, B(0.0f), m[p].prevD);
-            m[p].stepLen = select(fresh, B(0.0f), m[p].stepLen);
-            m[p].omega = select(fresh, omega0, m[p].omega);
+            hitId[p] = select(fresh, B(-1.0f), hitId[p]);
+            if constexpr (Relaxed) {
+                m[p].prevD = select(fresh, B(0.0f), m[p].prevD);
+                m[p].stepLen = select(fresh, B(0.0f), m[p].stepLen);
+                m[p].omega = select(fresh, omega0, m[p].omega);
+            }
         };
         const typename K::MarchConsts mc = this->marchConsts();
         uint64_t slots = 0;
+        int logged = 0;
         auto step = [&](auto pc, const M& active) SDFMARCH_LAMBDA_INLINE {
             constexpr int p = decltype(pc)::value;
             M done;
             B id;
-            const M hit = this->marchStep(mc, m[p], ro, rd[p], active, done, id, slots);
-            L::scatter({r.t, r.id, r.steps}, item[p], laneBits<Arch>(done), {m[p].t, select(hit, id, B(-1.0f)), m[p].steps});
+            const M hit = this->template marchStep<Relaxed>(mc, m[p], ro, rd[p], active, done, id, slots);
+            hitId[p] = select(hit, id, hitId[p]);
             return done;
         };
-        runStream(r.n, refill, step);
+        auto retire = [&](auto pc, unsigned bits) SDFMARCH_LAMBDA_INLINE {
+            constexpr int p = decltype(pc)::value;
+            L::append({r.logItem, r.logT, r.logId, r.logSteps}, logged, bits, {item[p], m[p].t, hitId[p], m[p].steps});
+            logged += __builtin_popcount(bits);
+        };
+        runStream(r.n, refill, step, retire);
         stats.stage[StagePrimary].laneSlots += slots;
+        for (int i = 0; i < logged; ++i) {  // every ray finishes once: back to stream order
+            const int q = int(r.logItem[i]);
+            r.t[q] = r.logT[i];
+            r.id[q] = r.logId[i];
+            r.steps[q] = r.logSteps[i];
+        }
     }
 
     // Compacts the hits into a dense queue, with their rays.
@@ -659,14 +724,22 @@ struct StreamPackets : PacketKernel<Scene, Arch> {
         };
         const typename K::ShadowConsts sc = this->shadowConsts();
         uint64_t slots = 0;
+        int logged = 0;
         auto step = [&](auto pc, const M& active) SDFMARCH_LAMBDA_INLINE {
-            constexpr int p = decltype(pc)::value;
-            const M done = this->shadowStep(sc, s[p], o[p], lig, active, slots);
-            L::scatter({h.sha, h.shs}, item[p], laneBits<Arch>(done), {this->shadowValue(s[p]), s[p].samples});
-            return done;
+            return this->shadowStep(sc, s[decltype(pc)::value], o[decltype(pc)::value], lig, active, slots);
         };
-        runStream(h.n, refill, step);
+        auto retire = [&](auto pc, unsigned bits) SDFMARCH_LAMBDA_INLINE {
+            constexpr int p = decltype(pc)::value;
+            L::append({h.logItem, h.logSha, h.logShs}, logged, bits, {item[p], this->shadowValue(s[p]), s[p].samples});
+            logged += __builtin_popcount(bits);
+        };
+        runStream(h.n, refill, step, retire);
         stats.stage[StageShadow].laneSlots += slots;
+        for (int i = 0; i < logged; ++i) {  // back to queue order
+            const int q = int(h.logItem[i]);
+            h.sha[q] = h.logSha[i];
+            h.shs[q] = h.logShs[i];
+        }
     }
 
     // Colours: every ray's miss colour, then the hits' colours from the queue.
@@ -765,7 +838,7 @@ struct StreamPackets : PacketKernel<Scene, Arch> {
     }
 
     // One stream covers at most 64x64 pixels at aa 1..4 (fewer at higher aa),
-    // at most 65,536 rays: scratch stays under 9 MB a thread whatever the
+    // at most 65,536 rays: scratch stays near 10 MB a thread whatever the
     // tile size. Pixels do not depend on how the tile is cut.
     void renderTile(const Tile& tile, const RenderTarget& target) const {
         const int spp = ctx.s.aa * ctx.s.aa;
@@ -783,7 +856,8 @@ struct StreamPackets : PacketKernel<Scene, Arch> {
         Hits h;
         allocate(blocks * W * ctx.s.aa * ctx.s.aa, r, h);
         generate(tile, r);
-        marchStream(r);
+        if (ctx.s.march == MarchMode::Relaxed) marchStream<true>(r);
+        else marchStream<false>(r);
         gatherHits(r, h);
         if (h.n) {
             surfaceStream(h);
