@@ -29,11 +29,15 @@ bool cpuSupports(Isa isa) {
     switch (isa) {
         case Isa::Scalar: return true;
         case Isa::SSE4: return __builtin_cpu_supports("sse4.2");
-        case Isa::AVX2: return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
+        // BMI1/2 (pdep, tzcnt) come with every AVX2 CPU; the AVX2 and AVX-512 units use them.
+        case Isa::AVX2:
+            return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma") && __builtin_cpu_supports("bmi") &&
+                   __builtin_cpu_supports("bmi2");
         case Isa::AVX512:
             return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512bw") &&
                    __builtin_cpu_supports("avx512dq") && __builtin_cpu_supports("avx512vl") &&
-                   __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
+                   __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma") && __builtin_cpu_supports("bmi") &&
+                   __builtin_cpu_supports("bmi2");
     }
     return false;
 }
