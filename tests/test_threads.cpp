@@ -249,6 +249,57 @@ TEST(TileRender, StridedTargetMatchesPackedTarget) {
     }
 }
 
+// A target with colour only (no channels, no records) takes its own, packet-wide
+// output path: it must give the bytes and floats of a full target, in strided
+// and packed rows, for whole and edge-cut packet blocks, at aa 1 and 2, on every
+// ISA, and touch nothing outside the tile; its statistics must match too.
+TEST(TileRender, ColourOnlyTargetMatchesFullTarget) {
+    const Camera cam = defaultCamera(SceneId::Hero);
+    const Tile tiles[] = {{0, 0, 61, 37}, {13, 9, 50, 31}, {3, 2, 4, 3}};
+    for (int aa : {1, 2})
+        for (Isa isa : {Isa::Scalar, Isa::SSE4, Isa::AVX2, Isa::AVX512}) {
+            if (!cpuHasIsa(isa)) continue;
+            const RenderSettings s = frame(61, 37, aa);
+            Framebuffer full(s.width, s.height, true, true, s.aa);
+            for (const Tile& tile : tiles) {
+                const RenderStats fs = renderBuiltinTile(SceneId::Hero, cam, s, tile, full.target(), opts(isa, 2, 8));
+                SentinelTarget st(s.width, s.height, s.aa);
+                RenderTarget bytesOnly, floatsOnly;
+                bytesOnly.rgba8 = st.rgba8.data();
+                bytesOnly.rgba8Stride = st.stride;
+                floatsOnly.rgb = st.rgb.data();
+                const RenderStats bs = renderBuiltinTile(SceneId::Hero, cam, s, tile, bytesOnly, opts(isa, 2, 8));
+                renderBuiltinTile(SceneId::Hero, cam, s, tile, floatsOnly, opts(isa, 1, 16));
+                int wrongInside = 0, touchedOutside = 0;
+                for (int y = 0; y < s.height; ++y)
+                    for (int x = 0; x < s.width; ++x) {
+                        const bool inside = x >= tile.x0 && x < tile.x1 && y >= tile.y0 && y < tile.y1;
+                        const std::size_t i = std::size_t(y) * std::size_t(s.width) + std::size_t(x);
+                        for (int k = 0; k < 4; ++k) {
+                            const uint8_t got = st.rgba8[std::size_t(y) * st.stride + std::size_t(x) * 4 + std::size_t(k)];
+                            if (inside) wrongInside += got != full.rgba8[i * 4 + std::size_t(k)];
+                            else touchedOutside += got != SentinelTarget::kByte;
+                        }
+                        for (int k = 0; k < 3; ++k) {
+                            const float got = st.rgb[i * 3 + std::size_t(k)];
+                            if (inside) wrongInside += std::memcmp(&got, &full.rgb[i * 3 + std::size_t(k)], sizeof got) != 0;
+                            else touchedOutside += got != SentinelTarget::kFloat;
+                        }
+                    }
+                const std::string what = std::string(isaName(isa)) + " aa " + std::to_string(aa) + " tile [" +
+                                         std::to_string(tile.x0) + "," + std::to_string(tile.x1) + ")x[" +
+                                         std::to_string(tile.y0) + "," + std::to_string(tile.y1) + ")";
+                EXPECT_EQ(wrongInside, 0) << what;
+                EXPECT_EQ(touchedOutside, 0) << what;
+                EXPECT_TRUE(st.paddingUntouched()) << what;
+                EXPECT_EQ(bs.pixels, fs.pixels) << what;
+                EXPECT_EQ(bs.raySamples, fs.raySamples) << what;
+                EXPECT_EQ(bs.primarySteps, fs.primarySteps) << what;
+                for (int k = 0; k < StageCount; ++k) EXPECT_EQ(bs.stage[k].samples, fs.stage[k].samples) << what << " " << stageName(k);
+            }
+        }
+}
+
 template <class F>
 void expectInvalid(F&& f, const std::string& mustMention, const std::string& what) {
     try {

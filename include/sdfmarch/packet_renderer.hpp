@@ -8,6 +8,7 @@
 //            march refills its lanes the same way.
 // Include this header only in a translation unit compiled for one ISA (see
 // SDFMARCH_INSTANTIATE_PACKET and the CMake function sdfmarch_add_packet_scene).
+#include <cstring>
 #include <limits>
 #include <utility>
 
@@ -766,12 +767,86 @@ struct StreamPackets : PacketKernel<Scene, Arch> {
         }
     }
 
+    // toByte8 on every lane, with the same operations (so the same bytes): lanes of whole numbers 0..255.
+    static B byteLanes(const B& c) {
+        const B v = select(c > B(0.0f), select(c < B(1.0f), c, B(1.0f)), B(0.0f));  // NaN gives 0
+        const B x = B(255.0f) * v;
+        const B whole = floor(x);  // x >= 0: the same as the scalar int(x)
+        return whole + select(x - whole >= B(0.5f), B(1.0f), B(0.0f));
+    }
+
+    // The colour of a whole block (W pixels, BW x BH, lane order) into the target's buffers.
+    void storeBlock(int bx, int by, const Vec3<B>& c, const RenderTarget& tg) const {
+        const std::size_t width = std::size_t(ctx.s.width);
+        if (tg.rgba8) {
+            using I = xsimd::batch<int32_t, Arch>;
+            const I rgba = xsimd::batch_cast<int32_t>(byteLanes(c.x)) | (xsimd::batch_cast<int32_t>(byteLanes(c.y)) << 8) |
+                           (xsimd::batch_cast<int32_t>(byteLanes(c.z)) << 16) | I(int32_t(0xFF000000u));
+            alignas(64) int32_t v[W];
+            rgba.store_aligned(v);
+            const std::size_t stride = tg.rgba8Stride ? tg.rgba8Stride : width * 4;
+            for (int row = 0; row < BH; ++row)
+                std::memcpy(tg.rgba8 + std::size_t(by + row) * stride + std::size_t(bx) * 4, v + row * BW, sizeof(int32_t) * BW);
+        }
+        if (tg.rgb) {
+            alignas(64) float v[3][W];
+            c.x.store_aligned(v[0]); c.y.store_aligned(v[1]); c.z.store_aligned(v[2]);
+            const std::size_t stride = tg.rgbStride ? tg.rgbStride : width * 3;
+            for (int l = 0; l < W; ++l) {
+                float* q = tg.rgb + std::size_t(by + l / BW) * stride + std::size_t(bx + l % BW) * 3;
+                q[0] = v[0][l]; q[1] = v[1][l]; q[2] = v[2][l];
+            }
+        }
+    }
+
+    // Colour only (the target wants no records or channels): a whole block is
+    // one packet of each sample's colours, summed and rounded lane-parallel;
+    // blocks cut by the tile's edge go lane by lane. The cost comes from the queues.
+    void writeColours(const Tile& tile, const Rays& r, const Hits& h, const RenderTarget& target) const {
+        const int spp = ctx.s.aa * ctx.s.aa;
+        int base = 0;  // stream index of the block's first ray
+        for (int by = tile.y0; by < tile.y1; by += BH)
+            for (int bx = tile.x0; bx < tile.x1; bx += BW) {
+                const int cols = tile.x1 - bx < BW ? tile.x1 - bx : BW, rows = tile.y1 - by < BH ? tile.y1 - by : BH;
+                const int lanes = cols * rows;
+                if (lanes == W) {
+                    Vec3<B> sum(B(0.0f), B(0.0f), B(0.0f));  // in sample order from 0, as the lane-by-lane sum
+                    for (int s = 0; s < spp; ++s) {
+                        const int q = base + s * W;
+                        sum = sum + Vec3<B>(B::load_unaligned(r.cr + q), B::load_unaligned(r.cg + q), B::load_unaligned(r.cb + q));
+                    }
+                    if (spp > 1) sum = Vec3<B>(sum.x / B(float(spp)), sum.y / B(float(spp)), sum.z / B(float(spp)));
+                    storeBlock(bx, by, sum, target);
+                } else {
+                    for (int rank = 0; rank < lanes; ++rank) {
+                        float sum[3] = {0.0f, 0.0f, 0.0f};
+                        for (int s = 0; s < spp; ++s) {
+                            const int q = base + s * lanes + rank;
+                            sum[0] += r.cr[q]; sum[1] += r.cg[q]; sum[2] += r.cb[q];
+                        }
+                        writeColour(ctx, target, bx + rank % cols, by + rank / cols, sum, spp);
+                    }
+                }
+                base += lanes * spp;
+            }
+        uint64_t steps = 0, shadowSamples = 0;
+        for (int i = 0; i < r.n; ++i) steps += uint64_t(r.steps[i]);
+        for (int e = 0; e < h.n; ++e) shadowSamples += uint64_t(h.shs[e]);
+        const uint64_t pixels = uint64_t(tile.width()) * uint64_t(tile.height()), hits = uint64_t(h.n);
+        stats.pixels += pixels;
+        stats.raySamples += pixels * uint64_t(spp);
+        stats.primarySteps += steps;
+        stats.stage[StagePrimary].samples += steps;
+        stats.stage[StageNormal].samples += hits * this->normalCount();
+        stats.stage[StageShadow].samples += shadowSamples;
+        stats.stage[StageAO].samples += hits * this->aoCount();
+    }
+
     // Pixels in the order the rays were generated: block, sample, lane.
     void writePixels(const Tile& tile, const Rays& r, const Hits& h, const RenderTarget& target) const {
+        if (!wantsRecords(target)) return writeColours(tile, r, h, target);
         const int spp = ctx.s.aa * ctx.s.aa;
         const unsigned ns = this->normalCount(), nao = this->aoCount();
-        const bool records = wantsRecords(target);
-        uint64_t pixels = 0, steps = 0, hits = 0, shadowSamples = 0;  // colour-only cost, summed here once
         int base = 0;  // stream index of the block's first ray
         for (int by = tile.y0; by < tile.y1; by += BH)
             for (int bx = tile.x0; bx < tile.x1; bx += BW) {
@@ -781,23 +856,6 @@ struct StreamPackets : PacketKernel<Scene, Arch> {
                 for (int l = 0; l < W; ++l) {
                     const int px = bx + l % BW, py = by + l / BW;
                     if (px >= tile.x1 || py >= tile.y1) continue;
-                    if (!records) {  // colour only: sum the samples, skip the records
-                        float sum[3] = {0.0f, 0.0f, 0.0f};
-                        for (int s = 0; s < spp; ++s) {
-                            const int q = base + s * lanes + rank;
-                            sum[0] += r.cr[q]; sum[1] += r.cg[q]; sum[2] += r.cb[q];
-                            steps += uint64_t(r.steps[q]);
-                            const int e = r.hitOf[q];
-                            if (e >= 0) {
-                                ++hits;
-                                shadowSamples += uint64_t(h.shs[e]);
-                            }
-                        }
-                        writeColour(ctx, target, px, py, sum, spp);
-                        ++pixels;
-                        ++rank;
-                        continue;
-                    }
                     PixelAccum acc;
                     for (int s = 0; s < spp; ++s) {
                         const int q = base + s * lanes + rank;
@@ -828,13 +886,6 @@ struct StreamPackets : PacketKernel<Scene, Arch> {
                 }
                 base += lanes * spp;
             }
-        stats.pixels += pixels;
-        stats.raySamples += pixels * uint64_t(spp);
-        stats.primarySteps += steps;
-        stats.stage[StagePrimary].samples += steps;
-        stats.stage[StageNormal].samples += hits * ns;
-        stats.stage[StageShadow].samples += shadowSamples;
-        stats.stage[StageAO].samples += hits * nao;
     }
 
     // One stream covers at most 64x64 pixels at aa 1..4 (fewer at higher aa),
