@@ -6,11 +6,14 @@
 # Each generated unit holds nothing but the explicit instantiation, built with
 # its ISA's flags; the renderer picks one at run time.
 # -ffp-contract=off: no fused multiply-adds, so packets round like the scalar oracle.
+# -fschedule-insns -fsched-pressure: GCC schedules x86 code only after register
+# allocation by default; scheduling before it interleaves the independent
+# packets a stream keeps in flight (2-3% faster frames, measured A/B).
 # The --param values lift GCC's growth limits for very large functions: a
 # streamed march inlines several scene evaluations, and past the default limits
 # GCC stops inlining even xsimd's one-instruction mask operators, and every such
 # call spills the whole vector state.
-set(SDFMARCH_ISA_COMMON -ffp-contract=off)
+set(SDFMARCH_ISA_COMMON -ffp-contract=off -fschedule-insns -fsched-pressure)
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   list(APPEND SDFMARCH_ISA_COMMON --param=large-function-growth=2000 --param=large-function-insns=100000
        --param=inline-unit-growth=400)

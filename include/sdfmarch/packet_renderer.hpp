@@ -149,19 +149,19 @@ struct PacketKernel {
         B h = fieldDistance(scene, o + lig * s.t);
         slots += W;
         s.samples = s.samples + count(active);
+        // t advances on every active lane, also on one that stops now (its t is
+        // never read again): so the next step's sample does not wait for the
+        // stop test, which in the soft shadow waits for a division.
         M stop;
         if (c.hard) {
             const M nowBlocked = active && (h < c.hitEps);
             s.blocked = s.blocked || nowBlocked;
-            const M go = active && !nowBlocked;
-            s.t = select(go, s.t + h, s.t);
-            stop = nowBlocked || (go && (s.t > c.tmax));
+            s.t = select(active, s.t + h, s.t);
+            stop = nowBlocked || (active && (s.t > c.tmax));
         } else {
             s.res = select(active, min(s.res, c.k * h / s.t), s.res);
-            const M dark = active && (s.res < c.stop);
-            const M go = active && !dark;
-            s.t = select(go, s.t + min(max(h, c.stepMin), c.stepMax), s.t);
-            stop = dark || (go && (s.t > c.tmax));
+            s.t = select(active, s.t + min(max(h, c.stepMin), c.stepMax), s.t);
+            stop = active && ((s.res < c.stop) || (s.t > c.tmax));
         }
         return stop || (active && (s.samples >= c.maxSteps));
     }
