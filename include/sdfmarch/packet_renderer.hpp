@@ -91,7 +91,7 @@ struct PacketKernel {
     // lanes that are finished (hit or miss); `id` takes the sample's material.
     // `slots` counts the lanes evaluated.
     // Relaxed is a template parameter so that the plain march keeps none of the
-    // relaxed state alive: with three packets in flight, registers are scarce.
+    // relaxed state alive: with several packets in flight, registers are scarce.
     template <bool Relaxed>
     SDFMARCH_INLINE M marchStep(const MarchConsts& c, MarchLanes& m, const Vec3<B>& ro, const Vec3<B>& rd,
                                 const M& active, M& done, B& id, uint64_t& slots) const {
@@ -459,7 +459,9 @@ struct StreamPackets : PacketKernel<Scene, Arch> {
     // Packets marched side by side: a march step is a chain of dependent
     // operations (t += d), so one packet alone leaves the core waiting on
     // latencies; P independent packets in flight let it overlap them.
-    static constexpr int P = 3;  // measured: 3 beats 2 by 5-10% on sse4 and avx2, ties on avx512
+    // Measured A/B (hero, every stage): 4 beats 3 by 2-3% on avx512 and ~1% on
+    // avx2 and sse4; 2 is 7% slower, 5 and 6 no better.
+    static constexpr int P = 4;
 
     // The tile's rays in stream order (pixel blocks, then samples, then lanes,
     // skipping lanes outside the tile), structure of arrays.
