@@ -748,6 +748,10 @@ struct StreamPackets : PacketKernel<Scene, Arch> {
     // Colours: every ray's miss colour, then the hits' colours from the queue.
     void colourStream(Rays& r, const Hits& h) const {
         for (int k = 0; k < r.n; k += W) {
+            // A packet of hits only is coloured from the hit queue below: most
+            // packets are, and the sky's gamma is three pows a lane. (Past r.n
+            // the ids are not set, so the last packet always takes the sky.)
+            if (k + W <= r.n && !any(B::load_aligned(r.id + k) < B(0.0f))) continue;
             const Vec3<B> rd(B::load_aligned(r.rdx + k), B::load_aligned(r.rdy + k), B::load_aligned(r.rdz + k));
             const Vec3<B> c = this->missColor(rd, B::load_aligned(r.steps + k));
             c.x.store_aligned(r.cr + k); c.y.store_aligned(r.cg + k); c.z.store_aligned(r.cb + k);
