@@ -658,20 +658,26 @@ struct StreamPackets : PacketKernel<Scene, Arch> {
 
     // Compacts the hits into a dense queue, with their rays.
     void gatherHits(Rays& r, Hits& h) const {
+        // A packet of rays at a time, its hits compressed onto the queue's end (in ray order).
         int n = 0;
-        for (int i = 0; i < r.n; ++i) {
-            if (r.id[i] < 0.0f) {
-                r.hitOf[i] = -1;
-                continue;
-            }
-            r.hitOf[i] = n;
-            h.ray[n] = i;
-            h.item[n] = float(n);
-            h.rdx[n] = r.rdx[i]; h.rdy[n] = r.rdy[i]; h.rdz[n] = r.rdz[i];
-            h.t[n] = r.t[i]; h.id[n] = r.id[i]; h.steps[n] = r.steps[i];
-            ++n;
+        alignas(64) float laneIndex[W];
+        for (int l = 0; l < W; ++l) laneIndex[l] = float(l);
+        const B lanes = B::load_aligned(laneIndex);
+        for (int k = 0; k < r.n; k += W) {
+            const B id = B::load_aligned(r.id + k);
+            const unsigned bits = laneBits<Arch>((id >= B(0.0f)) && (lanes < B(float(r.n - k))));
+            L::append({h.item, h.rdx, h.rdy, h.rdz, h.t, h.id, h.steps}, n, bits,
+                      {B::load_aligned(r.item + k), B::load_aligned(r.rdx + k), B::load_aligned(r.rdy + k),
+                       B::load_aligned(r.rdz + k), B::load_aligned(r.t + k), id, B::load_aligned(r.steps + k)});
+            n += __builtin_popcount(bits);
         }
         h.n = n;
+        for (int i = 0; i < r.n; ++i) r.hitOf[i] = -1;
+        for (int e = 0; e < n; ++e) {  // h.item held the ray's index; from here on, the hit's own
+            h.ray[e] = int(h.item[e]);
+            r.hitOf[h.ray[e]] = e;
+            h.item[e] = float(e);
+        }
         // Pad the last packet with copies of the first hit so full loads stay finite.
         for (int k = n; n && k < int(roundUp(std::size_t(n))); ++k) {
             h.ray[k] = h.ray[0];
