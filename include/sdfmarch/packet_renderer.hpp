@@ -502,6 +502,9 @@ struct StreamPackets : PacketKernel<Scene, Arch> {
     // Camera rays for every block and sample of the tile, in packets.
     void generate(const Tile& tile, Rays& r) const {
         const int spp = ctx.s.aa * ctx.s.aa;
+        alignas(64) float laneIndex[W];
+        for (int l = 0; l < W; ++l) laneIndex[l] = float(l);
+        const B lanes = B::load_aligned(laneIndex);
         const B offX = K::laneOffsetX(), offY = K::laneOffsetY();
         const B x1 = B(float(tile.x1)), y1 = B(float(tile.y1));
         int n = 0;
@@ -521,7 +524,7 @@ struct StreamPackets : PacketKernel<Scene, Arch> {
                     if (valid == (1u << W) - 1u) {  // a whole block: lanes go to the stream as they are
                         rd.x.store_unaligned(r.rdx + n); rd.y.store_unaligned(r.rdy + n); rd.z.store_unaligned(r.rdz + n);
                         t0.store_unaligned(r.t0 + n);
-                        for (int l = 0; l < W; ++l) r.item[n + l] = float(n + l);
+                        (B(float(n)) + lanes).store_unaligned(r.item + n);
                         n += W;
                         continue;
                     }
