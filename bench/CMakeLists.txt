@@ -20,7 +20,15 @@ target_compile_options(sdfmarch_bench PRIVATE ${SDFMARCH_WARNINGS})
 # CI: every benchmark once on tiny images with a minimal time. It catches
 # breakage (a benchmark that throws, or reports a wrong pixel count, fails
 # the run) and asserts nothing about speed.
+# bench_table then turns that run's JSON into the tables scripts/bench.sh writes.
 if(SDFMARCH_BUILD_TESTS)
-  add_test(NAME bench_smoke COMMAND sdfmarch_bench --smoke --benchmark_min_time=0.01)
-  set_tests_properties(bench_smoke PROPERTIES TIMEOUT 120 LABELS bench)
+  add_test(NAME bench_smoke COMMAND sdfmarch_bench --smoke --benchmark_min_time=0.01
+           --benchmark_out=${CMAKE_CURRENT_BINARY_DIR}/smoke.json --benchmark_out_format=json)
+  set_tests_properties(bench_smoke PROPERTIES TIMEOUT 120 LABELS bench FIXTURES_SETUP bench_json)
+  find_package(Python3 COMPONENTS Interpreter)
+  if(Python3_FOUND)
+    add_test(NAME bench_table COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/bench_table.py
+             ${CMAKE_CURRENT_BINARY_DIR}/smoke.json --md ${CMAKE_CURRENT_BINARY_DIR}/smoke.md)
+    set_tests_properties(bench_table PROPERTIES TIMEOUT 60 LABELS bench FIXTURES_REQUIRED bench_json)
+  endif()
 endif()

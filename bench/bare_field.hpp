@@ -21,4 +21,25 @@ float bareFieldSse4(sdfmarch::SceneId id, const float* x, const float* y, const 
 float bareFieldAvx2(sdfmarch::SceneId id, const float* x, const float* y, const float* z, std::size_t n, int passes);
 float bareFieldAvx512(sdfmarch::SceneId id, const float* x, const float* y, const float* z, std::size_t n, int passes);
 
+// The bare march: the contract's primary march step (sample at ro + rd * t,
+// hit test, advance, step count, tmax and step limits) on packets whose lanes
+// never idle: a lane whose ray is done starts the same ray again at once, at
+// no cost. No queue, refill, retire or output: the ceiling of any sphere
+// tracer of this scene and ISA, between the bare field and the renderer.
+// Rays (n of them, a multiple of 64) start at `ro`, directions (dx, dy, dz);
+// every ray lane takes `steps` steps, so the call makes n * steps field samples.
+struct MarchParams {
+    float ro[3];
+    float tmin, tmax, surfEps;
+    int maxSteps;
+};
+float bareMarchScalar(sdfmarch::SceneId id, const MarchParams& m, const float* dx, const float* dy, const float* dz,
+                      std::size_t n, int steps);
+float bareMarchSse4(sdfmarch::SceneId id, const MarchParams& m, const float* dx, const float* dy, const float* dz,
+                    std::size_t n, int steps);
+float bareMarchAvx2(sdfmarch::SceneId id, const MarchParams& m, const float* dx, const float* dy, const float* dz,
+                    std::size_t n, int steps);
+float bareMarchAvx512(sdfmarch::SceneId id, const MarchParams& m, const float* dx, const float* dy, const float* dz,
+                      std::size_t n, int steps);
+
 }  // namespace sdfmarch_bench

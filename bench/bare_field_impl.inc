@@ -1,5 +1,6 @@
-// The bare-field loop, included by one translation unit per ISA. The
-// including file defines BENCH_BARE_FN (the function's name) and, for packet
+// The bare-field and bare-march loops, included by one translation unit per
+// ISA. The including file defines BENCH_BARE_FN and BENCH_MARCH_FN (the
+// functions' names) and, for packet
 // ISAs, BENCH_BARE_ARCH (the xsimd architecture its flags allow). Only
 // templates over the lane type and kernel code (in the ISA's own inline
 // namespace, see config.hpp) are instantiated here.
@@ -51,7 +52,50 @@ float run(const Scene& scene, const float* xs, const float* ys, const float* zs,
     return laneSum((a0 + a1) + (a2 + a3));
 }
 
+// Four packets side by side, as the renderer's stream keeps in flight.
+template <class Scene>
+float march(const Scene& scene, const MarchParams& m, const float* dx, const float* dy, const float* dz, std::size_t n,
+            int steps) {
+    using sdfmarch::select;  // the one-lane select (packets find xsimd's by argument-dependent lookup)
+    const sdfmarch::Vec3<Lane> ro{Lane(m.ro[0]), Lane(m.ro[1]), Lane(m.ro[2])};
+    const Lane tmin(m.tmin), tmax(m.tmax), eps(m.surfEps), maxSteps(float(m.maxSteps)), one(1.0f), zero(0.0f);
+    Lane acc(0.0f);
+    for (std::size_t base = 0; base + 4 * kLanes <= n; base += 4 * kLanes) {
+        sdfmarch::Vec3<Lane> rd[4];
+        Lane t[4], count[4], id[4];
+        for (int p = 0; p < 4; ++p) {
+            const std::size_t i = base + std::size_t(p) * kLanes;
+            rd[p] = sdfmarch::Vec3<Lane>(loadLane(dx + i), loadLane(dy + i), loadLane(dz + i));
+            t[p] = tmin;
+            count[p] = id[p] = zero;
+        }
+        for (int s = 0; s < steps; ++s)
+            for (int p = 0; p < 4; ++p) {
+                const sdfmarch::Dist<Lane> h = scene.map(ro + rd[p] * t[p]);
+                count[p] = count[p] + one;
+                const auto hit = h.d < eps * t[p];
+                const Lane next = t[p] + h.d;
+                id[p] = select(hit, h.id, id[p]);
+                const auto done = hit || (next > tmax) || (count[p] >= maxSteps);
+                t[p] = select(done, tmin, next);
+                count[p] = select(done, zero, count[p]);
+            }
+        for (int p = 0; p < 4; ++p) acc = acc + t[p] + id[p];
+    }
+    return laneSum(acc);
+}
+
 }  // namespace
+
+float BENCH_MARCH_FN(sdfmarch::SceneId id, const MarchParams& m, const float* dx, const float* dy, const float* dz,
+                     std::size_t n, int steps) {
+    switch (id) {
+        case sdfmarch::SceneId::Hero: return march(sdfmarch::HeroScene{}, m, dx, dy, dz, n, steps);
+        case sdfmarch::SceneId::Grid: return march(sdfmarch::SphereGridScene{}, m, dx, dy, dz, n, steps);
+        case sdfmarch::SceneId::Rings: return march(sdfmarch::RingsScene{}, m, dx, dy, dz, n, steps);
+    }
+    return 0.0f;
+}
 
 float BENCH_BARE_FN(sdfmarch::SceneId id, const float* x, const float* y, const float* z, std::size_t n, int passes) {
     switch (id) {

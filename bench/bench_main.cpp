@@ -5,6 +5,7 @@
 //
 // Benchmark names (parsed by scripts/bench_table.py, keep them stable):
 //   bare_field/<scene>/<isa>
+//   bare_march/<scene>/<isa>
 //   render/<scene>/<config>/<isa>/<W>x<H>/threads:<n>[/packets:<mode>][/march:<mode>]
 // (the last two only where they differ from the library's defaults).
 // Every benchmark uses manual time: the wall time of each render call (or of
@@ -467,6 +468,87 @@ void BM_BareField(benchmark::State& st, SceneId scene, Isa isa) {
     st.counters["speedup"] = isa != Isa::Scalar ? rate / scalarRate : 1.0;
 }
 
+// ---------------------------------------------------------------- bare march
+
+// The frame's primary rays, evenly spread, for the bare march (bare_field.hpp).
+struct RaySet {
+    std::vector<float> x, y, z;
+    sdfmarch_bench::MarchParams params;
+};
+
+const RaySet& raysFor(SceneId id) {
+    static std::map<SceneId, RaySet> cache;
+    auto it = cache.find(id);
+    if (it != cache.end()) return it->second;
+    const Size sz = defaultSize();
+    RenderSettings s;
+    s.width = sz.w;
+    s.height = sz.h;
+    const FrameContext ctx = makeFrameContext(defaultCamera(id), s);
+    RaySet r;
+    r.params = {{ctx.cam.ro.x, ctx.cam.ro.y, ctx.cam.ro.z}, s.tmin, s.tmax, s.surfEps, s.maxSteps};
+    const std::size_t pixels = std::size_t(sz.w) * std::size_t(sz.h), cap = g_smoke ? 1024 : 16384;
+    const std::size_t every = std::max<std::size_t>(1, pixels / cap);
+    for (std::size_t i = 0; i < pixels && r.x.size() < cap; i += every) {
+        float u, v;
+        screenUV(float(i % std::size_t(sz.w)), float(i / std::size_t(sz.w)), 0.5f, 0.5f, sz.w, sz.h, u, v);
+        const Vec3<float> rd = camRay(ctx.cam, u, v);
+        r.x.push_back(rd.x);
+        r.y.push_back(rd.y);
+        r.z.push_back(rd.z);
+    }
+    const std::size_t n = r.x.size() - r.x.size() % 64;
+    r.x.resize(n);
+    r.y.resize(n);
+    r.z.resize(n);
+    return cache.emplace(id, std::move(r)).first->second;
+}
+
+constexpr int kBareMarchSteps = 64;  // steps every ray lane takes in one call
+
+float bareMarch(SceneId id, Isa isa, const RaySet& r) {
+    const std::size_t n = r.x.size();
+    const float *x = r.x.data(), *y = r.y.data(), *z = r.z.data();
+    switch (isa) {
+        case Isa::Scalar: return sdfmarch_bench::bareMarchScalar(id, r.params, x, y, z, n, kBareMarchSteps);
+        case Isa::SSE4: return sdfmarch_bench::bareMarchSse4(id, r.params, x, y, z, n, kBareMarchSteps);
+        case Isa::AVX2: return sdfmarch_bench::bareMarchAvx2(id, r.params, x, y, z, n, kBareMarchSteps);
+        case Isa::AVX512: return sdfmarch_bench::bareMarchAvx512(id, r.params, x, y, z, n, kBareMarchSteps);
+    }
+    return 0.0f;
+}
+
+std::string bareMarchName(SceneId id, Isa isa) { return std::string("bare_march/") + sceneName(id) + "/" + isaName(isa); }
+
+// Counters: samples_per_s and ns_per_sample of the bare march, and of_field,
+// its rate over the bare field's (the share of the field's rate that the
+// march step's own work leaves: the renderer's efficiency cannot beat it).
+void BM_BareMarch(benchmark::State& st, SceneId scene, Isa isa) {
+    Timing mine;
+    double fieldRate = 0;
+    std::size_t samples = 0;
+    try {
+        const RaySet& r = raysFor(scene);
+        samples = r.x.size() * std::size_t(kBareMarchSteps);
+        fieldRate = bareFieldRate(scene, isa);
+        for (auto _ : st) {
+            const Clock::time_point a = Clock::now();
+            benchmark::DoNotOptimize(bareMarch(scene, isa, r));
+            const double dt = seconds(a, Clock::now());
+            st.SetIterationTime(dt);
+            mine.add(dt);
+        }
+    } catch (const std::exception& e) {
+        fail(st, bareMarchName(scene, isa) + ": " + e.what());
+        return;
+    }
+    const double rate = double(samples) / mine.mean();
+    st.counters["samples_per_s"] = rate;
+    st.counters["ns_per_sample"] = 1e9 / rate;
+    st.counters["lanes"] = isaLanes(isa);
+    st.counters["of_field"] = rate / fieldRate;
+}
+
 // ---------------------------------------------------------------- registration
 
 // Registration order is run order: bare fields first (the efficiency
@@ -486,6 +568,11 @@ void registerAll() {
     for (SceneId s : scenes)
         for (Isa i : isas)
             benchmark::RegisterBenchmark(bareName(s, i).c_str(), BM_BareField, s, i)
+                ->UseManualTime()
+                ->Unit(benchmark::kMicrosecond);
+    for (SceneId s : scenes)
+        for (Isa i : isas)
+            benchmark::RegisterBenchmark(bareMarchName(s, i).c_str(), BM_BareMarch, s, i)
                 ->UseManualTime()
                 ->Unit(benchmark::kMicrosecond);
 

@@ -5,6 +5,7 @@
 
 Standard library only. Benchmark names are parsed as written by bench/bench_main.cpp:
     bare_field/<scene>/<isa>
+    bare_march/<scene>/<isa>
     render/<scene>/<config>/<isa>/<W>x<H>/threads:<n>[/packets:<mode>][/march:<mode>]
 (packets/march only where they differ from the library's defaults). With --benchmark_repetitions the fastest repetition of each benchmark gives all its
 figures (programs sharing the cores only ever add time; the suite's speedup,
@@ -27,6 +28,7 @@ SCENES = ["hero", "grid", "rings"]
 RENDER_RE = re.compile(r"^render/([^/]+)/([^/]+)/([^/]+)/(\d+)x(\d+)/threads:(\d+)"
                        r"(?:/packets:([^/]+))?(?:/march:([^/]+))?$")
 BARE_RE = re.compile(r"^bare_field/([^/]+)/([^/]+)$")
+MARCH_RE = re.compile(r"^bare_march/([^/]+)/([^/]+)$")
 
 
 def base_name(b):
@@ -58,6 +60,7 @@ class Results:
         self.render = {}    # (scene, config, isa, w, h, threads) -> figures, default packets and march
         self.variant = {}   # (scene, config, isa, w, h, threads, packets, march) -> figures, other modes
         self.bare = {}      # (scene, isa) -> figures
+        self.march = {}     # (scene, isa) -> figures of the bare march
         for name, f in figures.items():
             m = RENDER_RE.match(name)
             if m:
@@ -71,6 +74,10 @@ class Results:
             m = BARE_RE.match(name)
             if m:
                 self.bare[m.groups()] = f
+                continue
+            m = MARCH_RE.match(name)
+            if m:
+                self.march[m.groups()] = f
         sizes = {}
         for (s, c, i, w, h, t) in self.render:
             sizes[(w, h)] = sizes.get((w, h), 0) + 1
@@ -224,6 +231,10 @@ def markdown(ctx, res, errors, runs, json_name):
     ef = ", ".join(f"{i} {fmt(counter(hero[i], 'efficiency'), 2)}" for i in res.isas if counter(hero[i], "efficiency"))
     if ef:
         items.append(f"Hero, every stage, efficiency (renderer field samples/s over the bare field's): {ef}.")
+    mc = ", ".join(f"{i} {fmt(counter(res.march.get(('hero', i)), 'of_field'), 2)}" for i in res.isas
+                   if counter(res.march.get(("hero", i)), "of_field"))
+    if mc:
+        items.append(f"Hero, the bare march's rate over the bare field's (the ceiling of any efficiency): {mc}.")
     for t in res.thread_counts:
         if t == 1:
             continue
@@ -433,20 +444,31 @@ def markdown(ctx, res, errors, runs, json_name):
                  "primary rays) in a tight loop: the ceiling for that scene and ISA on one core. Efficiency is the "
                  "renderer's field samples per second (every stage on) over that ceiling.")
         L.append("")
+        L.append("The bare march is the primary march step (the sample point, hit test, advance, step count and "
+                 "limits) on four packets of the frame's rays whose lanes never idle: a finished lane restarts its "
+                 "ray at no cost, and nothing is queued, refilled, retired or shaded. Its rate over the bare field's "
+                 "is the share of the field's rate that a sphere tracer's own per-step work leaves: a renderer's "
+                 "efficiency cannot beat it. The last column is the renderer's rate over the bare march's.")
+        L.append("")
         rows = []
         for s in res.scenes:
             for i in res.isas:
                 b = res.bare.get((s, i))
+                mb = res.march.get((s, i))
                 f = res.get(s, "everything", i)
                 rate = None
                 if f and ms(f):
                     rate = counter(f, "samples_px") * W * H / (ms(f) * 1e-3)
+                mrate = counter(mb, "samples_per_s")
                 rows.append([s, i, fmt(counter(b, "samples_per_s") and counter(b, "samples_per_s") / 1e6, 1),
                              fmt(counter(b, "ns_per_sample"), 2),
                              fmt(counter(b, "speedup"), 2, "x") if i != "scalar" else "1.00x",
-                             fmt(rate and rate / 1e6, 1), fmt(counter(f, "efficiency"), 2)])
-        L.append(table(["scene", "backend", "bare Msamples/s", "bare ns/sample", "bare speedup",
-                        "render Msamples/s", "efficiency"], rows, ["l", "l"] + ["r"] * 5))
+                             fmt(mrate and mrate / 1e6, 1), fmt(counter(mb, "of_field"), 2),
+                             fmt(rate and rate / 1e6, 1), fmt(counter(f, "efficiency"), 2),
+                             fmt(rate and mrate and rate / mrate, 2)])
+        L.append(table(["scene", "backend", "bare field Msamples/s", "bare field ns/sample", "bare field speedup",
+                        "bare march Msamples/s", "bare march / field", "render Msamples/s", "efficiency (render / field)",
+                        "render / march"], rows, ["l", "l"] + ["r"] * 8))
         L.append("")
 
     L.append("## Reproducing")
