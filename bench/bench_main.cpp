@@ -521,8 +521,8 @@ float bareMarch(SceneId id, Isa isa, const RaySet& r) {
 std::string bareMarchName(SceneId id, Isa isa) { return std::string("bare_march/") + sceneName(id) + "/" + isaName(isa); }
 
 // Counters: samples_per_s and ns_per_sample of the bare march, and of_field,
-// its rate over the bare field's (the share of the field's rate that the
-// march step's own work leaves: the renderer's efficiency cannot beat it).
+// its rate over the bare field's: the share of the field's rate that the march
+// step's own work leaves (the ceiling of a renderer of primary steps only).
 void BM_BareMarch(benchmark::State& st, SceneId scene, Isa isa) {
     Timing mine;
     double fieldRate = 0;

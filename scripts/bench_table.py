@@ -234,7 +234,7 @@ def markdown(ctx, res, errors, runs, json_name):
     mc = ", ".join(f"{i} {fmt(counter(res.march.get(('hero', i)), 'of_field'), 2)}" for i in res.isas
                    if counter(res.march.get(("hero", i)), "of_field"))
     if mc:
-        items.append(f"Hero, the bare march's rate over the bare field's (the ceiling of any efficiency): {mc}.")
+        items.append(f"Hero, the bare march's rate over the bare field's (the march step's own ceiling): {mc}.")
     for t in res.thread_counts:
         if t == 1:
             continue
@@ -447,8 +447,10 @@ def markdown(ctx, res, errors, runs, json_name):
         L.append("The bare march is the primary march step (the sample point, hit test, advance, step count and "
                  "limits) on four packets of the frame's rays whose lanes never idle: a finished lane restarts its "
                  "ray at no cost, and nothing is queued, refilled, retired or shaded. Its rate over the bare field's "
-                 "is the share of the field's rate that a sphere tracer's own per-step work leaves: a renderer's "
-                 "efficiency cannot beat it. The last column is the renderer's rate over the bare march's.")
+                 "is the share of the field's rate that a sphere tracer's own per-step work leaves: a renderer whose "
+                 "every sample were a primary march step could not beat it (shadow, normal and AO samples use the "
+                 "scene's cheaper `dist`, so a whole frame's mix can come a little above it). The last column is the "
+                 "renderer's rate over the bare march's.")
         L.append("")
         rows = []
         for s in res.scenes:
