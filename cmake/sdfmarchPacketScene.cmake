@@ -13,9 +13,9 @@
 # streamed march inlines several scene evaluations, and past the default limits
 # GCC stops inlining even xsimd's one-instruction mask operators, and every such
 # call spills the whole vector state.
-set(SDFMARCH_ISA_COMMON -ffp-contract=off -fschedule-insns -fsched-pressure)
+set(SDFMARCH_ISA_COMMON -ffp-contract=off)
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
-  list(APPEND SDFMARCH_ISA_COMMON --param=large-function-growth=2000 --param=large-function-insns=100000
+  list(APPEND SDFMARCH_ISA_COMMON -fschedule-insns -fsched-pressure --param=large-function-growth=2000 --param=large-function-insns=100000
        --param=inline-unit-growth=400)
 endif()
 set(SDFMARCH_ISA_FLAGS_sse4 -msse4.2 ${SDFMARCH_ISA_COMMON})
