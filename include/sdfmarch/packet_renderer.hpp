@@ -395,9 +395,11 @@ struct LaneOps {
             // A plain load and the register form: the memory form is microcoded on
             // AMD's cores, and GCC folds the load into it unless the empty asm
             // hides where the register came from.
+#if defined(__AVX512F__)  // (clang checks the asm operand even where this branch is discarded)
             __m512 v = _mm512_loadu_ps(src);
             asm("" : "+v"(v));
             return B(_mm512_mask_expand_ps(old, __mmask16(bits), v));
+#endif
         } else if constexpr (W == 8) {
             const __m256i idx = _mm256_load_si256(reinterpret_cast<const __m256i*>(table().expand[bits]));
             const __m256 v = _mm256_permutevar8x32_ps(_mm256_loadu_ps(src), idx);
