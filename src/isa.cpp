@@ -33,11 +33,9 @@ bool cpuSupports(Isa isa) {
         case Isa::AVX2:
             return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma") && __builtin_cpu_supports("bmi") &&
                    __builtin_cpu_supports("bmi2");
-        case Isa::AVX512:
+        case Isa::AVX512:  // its unit is built with the AVX2 unit's flags too
             return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512bw") &&
-                   __builtin_cpu_supports("avx512dq") && __builtin_cpu_supports("avx512vl") &&
-                   __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma") && __builtin_cpu_supports("bmi") &&
-                   __builtin_cpu_supports("bmi2");
+                   __builtin_cpu_supports("avx512dq") && __builtin_cpu_supports("avx512vl") && cpuSupports(Isa::AVX2);
     }
     return false;
 }

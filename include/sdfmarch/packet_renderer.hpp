@@ -229,16 +229,16 @@ struct PacketKernel {
     unsigned normalCount() const { return ctx.needNormal ? unsigned(normalSamples(ctx)) : 0u; }
     unsigned aoCount() const { return ctx.needAO ? unsigned(ctx.s.aoSamples) : 0u; }
 
-    static B laneOffsetX() {
+    // Per-lane constants: f(l) on lane l.
+    template <class F>
+    static B lanesOf(F&& f) {
         alignas(64) float v[W];
-        for (int l = 0; l < W; ++l) v[l] = float(l % BW);
+        for (int l = 0; l < W; ++l) v[l] = float(f(l));
         return B::load_aligned(v);
     }
-    static B laneOffsetY() {
-        alignas(64) float v[W];
-        for (int l = 0; l < W; ++l) v[l] = float(l / BW);
-        return B::load_aligned(v);
-    }
+    static B laneIndex() { return lanesOf([](int l) { return l; }); }
+    static B laneOffsetX() { return lanesOf([](int l) { return l % BW; }); }
+    static B laneOffsetY() { return lanesOf([](int l) { return l / BW; }); }
 };
 
 // Plain packets: one block of neighbouring pixels per packet.
@@ -433,10 +433,6 @@ struct LaneOps {
 
     // The free lanes a refill takes: all of them, or the lowest `left` at the queue's end.
     static unsigned takeLanes(unsigned freeBits, int left) {
-#if defined(__BMI2__)
-        const int k = __builtin_popcount(freeBits);
-        return lowestBits(freeBits, k < left ? k : left);
-#endif
         return __builtin_popcount(freeBits) <= left ? freeBits : lowestBits(freeBits, left);
     }
 
@@ -508,9 +504,7 @@ struct StreamPackets : PacketKernel<Scene, Arch> {
     // Camera rays for every block and sample of the tile, in packets.
     void generate(const Tile& tile, Rays& r) const {
         const int spp = ctx.s.aa * ctx.s.aa;
-        alignas(64) float laneIndex[W];
-        for (int l = 0; l < W; ++l) laneIndex[l] = float(l);
-        const B lanes = B::load_aligned(laneIndex);
+        const B lanes = K::laneIndex();
         const B offX = K::laneOffsetX(), offY = K::laneOffsetY();
         const B x1 = B(float(tile.x1)), y1 = B(float(tile.y1));
         int n = 0;
@@ -669,9 +663,7 @@ struct StreamPackets : PacketKernel<Scene, Arch> {
     void gatherHits(Rays& r, Hits& h) const {
         // A packet of rays at a time, its hits compressed onto the queue's end (in ray order).
         int n = 0;
-        alignas(64) float laneIndex[W];
-        for (int l = 0; l < W; ++l) laneIndex[l] = float(l);
-        const B lanes = B::load_aligned(laneIndex);
+        const B lanes = K::laneIndex();
         for (int k = 0; k < r.n; k += W) {
             const B id = B::load_aligned(r.id + k);
             const unsigned bits = laneBits<Arch>((id >= B(0.0f)) && (lanes < B(float(r.n - k))));
