@@ -132,6 +132,20 @@ struct Timing {
     double mean() const { return iterations > 0 ? seconds / iterations : 0; }
 };
 
+// Google Benchmark's loop with manual time: each iteration's wall time of f().
+template <class F>
+Timing timeIterations(benchmark::State& st, F&& f) {
+    Timing t;
+    for (auto _ : st) {
+        const Clock::time_point a = Clock::now();
+        f();
+        const double dt = seconds(a, Clock::now());
+        st.SetIterationTime(dt);
+        t.add(dt);
+    }
+    return t;
+}
+
 // Every call of a benchmark in this process, by name. A reference (the scalar
 // time behind a speedup, the one-thread time, the bare-field rate) is the
 // fastest of the calls that Google Benchmark reports: those with the most
@@ -290,13 +304,7 @@ void BM_Render(benchmark::State& st, RenderCase rc) {
         } else {
             bareRate = bareFieldRate(rc.scene, rc.isa);
         }
-        for (auto _ : st) {
-            const Clock::time_point a = Clock::now();
-            last = f.render();
-            const double dt = seconds(a, Clock::now());
-            st.SetIterationTime(dt);
-            mine.add(dt);
-        }
+        mine = timeIterations(st, [&] { last = f.render(); });
     } catch (const std::exception& e) {
         fail(st, rc.name() + ": " + e.what());
         return;
@@ -448,13 +456,7 @@ void BM_BareField(benchmark::State& st, SceneId scene, Isa isa) {
         const PointSet& p = pointsFor(scene);
         n = p.x.size();
         if (isa != Isa::Scalar) scalarRate = bareFieldRate(scene, Isa::Scalar);
-        for (auto _ : st) {
-            const Clock::time_point a = Clock::now();
-            benchmark::DoNotOptimize(bareField(scene, isa, p, 1));
-            const double dt = seconds(a, Clock::now());
-            st.SetIterationTime(dt);
-            mine.add(dt);
-        }
+        mine = timeIterations(st, [&] { benchmark::DoNotOptimize(bareField(scene, isa, p, 1)); });
     } catch (const std::exception& e) {
         fail(st, bareName(scene, isa) + ": " + e.what());
         return;
@@ -531,13 +533,7 @@ void BM_BareMarch(benchmark::State& st, SceneId scene, Isa isa) {
         const RaySet& r = raysFor(scene);
         samples = r.x.size() * std::size_t(kBareMarchSteps);
         fieldRate = bareFieldRate(scene, isa);
-        for (auto _ : st) {
-            const Clock::time_point a = Clock::now();
-            benchmark::DoNotOptimize(bareMarch(scene, isa, r));
-            const double dt = seconds(a, Clock::now());
-            st.SetIterationTime(dt);
-            mine.add(dt);
-        }
+        mine = timeIterations(st, [&] { benchmark::DoNotOptimize(bareMarch(scene, isa, r)); });
     } catch (const std::exception& e) {
         fail(st, bareMarchName(scene, isa) + ": " + e.what());
         return;

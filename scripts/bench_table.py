@@ -281,20 +281,16 @@ def markdown(ctx, res, errors, runs, json_name):
     # ns per pixel.
     L.append("## Nanoseconds per pixel")
     L.append("")
-    rows = []
-    for s in res.scenes:
-        for c in res.configs:
-            rows.append([s, c] + [fmt(counter(res.get(s, c, i), "ns_per_px"), 1) for i in res.isas])
-    L.append(table(["scene", "stages"] + res.isas, rows, ["l", "l"] + ["r"] * len(res.isas)))
-    L.append("")
+    def per_backend(key, digits):  # one row per scene and stage configuration, one column per backend
+        rows = [[s, c] + [fmt(counter(res.get(s, c, i), key), digits) for i in res.isas]
+                for s in res.scenes for c in res.configs]
+        L.append(table(["scene", "stages"] + res.isas, rows, ["l", "l"] + ["r"] * len(res.isas)))
+        L.append("")
+
+    per_backend("ns_per_px", 1)
     L.append("Nanoseconds per field sample (frame time over every `map` evaluation of the frame):")
     L.append("")
-    rows = []
-    for s in res.scenes:
-        for c in res.configs:
-            rows.append([s, c] + [fmt(counter(res.get(s, c, i), "ns_per_sample"), 2) for i in res.isas])
-    L.append(table(["scene", "stages"] + res.isas, rows, ["l", "l"] + ["r"] * len(res.isas)))
-    L.append("")
+    per_backend("ns_per_sample", 2)
 
     # Work per pixel.
     L.append("## Work per pixel")
