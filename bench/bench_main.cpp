@@ -353,7 +353,7 @@ void BM_Render(benchmark::State& st, RenderCase rc) {
 // ---------------------------------------------------------------- bare field
 
 // Points along primary rays of the frame, where the contract's sphere tracer
-// (section 4) samples the field: the same mix of near, far and grazing points
+// (docs/renderer.md section 4) samples the field: the same mix of near, far and grazing points
 // the renderer sees, in the same order along each ray, without its control flow.
 struct PointSet {
     std::vector<float> x, y, z;

@@ -44,7 +44,7 @@ inline int byteOf(double c) {
     return int(std::lround(255.0f * v));
 }
 
-// The camera frame of contract section 1, in double, from ro, ta and world-up.
+// The camera frame of docs/renderer.md section 1, in double, from ro, ta and world-up.
 struct RefBasis {
     D3 ro, f, r, u;
     double fl = 1;

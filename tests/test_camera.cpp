@@ -1,4 +1,4 @@
-// Cameras (contract section 1): the orbit formula, the frame, the focal
+// Cameras (docs/renderer.md section 1): the orbit formula, the frame, the focal
 // length, the screen mapping, and the errors on degenerate input.
 // Expected figures come from fdn::refBasis (double precision, written from
 // the contract here); float results are held to 2e-6 (a few ulps of unit

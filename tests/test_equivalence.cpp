@@ -1,4 +1,4 @@
-// Packet renderer against the scalar oracle (contract section 10), for every
+// Packet renderer against the scalar oracle (docs/renderer.md section 10), for every
 // packet ISA x a matrix of stages, views, sizes, anti-aliasing and cameras.
 // Each case prints its figures (report.text()) whether it passes or not.
 #include <gtest/gtest.h>
@@ -259,7 +259,7 @@ TEST_P(Equivalence, WithinBudget) {
                   << c.s.aa << ": " << text << std::endl;
         RecordProperty(c.name, text);
         EXPECT_EQ(r.samples, uint64_t(c.s.width) * uint64_t(c.s.height) * uint64_t(c.s.aa * c.s.aa));
-        // Contract section 10: hit/id 99.99% (all but one under 10,000 samples), steps 99.95%
+        // docs/renderer.md section 10: hit/id 99.99% (all but one under 10,000 samples), steps 99.95%
         // (all but two under 4,000), <= 2 levels on agreeing pixels, mean <= 0.02 levels.
         EXPECT_TRUE(r.withinBudget()) << text;
         EXPECT_LE(r.hitIdMismatch, r.allowedHitIdMismatch()) << text;
@@ -406,7 +406,7 @@ TEST_P(AovAgreement, ChannelsAgree) {
         // (a soft-shadow loop that exits one step apart), never more.
         EXPECT_LE(shadowOff, rep.allowedStepMismatch()) << buf;
         EXPECT_LE(aoOff, rep.allowedStepMismatch()) << buf;
-        // Steps: the budget of section 10; per-stage samples: the same budget.
+        // Steps: the budget of docs/renderer.md section 10; per-stage samples: the same budget.
         EXPECT_LE(stepsOff, rep.allowedStepMismatch()) << buf;
         for (int k = 0; k < StageCount; ++k) EXPECT_LE(samplesOff[k], rep.allowedStepMismatch()) << stageName(k) << " " << buf;
         // Whole-frame counters: the normal and AO stages spend a fixed count per hit,

@@ -9,7 +9,7 @@
 //    clear of the ground contact) before entering any other object's outer sphere
 //    must hit that object, no later than the inner entry.
 //
-// Object geometry (contract section 3):
+// Object geometry (docs/renderer.md section 3.1):
 //  blob    = smin(sphere (0,1,0) r 1, round box (1.15,0.65,0.55) half 0.55 r 0.1, k 0.3):
 //            within k/4 = 0.075 of the union; contains the unit sphere and the box's
 //            inscribed sphere (r 0.55); bounded by r 1.075 and by the box's circumscribed
@@ -130,7 +130,7 @@ D3 checker(D3 p) {
     return parity == 0 ? D3{0.30, 0.30, 0.30} : D3{0.12, 0.12, 0.12};
 }
 
-// The contract's lit hit colour with every stage on (section 8), in double.
+// The contract's lit hit colour with every stage on (docs/renderer.md section 8.2), in double.
 D3 beautyHit(D3 alb, D3 n, D3 rd, double t, double sha, double ao) {
     const D3 lig = fdn::norm(D3{0.55, 0.70, -0.45}), sun{1.30, 1.00, 0.70}, sky{0.40, 0.60, 1.15};
     const double dif = fdn::clamp01(fdn::dot(n, lig));

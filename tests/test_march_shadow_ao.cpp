@@ -1,4 +1,4 @@
-// The scalar oracle's loops (contract sections 4, 6, 7) on small scenes whose
+// The scalar oracle's loops (docs/renderer.md sections 4, 6, 7) on small scenes whose
 // answers can be worked out by hand, and the per-stage field-sample counts of
 // a render. Each expected figure is derived in a comment next to it.
 #include <gtest/gtest.h>

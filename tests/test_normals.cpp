@@ -1,4 +1,4 @@
-// Normals (contract section 5), both methods, against analytic gradients.
+// Normals (docs/renderer.md section 5), both methods, against analytic gradients.
 // Bound: 1e-3 rad. With normalEps = 5e-4 the differences are of order 1e-3
 // while a float distance near |p| ~ 3 is exact to ~2e-7, so the estimate is
 // good to ~3e-4 rad; a wrong stencil sign or axis gives errors of order 1 rad.

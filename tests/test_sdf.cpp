@@ -1,4 +1,4 @@
-// The signed distance vocabulary (contract section 2), the hero map (section 3)
+// The signed distance vocabulary (docs/renderer.md section 2), the hero map (section 3)
 // and the materials, instantiated with T = float. Expected distances are worked
 // out by hand from the geometry (not from the formulas under test); the bound
 // 2e-6 is a few float ulps of values of order 1.

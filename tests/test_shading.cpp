@@ -1,4 +1,4 @@
-// Shading rules (contract sections 8 and 9) on single pixels. A 1x1 image's
+// Shading rules (docs/renderer.md sections 8 and 9) on single pixels. A 1x1 image's
 // only ray is the camera's centre ray (u = v = 0), so ro, rd, the hit point and
 // the normal are known in advance; the expected colour is computed here in
 // double from the contract's formulas (not by calling shadeHit).
@@ -61,7 +61,7 @@ void expectColour(const Pixel& p, D3 want, const std::string& what, double tol =
     EXPECT_EQ(p.byte[3], 255) << what << ": alpha";
 }
 
-// The contract's hit colour, section 8, in double.
+// The hit colour of docs/renderer.md section 8.2, in double.
 D3 contractHit(const RenderSettings& s, D3 matAlbedo, D3 n, D3 rd, double t, double sha, double ao) {
     const Stages& st = s.stages;
     const D3 lig = fdn::norm(fdn::d3(s.lightDir)), sun = fdn::d3(s.sunCol), sky = fdn::d3(s.skyCol);

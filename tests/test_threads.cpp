@@ -1,4 +1,4 @@
-// Determinism and the tile interface (contract section 10, last rule): one
+// Determinism and the tile interface (docs/renderer.md section 10, rule 4): one
 // backend gives the same bytes for every thread count, tile size and tile
 // order; a tile render writes only its own rectangle; bad tiles and options
 // are errors; the statistics say which ISA, lanes and threads ran.

@@ -1,5 +1,5 @@
 #pragma once
-// Pinhole cameras (contract section 1): orbit form and look-at form.
+// Pinhole cameras (docs/renderer.md section 1): orbit form and look-at form.
 #include "sdfmarch/types.hpp"
 
 namespace sdfmarch {

@@ -1,5 +1,5 @@
 #pragma once
-// Equivalence of two renders of the same frame (contract section 10): the
+// Equivalence of two renders of the same frame (docs/renderer.md section 10): the
 // figures a user or a test needs to trust one backend against another.
 #include <string>
 

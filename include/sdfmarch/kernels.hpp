@@ -7,7 +7,7 @@
 
 SDFMARCH_KERNEL_BEGIN
 
-// Screen coordinates of pixel (x, y) at sub-pixel offset (ox, oy) (section 1).
+// Screen coordinates of pixel (x, y) at sub-pixel offset (ox, oy) (docs/renderer.md section 1).
 template <class T>
 SDFMARCH_INLINE void screenUV(const T& x, const T& y, float ox, float oy, int W, int H, T& u, T& v) {
     const T fw = T(float(W)), fh = T(float(H));
@@ -65,7 +65,7 @@ SDFMARCH_INLINE Vec3<T> surfaceNormal(const Scene& scene, const FrameContext& ct
 }
 
 // Ambient occlusion: the shortfall of the field against the distance walked
-// along the normal, over aoSamples steps (section 7).
+// along the normal, over aoSamples steps (docs/renderer.md section 7).
 template <class Scene, class T>
 SDFMARCH_INLINE T calcAO(const Scene& scene, const FrameContext& ctx, const Vec3<T>& p, const Vec3<T>& n) {
     T occ(0.0f);
@@ -78,7 +78,7 @@ SDFMARCH_INLINE T calcAO(const Scene& scene, const FrameContext& ctx, const Vec3
     return clamp01(T(1.0f) - T(ctx.s.aoStrength) * occ);
 }
 
-// Lighting of a hit (section 8), before fog and gamma. `alb` is the albedo in use.
+// Lighting of a hit (docs/renderer.md section 8.2), before fog and gamma. `alb` is the albedo in use.
 template <class T>
 SDFMARCH_INLINE Vec3<T> shadeHit(const FrameContext& ctx, const Vec3<T>& n, const Vec3<T>& rd, const Vec3<T>& alb,
                         const T& sha, const T& ao) {

@@ -1,5 +1,5 @@
 #pragma once
-// Materials as functions of position (contract section 3).
+// Materials as functions of position (docs/renderer.md section 3.4).
 #include "sdfmarch/vec3.hpp"
 
 SDFMARCH_KERNEL_BEGIN

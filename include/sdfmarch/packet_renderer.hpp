@@ -143,7 +143,7 @@ struct PacketKernel {
                 B(ctx.s.softStepMax), B(float(ctx.s.shadowSteps)), ctx.s.stages.shadows == ShadowMode::Hard};
     }
 
-    // One shadow step (hard or soft, section 6); returns the lanes that are finished.
+    // One shadow step (hard or soft, docs/renderer.md section 6); returns the lanes that are finished.
     SDFMARCH_INLINE M shadowStep(const ShadowConsts& c, ShadowLanes& s, const Vec3<B>& o, const Vec3<B>& lig,
                                  const M& active, uint64_t& slots) const {
         B h = fieldDistance(scene, o + lig * s.t);

@@ -17,7 +17,7 @@ struct MarchResult {
     unsigned steps = 0;
 };
 
-// Sphere tracing (section 4).
+// Sphere tracing (docs/renderer.md section 4.1).
 template <class Scene>
 MarchResult march(const Scene& scene, const FrameContext& ctx, const Vec3<float>& ro, const Vec3<float>& rd, float t0) {
     MarchResult r;
@@ -75,7 +75,7 @@ MarchResult marchRelaxed(const Scene& scene, const FrameContext& ctx, const Vec3
     return r;
 }
 
-// Hard shadow (section 6): 0 when something blocks the light, else 1.
+// Hard shadow (docs/renderer.md section 6): 0 when something blocks the light, else 1.
 template <class Scene>
 float calcHardShadow(const Scene& scene, const FrameContext& ctx, const Vec3<float>& o, const Vec3<float>& lig,
                      unsigned& samples) {
@@ -90,7 +90,7 @@ float calcHardShadow(const Scene& scene, const FrameContext& ctx, const Vec3<flo
     return 1.0f;
 }
 
-// Soft shadow (section 6): the worst clearance-over-distance k*h/t along the way.
+// Soft shadow (docs/renderer.md section 6): the worst clearance-over-distance k*h/t along the way.
 template <class Scene>
 float calcSoftShadow(const Scene& scene, const FrameContext& ctx, const Vec3<float>& o, const Vec3<float>& lig,
                      unsigned& samples) {

@@ -12,7 +12,7 @@
 
 namespace sdfmarch {
 
-// Contract section 3: ground, blob (sphere smoothly welded to a rounded box), torus, capsule.
+// docs/renderer.md section 3.1: ground, blob (sphere smoothly welded to a rounded box), torus, capsule.
 struct HeroScene {
     static constexpr const char* name = "hero";
     static Camera defaultCamera();  // out of line: no ISA-specific copy of it can exist

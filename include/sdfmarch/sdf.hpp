@@ -1,5 +1,5 @@
 #pragma once
-// Signed distance vocabulary (contract section 2), one template for every lane type.
+// Signed distance vocabulary (docs/renderer.md section 2), one template for every lane type.
 #include "sdfmarch/vec3.hpp"
 
 SDFMARCH_KERNEL_BEGIN

@@ -1,6 +1,6 @@
 #pragma once
 // Render settings: every formula constant of the reference contract
-// (shared/reference-renderer.md) is a field here, with the contract's default.
+// (docs/renderer.md; section 11 lists them all) is a field here, with its default.
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -42,7 +42,7 @@ struct RenderSettings {
     Stages stages;
     NormalMethod normals = NormalMethod::Tetra;
 
-    // primary march (section 4)
+    // primary march (docs/renderer.md section 4)
     float tmin = 0.1f, tmax = 40.0f;
     int maxSteps = 256;
     float surfEps = 0.0005f;          // hit when d < surfEps * t
@@ -51,10 +51,10 @@ struct RenderSettings {
     float relaxOmega = 1.5f;          // relaxed march: largest step factor, in [1, 2)
     float relaxRecover = 0.05f;       // relaxed march: omega regained per accepted step
 
-    // normals (section 5)
+    // normals (docs/renderer.md section 5)
     float normalEps = 0.0005f;
 
-    // shadows (section 6)
+    // shadows (docs/renderer.md section 6)
     Float3 lightDir{0.55f, 0.70f, -0.45f};  // toward the sun; normalised before use
     float shadowOffset = 0.02f;       // origin o = p + shadowOffset * n
     float shadowMint = 0.02f, shadowTmax = 20.0f;
@@ -64,11 +64,11 @@ struct RenderSettings {
     float softStop = 0.001f;          // soft shadow: stop when res < this
     float softStepMin = 0.01f, softStepMax = 0.5f;
 
-    // ambient occlusion (section 7)
+    // ambient occlusion (docs/renderer.md section 7)
     int aoSamples = 5;
     float aoStart = 0.01f, aoRange = 0.12f, aoFalloff = 0.95f, aoStrength = 3.0f;
 
-    // shading (section 8)
+    // shading (docs/renderer.md section 8)
     Float3 sunCol{1.30f, 1.00f, 0.70f};
     Float3 skyCol{0.40f, 0.60f, 1.15f};
     Float3 fogCol{0.70f, 0.70f, 0.90f};
@@ -80,7 +80,7 @@ struct RenderSettings {
     float fogDensity = 0.0005f;       // fog = 1 - exp(-fogDensity * t^3)
     float gammaValue = 2.2f;
 
-    // debug views (section 9)
+    // debug views (docs/renderer.md section 9)
     int stepsRampMax = 128;           // steps view: step count mapped to the top of the ramp
 
     // Throws std::invalid_argument naming the field and its allowed range.

@@ -1,6 +1,6 @@
 // A program built against an installed sdfmarch: renders its own scene with the
 // scalar oracle and with every packet ISA this CPU has, checks them against each
-// other (contract section 10), renders a built-in frame and writes PNGs.
+// other (docs/renderer.md section 10), renders a built-in frame and writes PNGs.
 // Exits non-zero on any failure.
 #include <sdfmarch/sdfmarch.hpp>
 
