@@ -1,4 +1,4 @@
-// The SDF vocabulary of docs/sdf-vocabulary.md beyond the contract's five
+// The SDF vocabulary of docs/sdf-vocabulary.md beyond docs/renderer.md's five
 // primitives (those are in test_sdf.cpp): analytic distances, exact primitives
 // against independent double-precision references, the 1-Lipschitz property,
 // the ellipsoid's bound, the smooth operators' bounds, rotations, the
