@@ -22,9 +22,18 @@ struct Vec3 {
 template <class T> inline Vec3<T> operator+(const Vec3<T>& a, const Vec3<T>& b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
 template <class T> inline Vec3<T> operator-(const Vec3<T>& a, const Vec3<T>& b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
 template <class T> inline Vec3<T> operator*(const Vec3<T>& a, const Vec3<T>& b) { return {a.x * b.x, a.y * b.y, a.z * b.z}; }
-template <class T> inline Vec3<T> operator*(const Vec3<T>& a, const T& s) { return {a.x * s, a.y * s, a.z * s}; }
-template <class T> inline Vec3<T> operator*(const T& s, const Vec3<T>& a) { return {s * a.x, s * a.y, s * a.z}; }
-template <class T> inline Vec3<T> operator/(const Vec3<T>& a, const T& s) { return {a.x / s, a.y / s, a.z / s}; }
+// With a scalar on either side: a lane of T or anything that converts to one
+// (Vec3<T> * 0.5f for every lane type; the scalar's type is not deduced).
+template <class T> struct LaneArgOf { using type = T; };
+template <class T> using LaneArg = typename LaneArgOf<T>::type;
+template <class T> inline Vec3<T> operator*(const Vec3<T>& a, const LaneArg<T>& s) { return {a.x * s, a.y * s, a.z * s}; }
+template <class T> inline Vec3<T> operator*(const LaneArg<T>& s, const Vec3<T>& a) { return {s * a.x, s * a.y, s * a.z}; }
+template <class T> inline Vec3<T> operator/(const Vec3<T>& a, const LaneArg<T>& s) { return {a.x / s, a.y / s, a.z / s}; }
+template <class T> inline Vec3<T> operator/(const LaneArg<T>& s, const Vec3<T>& a) { return {s / a.x, s / a.y, s / a.z}; }
+template <class T> inline Vec3<T> operator+(const Vec3<T>& a, const LaneArg<T>& s) { return {a.x + s, a.y + s, a.z + s}; }
+template <class T> inline Vec3<T> operator+(const LaneArg<T>& s, const Vec3<T>& a) { return {s + a.x, s + a.y, s + a.z}; }
+template <class T> inline Vec3<T> operator-(const Vec3<T>& a, const LaneArg<T>& s) { return {a.x - s, a.y - s, a.z - s}; }
+template <class T> inline Vec3<T> operator-(const LaneArg<T>& s, const Vec3<T>& a) { return {s - a.x, s - a.y, s - a.z}; }
 
 template <class T> inline T dot(const Vec3<T>& a, const Vec3<T>& b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
 template <class T> inline T length(const Vec3<T>& a) { return sqrt(dot(a, a)); }
@@ -33,12 +42,12 @@ template <class T> inline Vec3<T> cross(const Vec3<T>& a, const Vec3<T>& b) {
     return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
 }
 template <class T> inline Vec3<T> vabs(const Vec3<T>& a) { return {abs(a.x), abs(a.y), abs(a.z)}; }
-template <class T> inline Vec3<T> vmax(const Vec3<T>& a, const T& s) { return {max(a.x, s), max(a.y, s), max(a.z, s)}; }
-template <class T> inline Vec3<T> vmin(const Vec3<T>& a, const T& s) { return {min(a.x, s), min(a.y, s), min(a.z, s)}; }
-template <class T> inline Vec3<T> vmix(const Vec3<T>& a, const Vec3<T>& b, const T& t) {
+template <class T> inline Vec3<T> vmax(const Vec3<T>& a, const LaneArg<T>& s) { return {max(a.x, s), max(a.y, s), max(a.z, s)}; }
+template <class T> inline Vec3<T> vmin(const Vec3<T>& a, const LaneArg<T>& s) { return {min(a.x, s), min(a.y, s), min(a.z, s)}; }
+template <class T> inline Vec3<T> vmix(const Vec3<T>& a, const Vec3<T>& b, const LaneArg<T>& t) {
     return {mix(a.x, b.x, t), mix(a.y, b.y, t), mix(a.z, b.z, t)};
 }
-template <class T> inline Vec3<T> vpowPositive(const Vec3<T>& a, const T& e) {
+template <class T> inline Vec3<T> vpowPositive(const Vec3<T>& a, const LaneArg<T>& e) {
     return {powPositive(a.x, e), powPositive(a.y, e), powPositive(a.z, e)};
 }
 template <class T> inline Vec3<T> vexp(const Vec3<T>& a) { return {exp(a.x), exp(a.y), exp(a.z)}; }
