@@ -2,12 +2,14 @@
 // The lane vocabulary: the same kernel source is instantiated for T = float
 // (one ray) and T = xsimd::batch<float, A> (one packet). For batches, the
 // functions below are found in xsimd by argument-dependent lookup; these are
-// their one-lane twins, with GLSL meanings.
+// their one-lane twins, with GLSL meanings. Scenes see one lane as ScalarLane
+// (scalar_lane.hpp), whose functions are found the same way as xsimd's.
 #include <cmath>
 #include <type_traits>
 #include <utility>
 
 #include "sdfmarch/config.hpp"
+#include "sdfmarch/scalar_lane.hpp"
 
 SDFMARCH_KERNEL_BEGIN
 

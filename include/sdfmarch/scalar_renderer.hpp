@@ -23,7 +23,7 @@ MarchResult march(const Scene& scene, const FrameContext& ctx, const Vec3<float>
     MarchResult r;
     float t = t0;
     for (int i = 0; i < ctx.s.maxSteps; ++i) {
-        Dist<float> h = scene.map(ro + rd * t);
+        Dist<float> h = sceneMap(scene, ro + rd * t);
         r.steps = unsigned(i + 1);
         if (h.d < ctx.s.surfEps * t) {
             r.hit = true;
@@ -50,7 +50,7 @@ MarchResult marchRelaxed(const Scene& scene, const FrameContext& ctx, const Vec3
     MarchResult r;
     float t = t0, prevD = 0.0f, stepLen = 0.0f, omega = ctx.s.relaxOmega;
     for (int i = 0; i < ctx.s.maxSteps; ++i) {
-        Dist<float> h = scene.map(ro + rd * t);
+        Dist<float> h = sceneMap(scene, ro + rd * t);
         r.steps = unsigned(i + 1);
         if (omega > 1.0f && (h.d < 0.0f || h.d + prevD < stepLen)) {
             t = t - stepLen + prevD;
@@ -140,7 +140,7 @@ SampleRecord renderSample(const Scene& scene, const FrameContext& ctx, int px, i
             n = surfaceNormal(scene, ctx, p);
             rec.samples[StageNormal] = unsigned(normalSamples(ctx));
         }
-        Vec3<float> alb = s.stages.materials ? scene.albedoAt(p, m.id)
+        Vec3<float> alb = s.stages.materials ? sceneAlbedo(scene, p, m.id)
                                              : (s.stages.lit() ? Vec3<float>(s.unlitAlbedo) : Vec3<float>(1, 1, 1));
         float sha = 1.0f, ao = 1.0f;
         if (ctx.needShadow) {

@@ -4,7 +4,7 @@
 //   template <class T> Vec3<T> albedoAt(const Vec3<T>& p, const T& id) const;
 // and optionally, for the stages that need no material (normals, shadows, AO),
 //   template <class T> T dist(const Vec3<T>& p) const;               // must equal map(p).d
-// instantiated for T = float by the scalar renderer and for xsimd batches by
+// instantiated for T = ScalarLane (scalar_lane.hpp) by the scalar renderer and for xsimd batches by
 // the packet renderer (see SDFMARCH_PACKET_SCENE in render.hpp).
 #include "sdfmarch/camera.hpp"
 #include "sdfmarch/materials.hpp"

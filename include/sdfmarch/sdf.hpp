@@ -14,9 +14,20 @@ struct Dist {
     T id;
 };
 
+// In the portable units (the scalar oracle's) the primitives and operators are
+// forced inline: GCC's default limits leave some out of line once a scene's
+// one-lane type is ScalarLane, 14% more instructions a hero frame (callgrind).
+// The per-ISA units, built with raised limits, inline them all already and
+// keep plain inline, so their code is unchanged.
+#if defined(__AVX512BW__) || (defined(__AVX2__) && defined(__FMA__)) || defined(__SSE4_2__)
+#define SDFMARCH_SDF_INLINE inline
+#else
+#define SDFMARCH_SDF_INLINE SDFMARCH_INLINE
+#endif
+
 // Union: the nearer object wins; on a tie the first argument (give it the lower id) wins.
 template <class T>
-inline Dist<T> opU(const Dist<T>& a, const Dist<T>& b) {
+SDFMARCH_SDF_INLINE Dist<T> opU(const Dist<T>& a, const Dist<T>& b) {
     auto nearer = b.d < a.d;
     return {select(nearer, b.d, a.d), select(nearer, b.id, a.id)};
 }
@@ -28,29 +39,69 @@ struct HasDist : std::false_type {};
 template <class Scene, class T>
 struct HasDist<Scene, T, std::void_t<decltype(std::declval<const Scene&>().dist(std::declval<const Vec3<T>&>()))>>
     : std::true_type {};
+// The lane type a scene is called with: ScalarLane for the scalar renderer's
+// float (see scalar_lane.hpp), the batch itself for packets.
+template <class T>
+struct SceneLaneOf {
+    using type = T;
+};
+template <>
+struct SceneLaneOf<float> {
+    using type = ScalarLane;
+};
+template <class T>
+using SceneLane = typename SceneLaneOf<T>::type;
+
 template <class Scene, class T>
 SDFMARCH_INLINE T fieldDistance(const Scene& scene, const Vec3<T>& p) {
-    if constexpr (HasDist<Scene, T>::value) return scene.dist(p);
-    else return scene.map(p).d;
+    if constexpr (std::is_same<T, float>::value) {
+        const Vec3<ScalarLane> q(p.x, p.y, p.z);
+        if constexpr (HasDist<Scene, ScalarLane>::value) return scene.dist(q).v;
+        else return scene.map(q).d.v;
+    } else if constexpr (HasDist<Scene, T>::value) {
+        return scene.dist(p);
+    } else {
+        return scene.map(p).d;
+    }
 }
 
-template <class T> inline T sdSphere(const Vec3<T>& p, float r) { return length(p) - T(r); }
-template <class T> inline T sdPlaneY(const Vec3<T>& p) { return p.y; }
+// scene.map(p) and scene.albedoAt(p, id), the scalar renderer's float through ScalarLane.
+template <class Scene, class T>
+SDFMARCH_INLINE Dist<T> sceneMap(const Scene& scene, const Vec3<T>& p) {
+    if constexpr (std::is_same<T, float>::value) {
+        const Dist<ScalarLane> h = scene.map(Vec3<ScalarLane>(p.x, p.y, p.z));
+        return {h.d.v, h.id.v};
+    } else {
+        return scene.map(p);
+    }
+}
+template <class Scene, class T>
+SDFMARCH_INLINE Vec3<T> sceneAlbedo(const Scene& scene, const Vec3<T>& p, const T& id) {
+    if constexpr (std::is_same<T, float>::value) {
+        const Vec3<ScalarLane> a = scene.albedoAt(Vec3<ScalarLane>(p.x, p.y, p.z), ScalarLane(id));
+        return {a.x.v, a.y.v, a.z.v};
+    } else {
+        return scene.albedoAt(p, id);
+    }
+}
+
+template <class T> SDFMARCH_SDF_INLINE T sdSphere(const Vec3<T>& p, float r) { return length(p) - T(r); }
+template <class T> SDFMARCH_SDF_INLINE T sdPlaneY(const Vec3<T>& p) { return p.y; }
 
 template <class T>
-inline T sdRoundBox(const Vec3<T>& p, const Float3& b, float rr) {
+SDFMARCH_SDF_INLINE T sdRoundBox(const Vec3<T>& p, const Float3& b, float rr) {
     Vec3<T> q = vabs(p) - Vec3<T>(b) + Vec3<T>(Float3{rr, rr, rr});
     return length(vmax(q, T(0.0f))) + min(max(q.x, max(q.y, q.z)), T(0.0f)) - T(rr);
 }
 
 template <class T>
-inline T sdTorusY(const Vec3<T>& p, float R, float rr) {
+SDFMARCH_SDF_INLINE T sdTorusY(const Vec3<T>& p, float R, float rr) {
     T qx = sqrt(p.x * p.x + p.z * p.z) - T(R);
     return sqrt(qx * qx + p.y * p.y) - T(rr);
 }
 
 template <class T>
-inline T sdCapsule(const Vec3<T>& p, const Float3& a, const Float3& b, float rr) {
+SDFMARCH_SDF_INLINE T sdCapsule(const Vec3<T>& p, const Float3& a, const Float3& b, float rr) {
     Vec3<T> pa = p - Vec3<T>(a);
     Vec3<T> ba(Float3{b.x - a.x, b.y - a.y, b.z - a.z});
     T h = clamp01(dot(pa, ba) / dot(ba, ba));
@@ -59,14 +110,14 @@ inline T sdCapsule(const Vec3<T>& p, const Float3& a, const Float3& b, float rr)
 
 // Polynomial smooth minimum: never above min(a, b), at most k/4 below it.
 template <class T>
-inline T smin(const T& a, const T& b, float k) {
+SDFMARCH_SDF_INLINE T smin(const T& a, const T& b, float k) {
     T h = clamp01(T(0.5f) + T(0.5f) * (b - a) / T(k));
     return mix(b, a, h) - T(k) * h * (T(1.0f) - h);
 }
 
 // Domain repetition: the cell-local coordinate of p for cells of size c centred on multiples of c.
 template <class T>
-inline T opRep(const T& p, float c) {
+SDFMARCH_SDF_INLINE T opRep(const T& p, float c) {
     return p - T(c) * floor(p / T(c) + T(0.5f));
 }
 
