@@ -28,6 +28,7 @@ set(SDFMARCH_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wno-unused-parameter)
 add_library(sdfmarch SHARED
   src/xsimd_baseline.cpp  # first: see the file
   src/builtin.cpp
+  src/builtin_packet_scenes.cpp
   src/camera.cpp
   src/compare.cpp
   src/frame.cpp

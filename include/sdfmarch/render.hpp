@@ -10,7 +10,9 @@
 // Scalar rendering works for any scene. Packet (SIMD) rendering needs the
 // scene's kernels compiled per ISA: declare SDFMARCH_PACKET_SCENE(MyScene) in
 // the scene's header and add them with the CMake function
-// sdfmarch_add_packet_scene(target HEADER my_scene.hpp TYPE MyScene).
+// sdfmarch_add_packet_scene(target HEADER my_scene.hpp TYPE MyScene). Either
+// without the other is a build error: the generated units static_assert the
+// declaration, and the declaration links to a symbol only they define.
 #include <functional>
 #include <type_traits>
 
@@ -30,6 +32,13 @@ template <class Scene, Isa I>
 void packetTile(const Scene& scene, const FrameContext& ctx, const Tile& tile, const RenderTarget& target,
                 RenderStats& stats);
 
+// Defined in packet_scene_units.hpp and instantiated only in the unit that
+// sdfmarch_add_packet_scene generates beside the per-ISA ones: a scene declared
+// with SDFMARCH_PACKET_SCENE but never given to that function fails to link,
+// with an undefined reference that names the fix.
+template <class Scene>
+bool sdfmarch_add_packet_scene_missing_for();
+
 using TileFn = std::function<void(const Tile&, RenderStats&)>;
 
 // The ISA a render will use: the option's, or the best the CPU has. Throws
@@ -45,6 +54,7 @@ void checkTile(const FrameContext& ctx, const Tile& tile);
 template <class Scene>
 TileFn tileFunction(const Scene& scene, const FrameContext& ctx, const RenderTarget& target, Isa isa) {
     if constexpr (HasPacketKernels<Scene>::value) {
+        if (sdfmarch_add_packet_scene_missing_for<Scene>()) isa = Isa::Scalar;
         switch (isa) {
             case Isa::SSE4: return [&](const Tile& t, RenderStats& st) { packetTile<Scene, Isa::SSE4>(scene, ctx, t, target, st); };
             case Isa::AVX2: return [&](const Tile& t, RenderStats& st) { packetTile<Scene, Isa::AVX2>(scene, ctx, t, target, st); };
@@ -83,7 +93,8 @@ RenderStats renderTile(const Scene& scene, const Camera& camera, const RenderSet
 
 }  // namespace sdfmarch
 
-// Declares that packet kernels of `Scene` (a fully qualified name) exist.
+// Declares that packet kernels of `Scene` (a fully qualified name) exist: the
+// one line a scene's header adds beside sdfmarch_add_packet_scene in CMake.
 #define SDFMARCH_PACKET_SCENE(Scene) \
     template <>                      \
     struct sdfmarch::HasPacketKernels<Scene> : std::true_type {};

@@ -68,6 +68,24 @@ env -u LD_LIBRARY_PATH "$WORK/build/embed" | tee embed.txt || fail "embed failed
 grep -q "primary steps per pixel" embed.txt || fail "embed printed no statistic"
 [ -s embed.png ] || fail "embed did not write embed.png"
 
+echo "== a packet scene's two declarations, each without the other, stop the build"
+for mistake in no_declaration no_cmake; do
+    margs=(-S "$SRC/tests/consumer/mistakes" -B "$WORK/mistake_$mistake" -DCMAKE_BUILD_TYPE=Release
+           -DCMAKE_PREFIX_PATH="$PREFIX" -DMISTAKE=$mistake)
+    [ -n "$CXX_COMPILER" ] && margs+=(-DCMAKE_CXX_COMPILER="$CXX_COMPILER")
+    "$CMAKE" "${margs[@]}" >"$WORK/mistake_$mistake.configure.log" || { cat "$WORK/mistake_$mistake.configure.log"; fail "configure of mistake $mistake failed"; }
+    # -j 1: the sources build in order, so the check unit stops it before any per-ISA unit.
+    if "$CMAKE" --build "$WORK/mistake_$mistake" -j 1 >"$WORK/mistake_$mistake.log" 2>&1; then
+        fail "mistake $mistake built: its renders would silently take the scalar path"
+    fi
+done
+grep -q "lacks SDFMARCH_PACKET_SCENE(mistakes::Ball)" "$WORK/mistake_no_declaration.log" ||
+    { cat "$WORK/mistake_no_declaration.log"; fail "no_declaration failed without the static_assert's message"; }
+grep -q "undefined reference to .*sdfmarch_add_packet_scene_missing_for<mistakes::Ball>" "$WORK/mistake_no_cmake.log" ||
+    { cat "$WORK/mistake_no_cmake.log"; fail "no_cmake failed without the undefined reference that names the fix"; }
+echo "   no_declaration: $(grep -o "sdfmarch_add_packet_scene(TYPE mistakes::Ball).*path" "$WORK/mistake_no_declaration.log" | head -1)"
+echo "   no_cmake: $(grep -o "undefined reference to [^']*sdfmarch_add_packet_scene_missing_for<mistakes::Ball>[^']*" "$WORK/mistake_no_cmake.log" | head -1)"
+
 if [ -n "$LEAK_CHECK" ]; then
     echo "== ISA leak check of the consumer's own packet kernels"
     bash "$LEAK_CHECK" "$WORK/build/consumer" || fail "ISA leak in the consumer executable"
