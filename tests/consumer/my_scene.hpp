@@ -1,8 +1,13 @@
 #pragma once
 // A scene the library has never seen: two spheres over the plane, each with its
-// own material. Its packet kernels are compiled by sdfmarch_add_packet_scene.
+// own material, and the small one mirrored in x by abs. Its packet kernels are
+// compiled by sdfmarch_add_packet_scene.
 // Include what the scene uses: render.hpp brings the SDF vocabulary (sdf.hpp) but not
 // the materials, and the generated per-ISA units include nothing but this header.
+// Written as a new user would, in its own namespace with no using-directive:
+// abs(p.x) is unqualified, so for one lane it must find sdfmarch's abs (the
+// scalar renderer calls scenes with ScalarLane), not C's int abs(int) that
+// truncated the mirror and made the scalar oracle render another scene.
 #include <sdfmarch/materials.hpp>
 #include <sdfmarch/render.hpp>
 
@@ -12,10 +17,13 @@ struct TwoSpheres {
     // Big sphere centred on the camera axis (the centre ray hits it at t = 5), a small one beside it.
     template <class T>
     sdfmarch::Dist<T> map(const sdfmarch::Vec3<T>& p) const {
-        using namespace sdfmarch;
+        using sdfmarch::Dist;
+        using sdfmarch::Float3;
+        using sdfmarch::Vec3;
         Dist<T> r{sdPlaneY(p), T(0.0f)};
         r = opU(r, Dist<T>{sdSphere(p - Vec3<T>(Float3{0, 1, 0}), 1.0f), T(1.0f)});
-        r = opU(r, Dist<T>{sdSphere(p - Vec3<T>(Float3{1.8f, 0.5f, 0.6f}), 0.5f), T(2.0f)});
+        const Vec3<T> mirrored(abs(p.x), p.y, p.z);  // small spheres at x = +-1.8
+        r = opU(r, Dist<T>{sdSphere(mirrored - Vec3<T>(Float3{1.8f, 0.5f, 0.6f}), 0.5f), T(2.0f)});
         return r;
     }
 
