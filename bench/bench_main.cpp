@@ -365,7 +365,7 @@ PointSet collectPoints(const Scene& scene, SceneId id) {
     RenderSettings s;
     s.width = sz.w;
     s.height = sz.h;
-    const FrameContext ctx = makeFrameContext(defaultCamera(id), s);
+    const detail::FrameContext ctx = detail::makeFrameContext(defaultCamera(id), s);
     const std::size_t cap = g_smoke ? 4096 : 65536;  // 768 KB of points: stays in L2/L3, not DRAM
     std::vector<std::vector<Float3>> rays;            // every pixel's ray, row by row
     std::size_t total = 0;
@@ -486,7 +486,7 @@ const RaySet& raysFor(SceneId id) {
     RenderSettings s;
     s.width = sz.w;
     s.height = sz.h;
-    const FrameContext ctx = makeFrameContext(defaultCamera(id), s);
+    const detail::FrameContext ctx = detail::makeFrameContext(defaultCamera(id), s);
     RaySet r;
     r.params = {{ctx.cam.ro.x, ctx.cam.ro.y, ctx.cam.ro.z}, s.tmin, s.tmax, s.surfEps, s.maxSteps};
     const std::size_t pixels = std::size_t(sz.w) * std::size_t(sz.h), cap = g_smoke ? 1024 : 16384;

@@ -1,5 +1,5 @@
 // Frame set-up, pixel output and the tile scheduler shared by every backend.
-#include "sdfmarch/frame.hpp"
+#include "sdfmarch/detail/frame.hpp"
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "sdfmarch/pixel_out.hpp"
+#include "sdfmarch/detail/pixel_out.hpp"
 #include "sdfmarch/render.hpp"
 
 namespace sdfmarch {
@@ -38,6 +38,8 @@ void RenderStats::add(const RenderStats& o) {
         stage[i].laneSlots += o.stage[i].laneSlots;
     }
 }
+
+namespace detail {
 
 FrameContext makeFrameContext(const Camera& cam, const RenderSettings& s) {
     s.validate();
@@ -72,8 +74,6 @@ float* threadScratch(std::size_t floats) {
 }
 
 uint8_t toByte(float c) { return toByte8(c); }
-
-namespace detail {
 
 Isa resolveIsa(const RenderOptions& opt, bool scenePacketKernels) {
     Isa isa = opt.isaAuto ? bestIsa() : opt.isa;

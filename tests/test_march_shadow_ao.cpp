@@ -9,9 +9,10 @@
 
 #include "foundation_support.hpp"
 #include "sdfmarch/builtin.hpp"
-#include "sdfmarch/scalar_renderer.hpp"
+#include "sdfmarch/detail/scalar_renderer.hpp"
 
 using namespace sdfmarch;
+using namespace sdfmarch::detail;  // white-box: the frame context and the kernels
 
 namespace {
 FrameContext context(const RenderSettings& s = RenderSettings()) { return makeFrameContext(Camera::heroDefault(), s); }

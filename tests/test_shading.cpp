@@ -15,9 +15,10 @@
 
 #include "foundation_support.hpp"
 #include "sdfmarch/builtin.hpp"
-#include "sdfmarch/kernels.hpp"
+#include "sdfmarch/detail/kernels.hpp"
 
 using namespace sdfmarch;
+using namespace sdfmarch::detail;  // white-box: the frame context and the kernels
 using fdn::D3;
 
 namespace {

@@ -16,9 +16,9 @@
 #include <functional>
 #include <type_traits>
 
-#include "sdfmarch/frame.hpp"
+#include "sdfmarch/detail/frame.hpp"
 #include "sdfmarch/materials.hpp"  // scenes use the material functions too
-#include "sdfmarch/scalar_renderer.hpp"
+#include "sdfmarch/detail/scalar_renderer.hpp"
 
 namespace sdfmarch {
 
@@ -70,7 +70,7 @@ TileFn tileFunction(const Scene& scene, const FrameContext& ctx, const RenderTar
 template <class Scene>
 RenderStats render(const Scene& scene, const Camera& camera, const RenderSettings& settings,
                    const RenderTarget& target, const RenderOptions& options = {}) {
-    FrameContext ctx = makeFrameContext(camera, settings);
+    detail::FrameContext ctx = detail::makeFrameContext(camera, settings);
     ctx.packets = options.packets;
     detail::checkTarget(ctx, target);
     const Isa isa = detail::resolveIsa(options, HasPacketKernels<Scene>::value);
@@ -83,7 +83,7 @@ RenderStats render(const Scene& scene, const Camera& camera, const RenderSetting
 template <class Scene>
 RenderStats renderTile(const Scene& scene, const Camera& camera, const RenderSettings& settings, const Tile& tile,
                        const RenderTarget& target, const RenderOptions& options = {}) {
-    FrameContext ctx = makeFrameContext(camera, settings);
+    detail::FrameContext ctx = detail::makeFrameContext(camera, settings);
     ctx.packets = options.packets;
     detail::checkTarget(ctx, target);
     detail::checkTile(ctx, tile);

@@ -5,7 +5,7 @@
 #include <limits>
 
 #include "sdfmarch/config.hpp"
-#include "sdfmarch/frame.hpp"
+#include "sdfmarch/detail/frame.hpp"
 
 SDFMARCH_KERNEL_BEGIN
 
@@ -17,7 +17,7 @@ inline uint8_t toByte8(float c) {
     return uint8_t(r + (x - float(r) >= 0.5f ? 1 : 0));
 }
 
-inline void accumulate(PixelAccum& acc, const SampleRecord& r) {
+inline void accumulate(detail::PixelAccum& acc, const SampleRecord& r) {
     if (acc.count == 0) acc.first = r;
     for (int k = 0; k < 3; ++k) acc.colorSum[k] += r.color[k];
     acc.steps += r.steps;
@@ -27,7 +27,7 @@ inline void accumulate(PixelAccum& acc, const SampleRecord& r) {
 
 // Writes the average colour of a pixel's samples (their sum over n) and its
 // 8-bit form at pixel (x, y).
-inline void writeColour(const FrameContext& ctx, const RenderTarget& tg, int x, int y, const float* colorSum, int n) {
+inline void writeColour(const detail::FrameContext& ctx, const RenderTarget& tg, int x, int y, const float* colorSum, int n) {
     const std::size_t W = std::size_t(ctx.s.width);
     float col[3];
     for (int k = 0; k < 3; ++k) col[k] = n == 1 ? colorSum[k] : colorSum[k] / float(n);  // x / 1 == x
@@ -56,7 +56,7 @@ inline bool wantsRecords(const RenderTarget& tg) {
 
 // Writes every output the target asks for at pixel (x, y): the average
 // colour, its 8-bit form and the per-pixel channels.
-inline void finishPixel(const FrameContext& ctx, const RenderTarget& tg, int x, int y, const PixelAccum& acc) {
+inline void finishPixel(const detail::FrameContext& ctx, const RenderTarget& tg, int x, int y, const detail::PixelAccum& acc) {
     writeColour(ctx, tg, x, y, acc.colorSum, acc.count);
     const std::size_t i = std::size_t(y) * std::size_t(ctx.s.width) + std::size_t(x);
     const AovBuffers& a = tg.aov;
@@ -73,7 +73,7 @@ inline void finishPixel(const FrameContext& ctx, const RenderTarget& tg, int x, 
 }
 
 // Stores sample `s` of pixel (x, y) when the target keeps sample records.
-inline void storeSampleRecord(const FrameContext& ctx, const RenderTarget& tg, int x, int y, int s,
+inline void storeSampleRecord(const detail::FrameContext& ctx, const RenderTarget& tg, int x, int y, int s,
                               const SampleRecord& r) {
     if (!tg.samples) return;
     const std::size_t n = std::size_t(ctx.s.aa) * std::size_t(ctx.s.aa);
@@ -81,7 +81,7 @@ inline void storeSampleRecord(const FrameContext& ctx, const RenderTarget& tg, i
 }
 
 // Sums a pixel's cost into tile statistics.
-inline void countPixel(RenderStats& st, const PixelAccum& acc) {
+inline void countPixel(RenderStats& st, const detail::PixelAccum& acc) {
     st.pixels += 1;
     st.raySamples += uint64_t(acc.count);
     st.primarySteps += acc.steps;

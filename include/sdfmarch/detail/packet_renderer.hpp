@@ -15,7 +15,7 @@
 #include <immintrin.h>
 #include <xsimd/xsimd.hpp>
 
-#include "sdfmarch/kernels.hpp"
+#include "sdfmarch/detail/kernels.hpp"
 #include "sdfmarch/render.hpp"
 
 #if defined(__AVX512BW__)
@@ -33,6 +33,9 @@
 
 SDFMARCH_KERNEL_BEGIN
 namespace packet {
+using detail::FrameContext;
+using detail::PixelAccum;
+using detail::threadScratch;
 
 // One bit per lane of a mask.
 template <class Arch>
@@ -955,5 +958,5 @@ void packetTile(const Scene& scene, const FrameContext& ctx, const Tile& tile, c
 // Explicit instantiation of the packet kernel of `Scene` for this translation unit's ISA.
 #define SDFMARCH_INSTANTIATE_PACKET(Scene)                                                          \
     template void sdfmarch::detail::packetTile<Scene, SDFMARCH_ARCH_ISA>(                           \
-        const Scene&, const sdfmarch::FrameContext&, const sdfmarch::Tile&, const sdfmarch::RenderTarget&, \
+        const Scene&, const sdfmarch::detail::FrameContext&, const sdfmarch::Tile&, const sdfmarch::RenderTarget&, \
         sdfmarch::RenderStats&);

@@ -2,7 +2,7 @@
 // Per-point formulas shared by the scalar oracle and the packet renderer:
 // camera rays, normals, ambient occlusion and shading. No control flow that
 // depends on the lanes lives here; marching loops are each backend's own.
-#include "sdfmarch/frame.hpp"
+#include "sdfmarch/detail/frame.hpp"
 #include "sdfmarch/sdf.hpp"
 
 SDFMARCH_KERNEL_BEGIN
@@ -56,10 +56,10 @@ SDFMARCH_INLINE Vec3<T> calcNormalCentral(const Scene& scene, const Vec3<T>& p, 
     return normalizeOrUp(Vec3<T>(dx, dy, dz));
 }
 
-inline int normalSamples(const FrameContext& ctx) { return ctx.s.normals == NormalMethod::Central ? 6 : 4; }
+inline int normalSamples(const detail::FrameContext& ctx) { return ctx.s.normals == NormalMethod::Central ? 6 : 4; }
 
 template <class Scene, class T>
-SDFMARCH_INLINE Vec3<T> surfaceNormal(const Scene& scene, const FrameContext& ctx, const Vec3<T>& p) {
+SDFMARCH_INLINE Vec3<T> surfaceNormal(const Scene& scene, const detail::FrameContext& ctx, const Vec3<T>& p) {
     return ctx.s.normals == NormalMethod::Central ? calcNormalCentral(scene, p, ctx.s.normalEps)
                                                   : calcNormal(scene, p, ctx.s.normalEps);
 }
@@ -67,7 +67,7 @@ SDFMARCH_INLINE Vec3<T> surfaceNormal(const Scene& scene, const FrameContext& ct
 // Ambient occlusion: the shortfall of the field against the distance walked
 // along the normal, over aoSamples steps (docs/renderer.md section 7).
 template <class Scene, class T>
-SDFMARCH_INLINE T calcAO(const Scene& scene, const FrameContext& ctx, const Vec3<T>& p, const Vec3<T>& n) {
+SDFMARCH_INLINE T calcAO(const Scene& scene, const detail::FrameContext& ctx, const Vec3<T>& p, const Vec3<T>& n) {
     T occ(0.0f);
     float sca = 1.0f;
     for (int i = 0; i < ctx.s.aoSamples; ++i) {
@@ -80,7 +80,7 @@ SDFMARCH_INLINE T calcAO(const Scene& scene, const FrameContext& ctx, const Vec3
 
 // Lighting of a hit (docs/renderer.md section 8.2), before fog and gamma. `alb` is the albedo in use.
 template <class T>
-SDFMARCH_INLINE Vec3<T> shadeHit(const FrameContext& ctx, const Vec3<T>& n, const Vec3<T>& rd, const Vec3<T>& alb,
+SDFMARCH_INLINE Vec3<T> shadeHit(const detail::FrameContext& ctx, const Vec3<T>& n, const Vec3<T>& rd, const Vec3<T>& alb,
                         const T& sha, const T& ao) {
     const Stages& st = ctx.s.stages;
     Vec3<T> lig(ctx.lig);
@@ -100,19 +100,19 @@ SDFMARCH_INLINE Vec3<T> shadeHit(const FrameContext& ctx, const Vec3<T>& n, cons
 }
 
 template <class T>
-SDFMARCH_INLINE Vec3<T> applyFog(const FrameContext& ctx, const Vec3<T>& col, const T& t) {
+SDFMARCH_INLINE Vec3<T> applyFog(const detail::FrameContext& ctx, const Vec3<T>& col, const T& t) {
     if (!ctx.s.stages.fog) return col;
     return vmix(col, Vec3<T>(ctx.s.fogCol), T(1.0f) - exp(T(-ctx.s.fogDensity) * t * t * t));
 }
 
 template <class T>
-SDFMARCH_INLINE Vec3<T> shadeMiss(const FrameContext& ctx, const Vec3<T>& rd) {
+SDFMARCH_INLINE Vec3<T> shadeMiss(const detail::FrameContext& ctx, const Vec3<T>& rd) {
     if (!ctx.s.stages.lit()) return Vec3<T>();
     return Vec3<T>(ctx.s.bgCol) - Vec3<T>(Float3{1, 1, 1}) * (T(ctx.s.bgFade) * max(rd.y, T(0.0f)));
 }
 
 template <class T>
-SDFMARCH_INLINE Vec3<T> applyGamma(const FrameContext& ctx, const Vec3<T>& col) {
+SDFMARCH_INLINE Vec3<T> applyGamma(const detail::FrameContext& ctx, const Vec3<T>& col) {
     if (!ctx.s.stages.gamma) return col;
     return vpowPositive(vmax(col, T(0.0f)), T(1.0f / ctx.s.gammaValue));
 }
@@ -120,7 +120,7 @@ SDFMARCH_INLINE Vec3<T> applyGamma(const FrameContext& ctx, const Vec3<T>& col) 
 // The steps view's fixed colour ramp: x = clamp(steps / stepsRampMax, 0, 1)
 // through black, deep blue, magenta, orange and white at x = 0, .25, .5, .75, 1.
 template <class T>
-SDFMARCH_INLINE Vec3<T> stepsRamp(const FrameContext& ctx, const T& steps) {
+SDFMARCH_INLINE Vec3<T> stepsRamp(const detail::FrameContext& ctx, const T& steps) {
     static const Float3 stops[5] = {{0, 0, 0}, {0.10f, 0.10f, 0.60f}, {0.80f, 0.10f, 0.50f}, {1.00f, 0.60f, 0.00f}, {1, 1, 1}};
     T x = clamp01(steps / T(float(ctx.s.stepsRampMax))) * T(4.0f);
     Vec3<T> col(stops[0]);

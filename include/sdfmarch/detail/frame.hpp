@@ -1,9 +1,10 @@
 #pragma once
 // What every backend needs to know about one frame, worked out once.
+// Machinery, not API: an embedder reaches it only through sdfmarch::detail.
 #include "sdfmarch/camera.hpp"
 #include "sdfmarch/settings.hpp"
 
-namespace sdfmarch {
+namespace sdfmarch::detail {
 
 struct FrameContext {
     RenderSettings s;
@@ -38,4 +39,4 @@ float* threadScratch(std::size_t floats);
 // 8-bit storage rule: round(255 * clamp(c, 0, 1)).
 uint8_t toByte(float c);
 
-}  // namespace sdfmarch
+}  // namespace sdfmarch::detail

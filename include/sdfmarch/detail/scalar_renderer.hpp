@@ -4,11 +4,13 @@
 // control flow (the marching loops and their exits) is deliberately its own.
 #include <limits>
 
-#include "sdfmarch/kernels.hpp"
-#include "sdfmarch/pixel_out.hpp"
+#include "sdfmarch/detail/kernels.hpp"
+#include "sdfmarch/detail/pixel_out.hpp"
 
 SDFMARCH_KERNEL_BEGIN
 namespace scalar {
+using detail::FrameContext;
+using detail::PixelAccum;
 
 struct MarchResult {
     bool hit = false;
