@@ -1,0 +1,139 @@
+#pragma once
+// Lane operations of one ISA: a mask as bits, bits as a mask, and moving lanes
+// without a round trip through memory (expand, compress, branch-free append).
+#include <cstdint>
+
+#include "sdfmarch/detail/packet_arch.hpp"
+
+SDFMARCH_KERNEL_BEGIN
+namespace packet {
+
+// One bit per lane of a mask.
+template <class Arch>
+inline unsigned laneBits(const xsimd::batch_bool<float, Arch>& m) {
+    constexpr std::size_t W = xsimd::batch<float, Arch>::size;
+    if constexpr (W == 16) {
+        return unsigned(typename xsimd::batch_bool<float, Arch>::register_type(m));
+    } else if constexpr (W == 8) {
+        return unsigned(_mm256_movemask_ps(typename xsimd::batch_bool<float, Arch>::register_type(m)));
+    } else {
+        return unsigned(_mm_movemask_ps(typename xsimd::batch_bool<float, Arch>::register_type(m)));
+    }
+}
+
+// Lane refills without a round trip through memory: AVX-512 has expand
+// loads; AVX2 and SSE4 permute a plain load with a table of lane orders.
+template <class Arch>
+struct LaneOps {
+    using B = xsimd::batch<float, Arch>;
+    using M = xsimd::batch_bool<float, Arch>;
+    static constexpr int W = int(B::size);
+
+    // Lane order tables for masks of W bits (AVX2 and SSE4; AVX-512 has the
+    // instructions): expand[m][l] = rank of lane l among the set bits of m,
+    // compress[m][k] = the lane of the k-th set bit of m.
+    struct Table {
+        static constexpr unsigned N = W < 16 ? W : 1;
+        alignas(64) int32_t expand[1u << N][N];
+        alignas(64) int32_t compress[1u << N][N];
+        Table() {
+            if constexpr (W < 16)
+                for (unsigned m = 0; m < (1u << W); ++m) {
+                    int rank = 0;
+                    for (int l = 0; l < W; ++l) expand[m][l] = compress[m][l] = 0;
+                    for (int l = 0; l < W; ++l)
+                        if ((m >> l) & 1u) {
+                            compress[m][rank] = l;
+                            expand[m][l] = rank++;
+                        }
+                }
+        }
+    };
+    static const Table& table() {
+        static const Table t;
+        return t;
+    }
+
+    // SSE4 has no variable dword permute: dword indices become a byte shuffle control, 4*i + (0,1,2,3).
+    static __m128 permute4(const __m128& v, const int32_t* idx4) {
+        const __m128i idx = _mm_load_si128(reinterpret_cast<const __m128i*>(idx4));
+        const __m128i bytes = _mm_add_epi8(_mm_shuffle_epi8(_mm_slli_epi32(idx, 2),
+                                                            _mm_setr_epi8(0, 0, 0, 0, 4, 4, 4, 4, 8, 8, 8, 8, 12, 12, 12, 12)),
+                                           _mm_setr_epi8(0, 1, 2, 3, 0, 1, 2, 3, 0, 1, 2, 3, 0, 1, 2, 3));
+        return _mm_castsi128_ps(_mm_shuffle_epi8(_mm_castps_si128(v), bytes));
+    }
+
+    static M fromBits(unsigned bits) {
+        if constexpr (W == 16) {
+            return M(typename M::register_type(bits));
+        } else if constexpr (W == 8) {
+            const __m256i lane = _mm256_setr_epi32(1, 2, 4, 8, 16, 32, 64, 128);
+            return M(_mm256_castsi256_ps(_mm256_cmpeq_epi32(_mm256_and_si256(_mm256_set1_epi32(int(bits)), lane), lane)));
+        } else {
+            const __m128i lane = _mm_setr_epi32(1, 2, 4, 8);
+            return M(_mm_castsi128_ps(_mm_cmpeq_epi32(_mm_and_si128(_mm_set1_epi32(int(bits)), lane), lane)));
+        }
+    }
+
+    // `old` with the lanes of `bits` replaced, in lane order, by src[0], src[1], ...
+    // Reads W floats from src (arrays are padded for it).
+    static B expand(const B& old, unsigned bits, const float* src) {
+        if constexpr (W == 16) {
+            // A plain load and the register form: the memory form is microcoded on
+            // AMD's cores, and GCC folds the load into it unless the empty asm
+            // hides where the register came from.
+#if defined(__AVX512F__)  // (clang checks the asm operand even where this branch is discarded)
+            __m512 v = _mm512_loadu_ps(src);
+            asm("" : "+v"(v));
+            return B(_mm512_mask_expand_ps(old, __mmask16(bits), v));
+#endif
+        } else if constexpr (W == 8) {
+            const __m256i idx = _mm256_load_si256(reinterpret_cast<const __m256i*>(table().expand[bits]));
+            const __m256 v = _mm256_permutevar8x32_ps(_mm256_loadu_ps(src), idx);
+            return B(_mm256_blendv_ps(old, v, typename M::register_type(fromBits(bits))));
+        } else {
+            const __m128 v = permute4(_mm_loadu_ps(src), table().expand[bits]);
+            return B(_mm_blendv_ps(old, v, typename M::register_type(fromBits(bits))));
+        }
+    }
+
+    // The lanes of `bits` of v, in lane order, in the lowest lanes (the others unspecified).
+    static B compress(const B& v, unsigned bits) {
+        if constexpr (W == 16) {
+            return B(_mm512_maskz_compress_ps(__mmask16(bits), v));  // register form (the store form is microcoded)
+        } else if constexpr (W == 8) {
+            const __m256i idx = _mm256_load_si256(reinterpret_cast<const __m256i*>(table().compress[bits]));
+            return B(_mm256_permutevar8x32_ps(v, idx));
+        } else {
+            return B(permute4(v, table().compress[bits]));
+        }
+    }
+
+    // Appends the lanes of `bits` of every v[k], in lane order, to log[k] at
+    // `at`, without a branch: a whole vector is stored (logs are padded by W)
+    // and the caller advances `at` by the number of lanes. Lanes finish at
+    // random, so a branch on them would be mispredicted about every other step.
+    template <int K>
+    static SDFMARCH_INLINE void append(float* const (&log)[K], int at, unsigned bits, const B (&v)[K]) {
+        for (int k = 0; k < K; ++k) compress(v[k], bits).store_unaligned(log[k] + at);
+    }
+
+    // The free lanes a refill takes: all of them, or the lowest `left` at the queue's end.
+    static unsigned takeLanes(unsigned freeBits, int left) {
+        return __builtin_popcount(freeBits) <= left ? freeBits : lowestBits(freeBits, left);
+    }
+
+    // The lowest `n` set bits of `bits`.
+    static unsigned lowestBits(unsigned bits, int n) {
+#if defined(__BMI2__)
+        return n >= 32 ? bits : _pdep_u32((1u << n) - 1u, bits);
+#else
+        unsigned out = 0;
+        for (; bits && n > 0; --n, bits &= bits - 1) out |= bits & (0u - bits);
+        return out;
+#endif
+    }
+};
+
+}  // namespace packet
+SDFMARCH_KERNEL_END

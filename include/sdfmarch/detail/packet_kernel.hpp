@@ -1,0 +1,209 @@
+#pragma once
+// The packet kernel: the march, shadow and surface steps of W lanes, shared by
+// both ways of feeding packets (plain_packets.hpp, stream_packets.hpp).
+#include <cstdint>
+#include <limits>
+
+#include "sdfmarch/detail/lane_ops.hpp"  // xsimd first, as the kernels expect batches
+#include "sdfmarch/detail/kernels.hpp"
+
+SDFMARCH_KERNEL_BEGIN
+namespace packet {
+using detail::FrameContext;
+
+// The march and shading steps both packet feeds share.
+template <class Scene, class Arch>
+struct PacketKernel {
+    using B = xsimd::batch<float, Arch>;
+    using M = xsimd::batch_bool<float, Arch>;
+    static constexpr int W = int(B::size);
+    // Plain packets cover a block of neighbouring pixels: 2x2, 4x2 or 4x4.
+    static constexpr int BW = W >= 8 ? 4 : 2;
+    static constexpr int BH = W / BW;
+
+    const Scene& scene;
+    const FrameContext& ctx;
+    RenderStats& stats;
+
+    static B count(const M& m) { return select(m, B(1.0f), B(0.0f)); }
+
+    // State of the primary march of W lanes.
+    struct MarchLanes {
+        B t, steps, prevD, stepLen, omega;
+    };
+    void startMarch(MarchLanes& m, const B& t0) const {
+        m.t = t0;
+        m.steps = B(0.0f);
+        m.prevD = m.stepLen = B(0.0f);
+        m.omega = B(ctx.s.march == MarchMode::Relaxed ? ctx.s.relaxOmega : 1.0f);
+    }
+
+    // The march's settings as batches, made once per loop: kept in locals,
+    // they stay in registers (a load through ctx could alias every store the
+    // loop makes, so the compiler would reload and broadcast them each step).
+    struct MarchConsts {
+        B surfEps, tmax, maxSteps, recover, omegaMax;
+        bool relaxed;
+    };
+    MarchConsts marchConsts() const {
+        return {B(ctx.s.surfEps), B(ctx.s.tmax), B(float(ctx.s.maxSteps)), B(ctx.s.relaxRecover), B(ctx.s.relaxOmega),
+                ctx.s.march == MarchMode::Relaxed};
+    }
+
+    // One sphere-tracing step on the active lanes (plain, or relaxed as in
+    // scalar::marchRelaxed). Returns the lanes that hit now and, in `done`, the
+    // lanes that are finished (hit or miss); `id` takes the sample's material.
+    // `slots` counts the lanes evaluated.
+    // Relaxed is a template parameter so that the plain march keeps none of the
+    // relaxed state alive: with several packets in flight, registers are scarce.
+    template <bool Relaxed>
+    SDFMARCH_INLINE M marchStep(const MarchConsts& c, MarchLanes& m, const Vec3<B>& ro, const Vec3<B>& rd,
+                                const M& active, M& done, B& id, uint64_t& slots) const {
+        Dist<B> h = scene.map(ro + rd * m.t);
+        slots += W;
+        m.steps = m.steps + count(active);
+        M hit, go;
+        if constexpr (!Relaxed) {
+            hit = active && (h.d < c.surfEps * m.t);
+            go = active && !hit;
+            m.t = select(go, m.t + h.d, m.t);
+        } else {
+            const M relaxing = m.omega > B(1.0f);
+            const M fail = active && relaxing && ((h.d < B(0.0f)) || (h.d + m.prevD < m.stepLen));
+            const M ok = active && !fail;
+            hit = ok && (h.d < c.surfEps * m.t);
+            go = ok && !hit;
+            B step = m.omega * h.d;
+            step = select(relaxing && (m.t + step > c.tmax), h.d, step);
+            const B tBack = m.t - m.stepLen + m.prevD;
+            m.t = select(fail, tBack, select(go, m.t + step, m.t));
+            m.stepLen = select(fail, m.prevD, select(go, step, m.stepLen));
+            m.prevD = select(go, h.d, m.prevD);
+            m.omega = select(fail, B(1.0f), select(go, min(m.omega + c.recover, c.omegaMax), m.omega));
+        }
+        id = h.id;
+        done = hit || (go && (m.t > c.tmax)) || (active && !hit && (m.steps >= c.maxSteps));
+        return hit;
+    }
+
+    // State of the shadow march of W lanes.
+    struct ShadowLanes {
+        B t, res, samples;
+        M blocked;
+    };
+    void startShadow(ShadowLanes& s) const {
+        s.t = B(ctx.s.shadowMint);
+        s.res = B(1.0f);
+        s.samples = B(0.0f);
+        s.blocked = M(false);
+    }
+    // The shadow march's settings as batches, made once per loop (see MarchConsts).
+    struct ShadowConsts {
+        B tmax, hitEps, k, stop, stepMin, stepMax, maxSteps;
+        bool hard;
+    };
+    ShadowConsts shadowConsts() const {
+        return {B(ctx.s.shadowTmax), B(ctx.s.shadowHitEps), B(ctx.s.shadowK), B(ctx.s.softStop), B(ctx.s.softStepMin),
+                B(ctx.s.softStepMax), B(float(ctx.s.shadowSteps)), ctx.s.stages.shadows == ShadowMode::Hard};
+    }
+
+    // One shadow step (hard or soft, docs/renderer.md section 6); returns the lanes that are finished.
+    SDFMARCH_INLINE M shadowStep(const ShadowConsts& c, ShadowLanes& s, const Vec3<B>& o, const Vec3<B>& lig,
+                                 const M& active, uint64_t& slots) const {
+        B h = fieldDistance(scene, o + lig * s.t);
+        slots += W;
+        s.samples = s.samples + count(active);
+        // t advances on every active lane, also on one that stops now (its t is
+        // never read again): so the next step's sample does not wait for the
+        // stop test, which in the soft shadow waits for a division.
+        M stop;
+        if (c.hard) {
+            const M nowBlocked = active && (h < c.hitEps);
+            s.blocked = s.blocked || nowBlocked;
+            s.t = select(active, s.t + h, s.t);
+            stop = nowBlocked || (active && (s.t > c.tmax));
+        } else {
+            s.res = select(active, min(s.res, c.k * h / s.t), s.res);
+            s.t = select(active, s.t + min(max(h, c.stepMin), c.stepMax), s.t);
+            stop = active && ((s.res < c.stop) || (s.t > c.tmax));
+        }
+        return stop || (active && (s.samples >= c.maxSteps));
+    }
+    SDFMARCH_INLINE B shadowValue(const ShadowLanes& s) const {
+        if (ctx.s.stages.shadows == ShadowMode::Hard) return select(s.blocked, B(0.0f), B(1.0f));
+        B v = clamp01(s.res);
+        return v * v * (B(3.0f) - B(2.0f) * v);
+    }
+
+    // Normal, albedo and ambient occlusion at hit points p (lanes of `hit`).
+    SDFMARCH_INLINE void surface(const Vec3<B>& p, const B& id, Vec3<B>& n, Vec3<B>& alb, B& ao) const {
+        const RenderSettings& s = ctx.s;
+        if (ctx.needNormal) {
+            n = surfaceNormal(scene, ctx, p);
+            stats.stage[StageNormal].laneSlots += uint64_t(W) * uint64_t(normalSamples(ctx));
+        }
+        alb = s.stages.materials ? scene.albedoAt(p, id) : Vec3<B>(s.stages.lit() ? s.unlitAlbedo : Float3{1, 1, 1});
+        ao = B(1.0f);
+        if (ctx.needAO) {
+            ao = calcAO(scene, ctx, p, n);
+            stats.stage[StageAO].laneSlots += uint64_t(W) * uint64_t(s.aoSamples);
+        }
+    }
+
+    SDFMARCH_INLINE Vec3<B> hitColor(const Vec3<B>& n, const Vec3<B>& rd, const Vec3<B>& alb, const B& sha, const B& ao, const B& t,
+                     const B& steps) const {
+        switch (ctx.s.view) {
+            case View::Beauty: return applyGamma(ctx, applyFog(ctx, shadeHit(ctx, n, rd, alb, sha, ao), t));
+            case View::Normals: return Vec3<B>(0.5f, 0.5f, 0.5f) + n * B(0.5f);
+            case View::Steps: return stepsRamp(ctx, steps);
+            case View::Depth: { B g = t / B(ctx.s.tmax); return Vec3<B>(g, g, g); }
+        }
+        return Vec3<B>();
+    }
+
+    SDFMARCH_INLINE Vec3<B> missColor(const Vec3<B>& rd, const B& steps) const {
+        if (ctx.s.view == View::Beauty) return applyGamma(ctx, shadeMiss(ctx, rd));
+        if (ctx.s.view == View::Steps) return stepsRamp(ctx, steps);
+        return Vec3<B>();
+    }
+
+    // Lane l of the packet as a sample record.
+    struct LaneRecords {
+        alignas(64) float v[16][W];
+        void fill(int l, bool hit, SampleRecord& r, unsigned ns, unsigned nao) const {
+            r = SampleRecord();
+            r.color[0] = v[0][l]; r.color[1] = v[1][l]; r.color[2] = v[2][l];
+            r.steps = unsigned(v[13][l]);
+            r.samples[StagePrimary] = r.steps;
+            if (!hit) {
+                r.t = std::numeric_limits<float>::infinity();
+                return;
+            }
+            r.t = v[3][l];
+            r.normal[0] = v[4][l]; r.normal[1] = v[5][l]; r.normal[2] = v[6][l];
+            r.albedo[0] = v[7][l]; r.albedo[1] = v[8][l]; r.albedo[2] = v[9][l];
+            r.shadow = v[10][l];
+            r.ao = v[11][l];
+            r.id = int32_t(v[12][l]);
+            r.samples[StageNormal] = ns;
+            r.samples[StageShadow] = unsigned(v[14][l]);
+            r.samples[StageAO] = nao;
+        }
+    };
+    unsigned normalCount() const { return ctx.needNormal ? unsigned(normalSamples(ctx)) : 0u; }
+    unsigned aoCount() const { return ctx.needAO ? unsigned(ctx.s.aoSamples) : 0u; }
+
+    // Per-lane constants: f(l) on lane l.
+    template <class F>
+    static B lanesOf(F&& f) {
+        alignas(64) float v[W];
+        for (int l = 0; l < W; ++l) v[l] = float(f(l));
+        return B::load_aligned(v);
+    }
+    static B laneIndex() { return lanesOf([](int l) { return l; }); }
+    static B laneOffsetX() { return lanesOf([](int l) { return l % BW; }); }
+    static B laneOffsetY() { return lanesOf([](int l) { return l / BW; }); }
+};
+
+}  // namespace packet
+SDFMARCH_KERNEL_END

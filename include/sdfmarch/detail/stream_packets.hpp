@@ -1,0 +1,342 @@
+#pragma once
+// Streamed packets: a lane whose ray is done takes the tile's next ray at once,
+// hits are compacted into dense queues for shading, and the shadow march
+// refills its lanes the same way.
+#include <limits>
+
+#include "sdfmarch/detail/packet_kernel.hpp"
+#include "sdfmarch/detail/packet_pixels.hpp"
+#include "sdfmarch/detail/packet_stream.hpp"
+#include "sdfmarch/detail/pixel_out.hpp"
+#include "sdfmarch/detail/stream_queues.hpp"
+
+SDFMARCH_KERNEL_BEGIN
+namespace packet {
+using detail::PixelAccum;
+
+// Streamed packets: lanes are refilled from the tile's queue of rays as soon
+// as their ray is done, and shading runs on dense queues of hits.
+template <class Scene, class Arch>
+struct StreamPackets : PacketKernel<Scene, Arch> {
+    using K = PacketKernel<Scene, Arch>;
+    using typename K::B;
+    using typename K::M;
+    using K::W; using K::BW; using K::BH; using K::ctx; using K::scene; using K::stats;
+    using L = LaneOps<Arch>;
+    using Q = StreamQueues<Arch>;
+    using F = PacketStream<Arch>;
+    using Rays = typename Q::Rays;
+    using Hits = typename Q::Hits;
+    static constexpr int P = F::P;
+
+    // Camera rays for every block and sample of the tile, in packets.
+    void generate(const Tile& tile, Rays& r) const {
+        const int spp = ctx.s.aa * ctx.s.aa;
+        const B lanes = K::laneIndex();
+        const B offX = K::laneOffsetX(), offY = K::laneOffsetY();
+        const B x1 = B(float(tile.x1)), y1 = B(float(tile.y1));
+        int n = 0;
+        for (int by = tile.y0; by < tile.y1; by += BH)
+            for (int bx = tile.x0; bx < tile.x1; bx += BW) {
+                const B x = B(float(bx)) + offX, y = B(float(by)) + offY;
+                const unsigned valid = laneBits<Arch>((x < x1) && (y < y1));
+                B dither(0.0f);
+                if (ctx.s.dither > 0) dither = B(ctx.s.dither) * ign(x, y);
+                const B t0 = B(ctx.s.tmin) + dither;
+                for (int s = 0; s < spp; ++s) {
+                    const int i = s % ctx.s.aa, j = s / ctx.s.aa;
+                    B u, v;
+                    screenUV(x, y, (float(i) + 0.5f) / float(ctx.s.aa), (float(j) + 0.5f) / float(ctx.s.aa),
+                             ctx.s.width, ctx.s.height, u, v);
+                    const Vec3<B> rd = camRay(ctx.cam, u, v);
+                    if (valid == (1u << W) - 1u) {  // a whole block: lanes go to the stream as they are
+                        rd.x.store_unaligned(r.rdx + n); rd.y.store_unaligned(r.rdy + n); rd.z.store_unaligned(r.rdz + n);
+                        t0.store_unaligned(r.t0 + n);
+                        (B(float(n)) + lanes).store_unaligned(r.item + n);
+                        n += W;
+                        continue;
+                    }
+                    alignas(64) float a[4][W];
+                    rd.x.store_aligned(a[0]); rd.y.store_aligned(a[1]); rd.z.store_aligned(a[2]); t0.store_aligned(a[3]);
+                    for (unsigned bits = valid; bits; bits &= bits - 1) {
+                        const int l = __builtin_ctz(bits);
+                        r.rdx[n] = a[0][l]; r.rdy[n] = a[1][l]; r.rdz[n] = a[2][l]; r.t0[n] = a[3][l];
+                        r.item[n] = float(n);
+                        ++n;
+                    }
+                }
+            }
+        r.n = n;
+    }
+
+    // The primary march as a stream: a lane whose ray is done takes the next
+    // ray at once, so every step works on W live rays until the queue runs out.
+    template <bool Relaxed>
+    void marchStream(Rays& r) const {
+        const Vec3<B> ro(ctx.cam.ro);
+        const B omega0(ctx.s.march == MarchMode::Relaxed ? ctx.s.relaxOmega : 1.0f);
+        typename K::MarchLanes m[P];
+        Vec3<B> rd[P];
+        B item[P], hitId[P];  // hitId: the material of the lane's hit, -1 until it hits
+        F::forPackets([&](auto pc) SDFMARCH_LAMBDA_INLINE {
+            constexpr int p = decltype(pc)::value;
+            this->startMarch(m[p], B(0.0f));
+            rd[p] = Vec3<B>(B(0.0f), B(0.0f), B(1.0f));
+            item[p] = hitId[p] = B(0.0f);
+        });
+        auto refill = [&](auto pc, unsigned take, const M& fresh, int first) SDFMARCH_LAMBDA_INLINE {
+            constexpr int p = decltype(pc)::value;
+            rd[p].x = L::expand(rd[p].x, take, r.rdx + first);
+            rd[p].y = L::expand(rd[p].y, take, r.rdy + first);
+            rd[p].z = L::expand(rd[p].z, take, r.rdz + first);
+            m[p].t = L::expand(m[p].t, take, r.t0 + first);
+            item[p] = L::expand(item[p], take, r.item + first);
+            m[p].steps = select(fresh, B(0.0f), m[p].steps);
+            hitId[p] = select(fresh, B(-1.0f), hitId[p]);
+            if constexpr (Relaxed) {
+                m[p].prevD = select(fresh, B(0.0f), m[p].prevD);
+                m[p].stepLen = select(fresh, B(0.0f), m[p].stepLen);
+                m[p].omega = select(fresh, omega0, m[p].omega);
+            }
+        };
+        const typename K::MarchConsts mc = this->marchConsts();
+        uint64_t slots = 0;
+        int logged = 0;
+        auto step = [&](auto pc, const M& active) SDFMARCH_LAMBDA_INLINE {
+            constexpr int p = decltype(pc)::value;
+            M done;
+            B id;
+            const M hit = this->template marchStep<Relaxed>(mc, m[p], ro, rd[p], active, done, id, slots);
+            hitId[p] = select(hit, id, hitId[p]);
+            return done;
+        };
+        auto retire = [&](auto pc, unsigned bits) SDFMARCH_LAMBDA_INLINE {
+            constexpr int p = decltype(pc)::value;
+            L::append({r.logItem, r.logT, r.logId, r.logSteps}, logged, bits, {item[p], m[p].t, hitId[p], m[p].steps});
+            logged += __builtin_popcount(bits);
+        };
+        F::runStream(r.n, refill, step, retire);
+        stats.stage[StagePrimary].laneSlots += slots;
+        for (int i = 0; i < logged; ++i) {  // every ray finishes once: back to stream order
+            const int q = int(r.logItem[i]);
+            r.t[q] = r.logT[i];
+            r.id[q] = r.logId[i];
+            r.steps[q] = r.logSteps[i];
+        }
+    }
+
+    // Normals, albedo, AO and shadow origins on full packets of hits.
+    void surfaceStream(Hits& h) const {
+        const Vec3<B> ro(ctx.cam.ro);
+        const B off(ctx.s.shadowOffset);
+        for (int k = 0; k < h.n; k += W) {
+            const Vec3<B> rd(B::load_aligned(h.rdx + k), B::load_aligned(h.rdy + k), B::load_aligned(h.rdz + k));
+            const B t = B::load_aligned(h.t + k), id = B::load_aligned(h.id + k);
+            const Vec3<B> p = ro + rd * t;
+            Vec3<B> n, alb;
+            B ao;
+            this->surface(p, id, n, alb, ao);
+            const Vec3<B> o = p + n * off;  // the shadow origin, as the plain renderer computes it
+            o.x.store_aligned(h.ox + k); o.y.store_aligned(h.oy + k); o.z.store_aligned(h.oz + k);
+            n.x.store_aligned(h.nx + k); n.y.store_aligned(h.ny + k); n.z.store_aligned(h.nz + k);
+            alb.x.store_aligned(h.ar + k); alb.y.store_aligned(h.ag + k); alb.z.store_aligned(h.ab + k);
+            ao.store_aligned(h.ao + k);
+            B(1.0f).store_aligned(h.sha + k);
+            B(0.0f).store_aligned(h.shs + k);
+        }
+    }
+
+    // The shadow march as a stream over the hit queue.
+    void shadowStream(Hits& h) const {
+        const Vec3<B> lig(ctx.lig);
+        const B mint(ctx.s.shadowMint);
+        typename K::ShadowLanes s[P];
+        Vec3<B> o[P];
+        B item[P];
+        F::forPackets([&](auto pc) SDFMARCH_LAMBDA_INLINE {
+            constexpr int p = decltype(pc)::value;
+            this->startShadow(s[p]);
+            o[p] = Vec3<B>();
+            item[p] = B(0.0f);
+        });
+        auto refill = [&](auto pc, unsigned take, const M& fresh, int first) SDFMARCH_LAMBDA_INLINE {
+            constexpr int p = decltype(pc)::value;
+            o[p].x = L::expand(o[p].x, take, h.ox + first);
+            o[p].y = L::expand(o[p].y, take, h.oy + first);
+            o[p].z = L::expand(o[p].z, take, h.oz + first);
+            item[p] = L::expand(item[p], take, h.item + first);
+            s[p].t = select(fresh, mint, s[p].t);
+            s[p].res = select(fresh, B(1.0f), s[p].res);
+            s[p].samples = select(fresh, B(0.0f), s[p].samples);
+            s[p].blocked = s[p].blocked && !fresh;
+        };
+        const typename K::ShadowConsts sc = this->shadowConsts();
+        uint64_t slots = 0;
+        int logged = 0;
+        auto step = [&](auto pc, const M& active) SDFMARCH_LAMBDA_INLINE {
+            return this->shadowStep(sc, s[decltype(pc)::value], o[decltype(pc)::value], lig, active, slots);
+        };
+        auto retire = [&](auto pc, unsigned bits) SDFMARCH_LAMBDA_INLINE {
+            constexpr int p = decltype(pc)::value;
+            L::append({h.logItem, h.logSha, h.logShs}, logged, bits, {item[p], this->shadowValue(s[p]), s[p].samples});
+            logged += __builtin_popcount(bits);
+        };
+        F::runStream(h.n, refill, step, retire);
+        stats.stage[StageShadow].laneSlots += slots;
+        for (int i = 0; i < logged; ++i) {  // back to queue order
+            const int q = int(h.logItem[i]);
+            h.sha[q] = h.logSha[i];
+            h.shs[q] = h.logShs[i];
+        }
+    }
+
+    // Colours: every ray's miss colour, then the hits' colours from the queue.
+    void colourStream(Rays& r, const Hits& h) const {
+        for (int k = 0; k < r.n; k += W) {
+            // A packet of hits only is coloured from the hit queue below: most
+            // packets are, and the sky's gamma is three pows a lane. (Past r.n
+            // the ids are not set, so the last packet always takes the sky.)
+            if (k + W <= r.n && !any(B::load_aligned(r.id + k) < B(0.0f))) continue;
+            const Vec3<B> rd(B::load_aligned(r.rdx + k), B::load_aligned(r.rdy + k), B::load_aligned(r.rdz + k));
+            const Vec3<B> c = this->missColor(rd, B::load_aligned(r.steps + k));
+            c.x.store_aligned(r.cr + k); c.y.store_aligned(r.cg + k); c.z.store_aligned(r.cb + k);
+        }
+        for (int k = 0; k < h.n; k += W) {
+            const Vec3<B> rd(B::load_aligned(h.rdx + k), B::load_aligned(h.rdy + k), B::load_aligned(h.rdz + k));
+            const B t = B::load_aligned(h.t + k), steps = B::load_aligned(h.steps + k);
+            const Vec3<B> n(B::load_aligned(h.nx + k), B::load_aligned(h.ny + k), B::load_aligned(h.nz + k));
+            const Vec3<B> alb(B::load_aligned(h.ar + k), B::load_aligned(h.ag + k), B::load_aligned(h.ab + k));
+            const B sha = B::load_aligned(h.sha + k), ao = B::load_aligned(h.ao + k);
+            const Vec3<B> c = this->hitColor(n, rd, alb, sha, ao, t, steps);
+            alignas(64) float cc[3][W];
+            c.x.store_aligned(cc[0]); c.y.store_aligned(cc[1]); c.z.store_aligned(cc[2]);
+            const int m = h.n - k < W ? h.n - k : W;
+            for (int l = 0; l < m; ++l) {
+                const int q = h.ray[k + l];
+                r.cr[q] = cc[0][l]; r.cg[q] = cc[1][l]; r.cb[q] = cc[2][l];
+            }
+        }
+    }
+
+    // Colour only (the target wants no records or channels): a whole block is
+    // one packet of each sample's colours, summed and rounded lane-parallel;
+    // blocks cut by the tile's edge go lane by lane. The cost comes from the queues.
+    void writeColours(const Tile& tile, const Rays& r, const Hits& h, const RenderTarget& target) const {
+        const int spp = ctx.s.aa * ctx.s.aa;
+        int base = 0;  // stream index of the block's first ray
+        for (int by = tile.y0; by < tile.y1; by += BH)
+            for (int bx = tile.x0; bx < tile.x1; bx += BW) {
+                const int cols = tile.x1 - bx < BW ? tile.x1 - bx : BW, rows = tile.y1 - by < BH ? tile.y1 - by : BH;
+                const int lanes = cols * rows;
+                if (lanes == W) {
+                    Vec3<B> sum(B(0.0f), B(0.0f), B(0.0f));  // in sample order from 0, as the lane-by-lane sum
+                    for (int s = 0; s < spp; ++s) {
+                        const int q = base + s * W;
+                        sum = sum + Vec3<B>(B::load_unaligned(r.cr + q), B::load_unaligned(r.cg + q), B::load_unaligned(r.cb + q));
+                    }
+                    if (spp > 1) sum = Vec3<B>(sum.x / B(float(spp)), sum.y / B(float(spp)), sum.z / B(float(spp)));
+                    BlockStore<Arch, BW, BH>::storeBlock(ctx, bx, by, sum, target);
+                } else {
+                    for (int rank = 0; rank < lanes; ++rank) {
+                        float sum[3] = {0.0f, 0.0f, 0.0f};
+                        for (int s = 0; s < spp; ++s) {
+                            const int q = base + s * lanes + rank;
+                            sum[0] += r.cr[q]; sum[1] += r.cg[q]; sum[2] += r.cb[q];
+                        }
+                        writeColour(ctx, target, bx + rank % cols, by + rank / cols, sum, spp);
+                    }
+                }
+                base += lanes * spp;
+            }
+        uint64_t steps = 0, shadowSamples = 0;
+        for (int i = 0; i < r.n; ++i) steps += uint64_t(r.steps[i]);
+        for (int e = 0; e < h.n; ++e) shadowSamples += uint64_t(h.shs[e]);
+        const uint64_t pixels = uint64_t(tile.width()) * uint64_t(tile.height()), hits = uint64_t(h.n);
+        stats.pixels += pixels;
+        stats.raySamples += pixels * uint64_t(spp);
+        stats.primarySteps += steps;
+        stats.stage[StagePrimary].samples += steps;
+        stats.stage[StageNormal].samples += hits * this->normalCount();
+        stats.stage[StageShadow].samples += shadowSamples;
+        stats.stage[StageAO].samples += hits * this->aoCount();
+    }
+
+    // Pixels in the order the rays were generated: block, sample, lane.
+    void writePixels(const Tile& tile, const Rays& r, const Hits& h, const RenderTarget& target) const {
+        if (!wantsRecords(target)) return writeColours(tile, r, h, target);
+        const int spp = ctx.s.aa * ctx.s.aa;
+        const unsigned ns = this->normalCount(), nao = this->aoCount();
+        int base = 0;  // stream index of the block's first ray
+        for (int by = tile.y0; by < tile.y1; by += BH)
+            for (int bx = tile.x0; bx < tile.x1; bx += BW) {
+                const int cols = tile.x1 - bx < BW ? tile.x1 - bx : BW, rows = tile.y1 - by < BH ? tile.y1 - by : BH;
+                const int lanes = cols * rows;  // valid lanes of this block, in lane order
+                int rank = 0;
+                for (int l = 0; l < W; ++l) {
+                    const int px = bx + l % BW, py = by + l / BW;
+                    if (px >= tile.x1 || py >= tile.y1) continue;
+                    PixelAccum acc;
+                    for (int s = 0; s < spp; ++s) {
+                        const int q = base + s * lanes + rank;
+                        SampleRecord rec;
+                        rec.color[0] = r.cr[q]; rec.color[1] = r.cg[q]; rec.color[2] = r.cb[q];
+                        rec.steps = unsigned(r.steps[q]);
+                        rec.samples[StagePrimary] = rec.steps;
+                        const int e = r.hitOf[q];
+                        if (e >= 0) {
+                            rec.t = h.t[e];
+                            rec.id = int32_t(h.id[e]);
+                            rec.normal[0] = h.nx[e]; rec.normal[1] = h.ny[e]; rec.normal[2] = h.nz[e];
+                            rec.albedo[0] = h.ar[e]; rec.albedo[1] = h.ag[e]; rec.albedo[2] = h.ab[e];
+                            rec.shadow = h.sha[e];
+                            rec.ao = h.ao[e];
+                            rec.samples[StageNormal] = ns;
+                            rec.samples[StageShadow] = unsigned(h.shs[e]);
+                            rec.samples[StageAO] = nao;
+                        } else {
+                            rec.t = std::numeric_limits<float>::infinity();
+                        }
+                        accumulate(acc, rec);
+                        storeSampleRecord(ctx, target, px, py, s, rec);
+                    }
+                    finishPixel(ctx, target, px, py, acc);
+                    countPixel(stats, acc);
+                    ++rank;
+                }
+                base += lanes * spp;
+            }
+    }
+
+    // One stream covers at most 64x64 pixels at aa 1..4 (fewer at higher aa),
+    // at most 65,536 rays: scratch stays near 10 MB a thread whatever the
+    // tile size. Pixels do not depend on how the tile is cut.
+    void renderTile(const Tile& tile, const RenderTarget& target) const {
+        const int spp = ctx.s.aa * ctx.s.aa;
+        const int side = spp <= 16 ? 64 : (spp <= 64 ? 32 : 16);
+        for (int y = tile.y0; y < tile.y1; y += side)
+            for (int x = tile.x0; x < tile.x1; x += side) {
+                const Tile part{x, y, x + side < tile.x1 ? x + side : tile.x1, y + side < tile.y1 ? y + side : tile.y1};
+                renderStream(part, target);
+            }
+    }
+
+    void renderStream(const Tile& tile, const RenderTarget& target) const {
+        const int blocks = ((tile.width() + BW - 1) / BW) * ((tile.height() + BH - 1) / BH);
+        Rays r;
+        Hits h;
+        Q::allocate(blocks * W * ctx.s.aa * ctx.s.aa, r, h);
+        generate(tile, r);
+        if (ctx.s.march == MarchMode::Relaxed) marchStream<true>(r);
+        else marchStream<false>(r);
+        Q::gatherHits(r, h);
+        if (h.n) {
+            surfaceStream(h);
+            if (ctx.needShadow) shadowStream(h);
+        }
+        colourStream(r, h);
+        writePixels(tile, r, h, target);
+    }
+};
+
+}  // namespace packet
+SDFMARCH_KERNEL_END
