@@ -18,6 +18,8 @@
 
 namespace sdfmarch {
 
+int32_t materialIdToInt(float id) { return materialIdInt(id); }
+
 const char* stageName(int stage) {
     static const char* names[StageCount] = {"primary", "normal", "shadow", "ao"};
     return stage >= 0 && stage < StageCount ? names[stage] : "?";

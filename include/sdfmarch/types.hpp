@@ -26,6 +26,12 @@ struct Tile {
 enum Stage : int { StagePrimary = 0, StageNormal = 1, StageShadow = 2, StageAO = 3, StageCount = 4 };
 const char* stageName(int stage);
 
+// Material ids. A scene's map() may return any float as the id (negative, NaN,
+// huge): every backend carries it unchanged to albedoAt, and a hit is a hit
+// whatever its id. Records and the AOV id channel store it as int32: truncated
+// toward zero and clamped to [INT32_MIN, INT32_MAX], with NaN as INT32_MIN.
+int32_t materialIdToInt(float id);
+
 // One camera sample (one ray): everything the renderer learned about it.
 struct SampleRecord {
     float color[3] = {0, 0, 0};   // final colour of the sample (after gamma), not clamped
@@ -33,7 +39,7 @@ struct SampleRecord {
     float normal[3] = {0, 0, 0};  // (0,0,0) on a miss or when no normal was needed
     float albedo[3] = {0, 0, 0};
     float shadow = 1, ao = 1;
-    int32_t id = -1;              // material id, -1 on a miss
+    int32_t id = -1;              // material id as materialIdToInt stores it; -1 on a miss (t tells a hit of id -1)
     uint32_t steps = 0;           // primary march steps
     uint32_t samples[StageCount] = {0, 0, 0, 0};
 };
@@ -45,7 +51,7 @@ struct SampleRecord {
 struct AovBuffers {
     float* t = nullptr;            // 1 float
     float* normal = nullptr;       // 3 floats
-    int32_t* id = nullptr;         // 1 int
+    int32_t* id = nullptr;         // 1 int (materialIdToInt of the id; -1 on a miss)
     float* albedo = nullptr;       // 3 floats
     float* shadow = nullptr;       // 1 float
     float* ao = nullptr;           // 1 float

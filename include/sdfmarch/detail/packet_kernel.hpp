@@ -184,7 +184,7 @@ struct PacketKernel {
             r.albedo[0] = v[7][l]; r.albedo[1] = v[8][l]; r.albedo[2] = v[9][l];
             r.shadow = v[10][l];
             r.ao = v[11][l];
-            r.id = int32_t(v[12][l]);
+            r.id = materialIdInt(v[12][l]);
             r.samples[StageNormal] = ns;
             r.samples[StageShadow] = unsigned(v[14][l]);
             r.samples[StageAO] = nao;

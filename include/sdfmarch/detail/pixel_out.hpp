@@ -17,6 +17,16 @@ inline uint8_t toByte8(float c) {
     return uint8_t(r + (x - float(r) >= 0.5f ? 1 : 0));
 }
 
+// The material id a record and the AOV id channel store (one rule for every
+// backend; see materialIdToInt in types.hpp): truncated toward zero, clamped to
+// the int32 range, NaN as INT32_MIN. No float-to-int conversion out of range
+// (undefined behaviour) is left to the hardware.
+inline int32_t materialIdInt(float id) {
+    if (!(id > -2147483648.0f)) return std::numeric_limits<int32_t>::min();  // NaN and below
+    if (id >= 2147483648.0f) return std::numeric_limits<int32_t>::max();
+    return int32_t(id);
+}
+
 inline void accumulate(detail::PixelAccum& acc, const SampleRecord& r) {
     if (acc.count == 0) acc.first = r;
     for (int k = 0; k < 3; ++k) acc.colorSum[k] += r.color[k];

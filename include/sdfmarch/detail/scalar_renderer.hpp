@@ -135,7 +135,7 @@ SampleRecord renderSample(const Scene& scene, const FrameContext& ctx, int px, i
         if (s.view == View::Beauty) col = applyGamma(ctx, col);
     } else {
         rec.t = m.t;
-        rec.id = int32_t(m.id);
+        rec.id = materialIdInt(m.id);
         Vec3<float> p = ro + rd * m.t;
         Vec3<float> n;
         if (ctx.needNormal) {

@@ -77,12 +77,14 @@ struct StreamPackets : PacketKernel<Scene, Arch> {
         const B omega0(ctx.s.march == MarchMode::Relaxed ? ctx.s.relaxOmega : 1.0f);
         typename K::MarchLanes m[P];
         Vec3<B> rd[P];
-        B item[P], hitId[P];  // hitId: the material of the lane's hit, -1 until it hits
+        B item[P], hitId[P];  // hitId: the material of the lane's hit (meaningful where hitMask is set)
+        M hitMask[P];         // the lanes that hit: the flag travels on its own, any id is a hit's
         F::forPackets([&](auto pc) SDFMARCH_LAMBDA_INLINE {
             constexpr int p = decltype(pc)::value;
             this->startMarch(m[p], B(0.0f));
             rd[p] = Vec3<B>(B(0.0f), B(0.0f), B(1.0f));
             item[p] = hitId[p] = B(0.0f);
+            hitMask[p] = M(false);
         });
         auto refill = [&](auto pc, unsigned take, const M& fresh, int first) SDFMARCH_LAMBDA_INLINE {
             constexpr int p = decltype(pc)::value;
@@ -92,7 +94,7 @@ struct StreamPackets : PacketKernel<Scene, Arch> {
             m[p].t = L::expand(m[p].t, take, r.t0 + first);
             item[p] = L::expand(item[p], take, r.item + first);
             m[p].steps = select(fresh, B(0.0f), m[p].steps);
-            hitId[p] = select(fresh, B(-1.0f), hitId[p]);
+            hitMask[p] = hitMask[p] && !fresh;
             if constexpr (Relaxed) {
                 m[p].prevD = select(fresh, B(0.0f), m[p].prevD);
                 m[p].stepLen = select(fresh, B(0.0f), m[p].stepLen);
@@ -108,11 +110,13 @@ struct StreamPackets : PacketKernel<Scene, Arch> {
             B id;
             const M hit = this->template marchStep<Relaxed>(mc, m[p], ro, rd[p], active, done, id, slots);
             hitId[p] = select(hit, id, hitId[p]);
+            hitMask[p] = hitMask[p] || hit;
             return done;
         };
         auto retire = [&](auto pc, unsigned bits) SDFMARCH_LAMBDA_INLINE {
             constexpr int p = decltype(pc)::value;
-            L::append({r.logItem, r.logT, r.logId, r.logSteps}, logged, bits, {item[p], m[p].t, hitId[p], m[p].steps});
+            L::append({r.logItem, r.logT, r.logId, r.logSteps, r.logHit}, logged, bits,
+                      {item[p], m[p].t, hitId[p], m[p].steps, select(hitMask[p], B(1.0f), B(0.0f))});
             logged += __builtin_popcount(bits);
         };
         F::runStream(r.n, refill, step, retire);
@@ -122,6 +126,7 @@ struct StreamPackets : PacketKernel<Scene, Arch> {
             r.t[q] = r.logT[i];
             r.id[q] = r.logId[i];
             r.steps[q] = r.logSteps[i];
+            r.hit[q] = r.logHit[i];
         }
     }
 
@@ -195,8 +200,8 @@ struct StreamPackets : PacketKernel<Scene, Arch> {
         for (int k = 0; k < r.n; k += W) {
             // A packet of hits only is coloured from the hit queue below: most
             // packets are, and the sky's gamma is three pows a lane. (Past r.n
-            // the ids are not set, so the last packet always takes the sky.)
-            if (k + W <= r.n && !any(B::load_aligned(r.id + k) < B(0.0f))) continue;
+            // the flags are not set, so the last packet always takes the sky.)
+            if (k + W <= r.n && all(B::load_aligned(r.hit + k) > B(0.0f))) continue;
             const Vec3<B> rd(B::load_aligned(r.rdx + k), B::load_aligned(r.rdy + k), B::load_aligned(r.rdz + k));
             const Vec3<B> c = this->missColor(rd, B::load_aligned(r.steps + k));
             c.x.store_aligned(r.cr + k); c.y.store_aligned(r.cg + k); c.z.store_aligned(r.cb + k);
@@ -285,7 +290,7 @@ struct StreamPackets : PacketKernel<Scene, Arch> {
                         const int e = r.hitOf[q];
                         if (e >= 0) {
                             rec.t = h.t[e];
-                            rec.id = int32_t(h.id[e]);
+                            rec.id = materialIdInt(h.id[e]);
                             rec.normal[0] = h.nx[e]; rec.normal[1] = h.ny[e]; rec.normal[2] = h.nz[e];
                             rec.albedo[0] = h.ar[e]; rec.albedo[1] = h.ag[e]; rec.albedo[2] = h.ab[e];
                             rec.shadow = h.sha[e];

@@ -28,9 +28,10 @@ struct StreamQueues {
     struct Rays {
         int n = 0;
         float *rdx, *rdy, *rdz, *t0, *item;   // camera ray; item[i] = i
-        float *t, *id, *steps;                 // primary march result (id -1: miss)
+        float *t, *id, *steps;                 // primary march result: id as the scene gave it
+        float* hit;                            // 1 for a hit, 0 for a miss (any id is a hit's id)
         float *cr, *cg, *cb;                   // final colour
-        float *logItem, *logT, *logId, *logSteps;  // march results in the order rays finished
+        float *logItem, *logT, *logId, *logSteps, *logHit;  // march results in the order rays finished
         int* hitOf;                            // index in the hit queue, -1 for a miss
     };
     // Dense queue of hits: what shading needs, copied out of the rays once.
@@ -45,8 +46,8 @@ struct StreamQueues {
 
     static void allocate(int nRays, Rays& r, Hits& h) {
         const std::size_t n = roundUp(std::size_t(nRays)) + std::size_t(W);  // padded for full loads
-        float** rayPtrs[] = {&r.rdx, &r.rdy, &r.rdz, &r.t0, &r.item, &r.t, &r.id, &r.steps, &r.cr, &r.cg, &r.cb,
-                             &r.logItem, &r.logT, &r.logId, &r.logSteps};
+        float** rayPtrs[] = {&r.rdx, &r.rdy, &r.rdz, &r.t0, &r.item, &r.t, &r.id, &r.steps, &r.hit, &r.cr, &r.cg, &r.cb,
+                             &r.logItem, &r.logT, &r.logId, &r.logSteps, &r.logHit};
         float** hitPtrs[] = {&h.item, &h.rdx, &h.rdy, &h.rdz, &h.t, &h.id, &h.steps, &h.ox, &h.oy, &h.oz,
                              &h.nx, &h.ny, &h.nz, &h.ar, &h.ag, &h.ab, &h.ao, &h.sha, &h.shs,
                              &h.logItem, &h.logSha, &h.logShs};
@@ -66,7 +67,7 @@ struct StreamQueues {
         const B lanes = laneIndex();
         for (int k = 0; k < r.n; k += W) {
             const B id = B::load_aligned(r.id + k);
-            const unsigned bits = laneBits<Arch>((id >= B(0.0f)) && (lanes < B(float(r.n - k))));
+            const unsigned bits = laneBits<Arch>((B::load_aligned(r.hit + k) > B(0.0f)) && (lanes < B(float(r.n - k))));
             L::append({h.item, h.rdx, h.rdy, h.rdz, h.t, h.id, h.steps}, n, bits,
                       {B::load_aligned(r.item + k), B::load_aligned(r.rdx + k), B::load_aligned(r.rdy + k),
                        B::load_aligned(r.rdz + k), B::load_aligned(r.t + k), id, B::load_aligned(r.steps + k)});
