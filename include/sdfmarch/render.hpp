@@ -32,7 +32,7 @@ template <class Scene, Isa I>
 void packetTile(const Scene& scene, const FrameContext& ctx, const Tile& tile, const RenderTarget& target,
                 RenderStats& stats);
 
-// Defined in packet_scene_units.hpp and instantiated only in the unit that
+// Defined in detail/packet_scene_units.hpp and instantiated only in the unit that
 // sdfmarch_add_packet_scene generates beside the per-ISA ones: a scene declared
 // with SDFMARCH_PACKET_SCENE but never given to that function fails to link,
 // with an undefined reference that names the fix.
