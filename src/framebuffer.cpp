@@ -6,14 +6,14 @@
 
 namespace sdfmarch {
 
-Framebuffer::Framebuffer(int w, int h, bool withAovs, bool withSamples, int aa_)
+Framebuffer::Framebuffer(int w, int h, bool withAovs, bool withSamples, int aa_, bool floatColour)
     : width(w), height(h), aa(aa_) {
     if (w < 1 || h < 1 || w > 16384 || h > 16384)
         throw std::invalid_argument("framebuffer size " + std::to_string(w) + "x" + std::to_string(h) +
                                     " outside 1..16384");
     const std::size_t n = std::size_t(w) * std::size_t(h);
     rgba8.assign(n * 4, 0);
-    rgb.assign(n * 3, 0.0f);
+    if (floatColour || withAovs) rgb.assign(n * 3, 0.0f);
     if (withAovs) {
         t.assign(n, 0.0f);
         normal.assign(n * 3, 0.0f);
@@ -30,7 +30,7 @@ Framebuffer::Framebuffer(int w, int h, bool withAovs, bool withSamples, int aa_)
 RenderTarget Framebuffer::target() {
     RenderTarget tg;
     tg.rgba8 = rgba8.data();
-    tg.rgb = rgb.data();
+    tg.rgb = rgb.empty() ? nullptr : rgb.data();
     if (hasAovs()) {
         tg.aov.t = t.data();
         tg.aov.normal = normal.data();

@@ -10,8 +10,11 @@
 
 namespace sdfmarch {
 
-// Buffers for a whole image: colour always; per-pixel channels and per-sample
-// records when asked for. target() hands them to render().
+// Buffers for a whole image: 8-bit colour always; linear float colour unless
+// floatColour is false (an 8-bit file needs none: 12 of the 16 bytes a pixel);
+// per-pixel channels (which include float colour) and per-sample records when
+// asked for. target() hands them to render(). Throws std::runtime_error with
+// the size when the memory cannot be had (see framebufferBytes in memory.hpp).
 struct Framebuffer {
     int width = 0, height = 0, aa = 1;
     std::vector<uint8_t> rgba8;
@@ -24,17 +27,22 @@ struct Framebuffer {
     std::vector<SampleRecord> records;  // empty unless withSamples
 
     Framebuffer() = default;
-    Framebuffer(int w, int h, bool withAovs = false, bool withSamples = false, int aa = 1);
+    Framebuffer(int w, int h, bool withAovs = false, bool withSamples = false, int aa = 1, bool floatColour = true);
     bool hasAovs() const { return !t.empty(); }
     RenderTarget target();
 };
 
 // Writes colour to `path`, the format chosen by its extension: .png (and
 // other 8-bit formats) from the 8-bit buffer, .exr/.hdr/.tif/... as linear
-// float RGB where the format holds floats. The file is written beside its
-// final name and renamed, so it appears whole or not at all.
-// Throws std::runtime_error with a clear message on an unknown extension or
-// an unwritable path.
+// float RGB where the format holds floats (the framebuffer needs float
+// colour then). Whole or not at all: the file is encoded into a temp file
+// created exclusively (mkstemp) in the target's directory, every write, the
+// flush to disk (fsync) and the close are checked, and only then is it
+// renamed over `path`; on any failure the temp file is removed and an
+// existing file at `path` is left as it was. SIGINT, SIGTERM and SIGHUP
+// during the write remove the temp file before the signal takes its course.
+// Throws std::runtime_error with a clear message (the system's reason
+// included) on an unknown extension, an unwritable path or a failed write.
 void writeImage(const std::string& path, const Framebuffer& fb);
 
 // Writes a caller's own 8-bit RGBA buffer (alpha dropped; `stride` bytes per
@@ -45,6 +53,15 @@ void writeImage(const std::string& path, int width, int height, const uint8_t* r
 // Z, N.x/N.y/N.z, albedo.R/G/B, ao, shadow, steps, id, samples.primary,
 // samples.normal, samples.shadow, samples.ao. Needs a Framebuffer with AOVs.
 void writeAovExr(const std::string& path, const Framebuffer& fb);
+
+// writeImage(path, fb) and writeAovExr(aovPath, fb) as one: both files are
+// written and flushed before either is renamed, so a failure of either leaves
+// both old files in place.
+void writeImageAndAov(const std::string& path, const std::string& aovPath, const Framebuffer& fb);
+
+// Whether writeImage(path, fb) writes float colour (by extension: .exr, .hdr,
+// .tif, ...); throws like checkWritableFormat.
+bool formatHoldsFloat(const std::string& path);
 
 // Throws std::runtime_error unless OpenImageIO can write this extension.
 void checkWritableFormat(const std::string& path);

@@ -141,13 +141,16 @@ struct RenderCmd {
         const std::string note = args.shadowsNote();
         if (!note.empty()) std::cerr << note << "\n";
 
-        Framebuffer fb(s.width, s.height, !aov.empty(), false, s.aa);
+        // An 8-bit file needs no float colour (12 of 16 bytes a pixel without AOVs).
+        const bool floatColour = !aov.empty() || formatHoldsFloat(out);
+        Framebuffer fb(s.width, s.height, !aov.empty(), false, s.aa, floatColour);
         Progress progress(wantProgress(s, noProgress));
         opt.progress = progress.callback();
         const RenderStats st = renderBuiltin(id, cam, s, fb.target(), opt);
         progress.finish();
-        writeImage(out, fb);
-        if (!aov.empty()) writeAovExr(aov, fb);
+        // Both files are written before either replaces an old one.
+        if (aov.empty()) writeImage(out, fb);
+        else writeImageAndAov(out, aov, fb);
         std::cout << summaryLine(sceneName(id), s, st) << std::endl;
         return kExitOk;
     }
