@@ -78,6 +78,13 @@ float* threadScratch(std::size_t floats) {
 uint8_t toByte(float c) { return toByte8(c); }
 
 Isa resolveIsa(const RenderOptions& opt, bool scenePacketKernels) {
+    // Enumerations set from code may hold any integer.
+    if (!opt.isaAuto && (int(opt.isa) < 0 || int(opt.isa) > int(Isa::AVX512)))
+        throw std::invalid_argument("invalid option isa = " + std::to_string(int(opt.isa)) +
+                                    " (not a named value): allowed one of scalar, sse4, avx2, avx512");
+    if (int(opt.packets) < 0 || int(opt.packets) > int(PacketMode::Stream))
+        throw std::invalid_argument("invalid option packets = " + std::to_string(int(opt.packets)) +
+                                    " (not a named value): allowed one of plain, stream");
     Isa isa = opt.isaAuto ? bestIsa() : opt.isa;
     if (!cpuHasIsa(isa))
         throw std::invalid_argument(std::string("ISA '") + isaName(isa) +

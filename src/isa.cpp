@@ -1,6 +1,8 @@
 // Which instruction sets this build has and this CPU can run.
 #include <cstdlib>
 #include <sstream>
+#include <stdexcept>
+#include <string>
 
 #include "sdfmarch/types.hpp"
 
@@ -42,12 +44,17 @@ bool cpuSupports(Isa isa) {
 
 // SDFMARCH_MAX_ISA=sse4 makes this CPU look like one without AVX2, for tests
 // and for comparing backends on one machine.
+// Unset, empty or "auto" is no cap; any other unknown name is an error (a
+// typo would otherwise silently test the wrong backend).
 Isa envCap() {
     const char* e = std::getenv("SDFMARCH_MAX_ISA");
     bool isAuto = false;
     Isa cap = Isa::AVX512;
-    if (e && *e && parseIsa(e, isAuto, cap) && !isAuto) return cap;
-    return Isa::AVX512;
+    if (!e || !*e) return Isa::AVX512;
+    if (!parseIsa(e, isAuto, cap))
+        throw std::invalid_argument(std::string("invalid environment variable SDFMARCH_MAX_ISA = '") + e +
+                                    "': allowed scalar, sse4, avx2, avx512 or auto (or unset)");
+    return isAuto ? Isa::AVX512 : cap;
 }
 }  // namespace
 

@@ -1,15 +1,18 @@
 #include "sdfmarch/settings.hpp"
 
+#include "number_text.hpp"
+
 #include <cctype>
 #include <cerrno>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <sstream>
 
 namespace sdfmarch {
 
 namespace {
-constexpr double kInf = 1e30;
+constexpr double kInf = 1e30;  // "unbounded" settings stop here, far from float overflow
 using RS = RenderSettings;
 
 SettingField intField(const char* name, const char* help, int RS::*f, double lo, double hi) {
@@ -23,18 +26,16 @@ SettingField vecField(const char* name, const char* help, Float3 RS::*f, double 
     return {name, help, SettingField::Vec3, lo, hi, false, false, nullptr, nullptr, f};
 }
 
-std::string num(double v) {
-    if (v >= kInf) return "inf";
-    if (v <= -kInf) return "-inf";
-    std::ostringstream o;
-    o << v;
-    return o.str();
-}
+std::string num(double v) { return detail::numberText(v); }
 
+// Float fields are compared with the bounds as floats: 1e30 typed for a
+// field bounded by 1e30 is the same float and is accepted.
 bool inRange(double v, const SettingField& f) {
     if (!std::isfinite(v)) return false;
-    if (f.loOpen ? !(v > f.lo) : !(v >= f.lo)) return false;
-    if (f.hiOpen ? !(v < f.hi) : !(v <= f.hi)) return false;
+    const double lo = f.kind == SettingField::Int ? f.lo : double(float(f.lo));
+    const double hi = f.kind == SettingField::Int ? f.hi : double(float(f.hi));
+    if (f.loOpen ? !(v > lo) : !(v >= lo)) return false;
+    if (f.hiOpen ? !(v < hi) : !(v <= hi)) return false;
     return true;
 }
 
@@ -114,6 +115,26 @@ void RenderSettings::validate() const {
     if (!(softStepMax >= softStepMin))
         fail("soft-step-max", num(softStepMax), "at least soft-step-min (" + num(softStepMin) + ")");
     if (lightDir.x == 0 && lightDir.y == 0 && lightDir.z == 0) fail("light-dir", "0,0,0", "any non-zero vector");
+    // It is normalised in float (makeFrameContext): the squared length must be
+    // a finite normal float, or the direction turns into NaN or zero.
+    const float l2 = lightDir.x * lightDir.x + lightDir.y * lightDir.y + lightDir.z * lightDir.z;
+    if (!(l2 >= 1e-36f && l2 <= 1e36f)) {
+        char sq[32];
+        std::snprintf(sq, sizeof sq, "%.3g",
+                      double(lightDir.x) * lightDir.x + double(lightDir.y) * lightDir.y + double(lightDir.z) * lightDir.z);
+        fail("light-dir", num(lightDir.x) + "," + num(lightDir.y) + "," + num(lightDir.z),
+             std::string("a direction of length in [1e-18, 1e+18] (it is normalised in float, where the squared "
+                         "length ") + sq + " is not representable)");
+    }
+    // Enumerations set from code may hold any integer.
+    auto checkEnum = [](const char* name, int v, int count, const std::string& names) {
+        if (v < 0 || v >= count)
+            fail(name, std::to_string(v) + " (not a named value)", "one of " + names);
+    };
+    checkEnum("view", int(view), 4, "beauty, normals, steps, depth");
+    checkEnum("stages.shadows", int(stages.shadows), 3, "off, hard, soft");
+    checkEnum("normals", int(normals), 2, "tetra, central");
+    checkEnum("march", int(march), 2, "plain, relaxed");
     if (uint64_t(width) * uint64_t(height) * uint64_t(aa) * uint64_t(aa) > (uint64_t(1) << 31))
         fail("aa", std::to_string(aa), "at most 2^31 samples per image (width * height * aa * aa)");
 }

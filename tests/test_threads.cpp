@@ -387,9 +387,9 @@ TEST(IsaCap, CappedIsaIsRefusedWithAClearMessage) {
         const RenderStats st = renderBuiltin(SceneId::Hero, cam, s, fb.target(), autoOpt);
         EXPECT_EQ(st.isa, Isa::SSE4);
         EXPECT_EQ(st.lanes, 4);
-        // An unknown cap name is ignored (no cap), never a crash.
+        // An unknown cap name is an error naming the allowed ones (a typo would test the wrong backend).
         EnvGuard junk("SDFMARCH_MAX_ISA", "avx9000");
-        EXPECT_EQ(bestIsa() == Isa::SSE4, !cpuHasIsa(Isa::AVX2));
+        EXPECT_THROW(bestIsa(), std::invalid_argument);
     }
     // The cap is gone with the variable.
     if (cpuHasIsa(Isa::AVX2)) {
