@@ -34,6 +34,7 @@ add_library(sdfmarch SHARED
   src/frame.cpp
   src/framebuffer.cpp
   src/isa.cpp
+  src/memory.cpp
   src/scenes.cpp
   src/settings.cpp
   src/transform.cpp

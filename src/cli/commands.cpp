@@ -17,6 +17,7 @@
 #include "sdfmarch/builtin.hpp"
 #include "sdfmarch/compare.hpp"
 #include "sdfmarch/image.hpp"
+#include "sdfmarch/memory.hpp"
 #include "sdfmarch/render.hpp"
 #include "sdfmarch/scenes.hpp"
 #include "sheet.hpp"
@@ -142,7 +143,15 @@ struct RenderCmd {
         if (!note.empty()) std::cerr << note << "\n";
 
         // An 8-bit file needs no float colour (12 of 16 bytes a pixel without AOVs).
-        const bool floatColour = !aov.empty() || formatHoldsFloat(out);
+        const bool floatFormat = formatHoldsFloat(out), floatColour = !aov.empty() || floatFormat;
+        // Refuse before rendering what cannot fit (with overcommit, the kernel
+        // would rather kill the process part way than fail an allocation).
+        const uint64_t fbBytes = framebufferBytes(s.width, s.height, !aov.empty(), false, s.aa, floatColour);
+        const uint64_t fileBytes = imageStagingBytes(s.width, s.height, floatFormat, !aov.empty());
+        checkMemoryFits(fbBytes + fileBytes,
+                        "a " + std::to_string(s.width) + "x" + std::to_string(s.height) + " render" +
+                            (aov.empty() ? "" : " with --aov"),
+                        "framebuffer " + bytesText(fbBytes) + ", file encoding " + bytesText(fileBytes));
         Framebuffer fb(s.width, s.height, !aov.empty(), false, s.aa, floatColour);
         Progress progress(wantProgress(s, noProgress));
         opt.progress = progress.callback();

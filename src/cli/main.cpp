@@ -1,6 +1,7 @@
 // sdfmarch: command line front end of the library (see `sdfmarch --help`).
 #include <exception>
 #include <iostream>
+#include <new>
 #include <string>
 #include <vector>
 
@@ -38,6 +39,11 @@ int main(int argc, char** argv) {
         if (!c.app->parsed()) continue;
         try {
             return c.run();
+        } catch (const std::bad_alloc&) {
+            std::cout.flush();
+            std::cerr << "error: out of memory (a buffer could not be allocated; try a smaller image or fewer outputs)"
+                      << std::endl;
+            return cli::kExitError;
         } catch (const std::exception& e) {
             std::cout.flush();
             std::cerr << "error: " << e.what() << std::endl;
