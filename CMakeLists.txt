@@ -62,10 +62,13 @@ set_target_properties(sdfmarch_image PROPERTIES EXPORT_NAME image VERSION ${PROJ
 target_compile_options(sdfmarch_image PRIVATE ${SDFMARCH_WARNINGS})
 target_link_libraries(sdfmarch_image PUBLIC sdfmarch PRIVATE PkgConfig::OIIO)
 
-add_executable(sdfmarch_cli src/cli/main.cpp src/cli/commands.cpp src/cli/options.cpp)
+# The CLI opens sdfmarch_image on first use (src/cli/image_loader.cpp), so
+# --help, info, scenes and compare start without OpenImageIO.
+add_executable(sdfmarch_cli src/cli/main.cpp src/cli/commands.cpp src/cli/options.cpp src/cli/image_loader.cpp)
 set_target_properties(sdfmarch_cli PROPERTIES OUTPUT_NAME sdfmarch)
 target_compile_options(sdfmarch_cli PRIVATE ${SDFMARCH_WARNINGS})
-target_link_libraries(sdfmarch_cli PRIVATE sdfmarch sdfmarch_image CLI11::CLI11)
+target_link_libraries(sdfmarch_cli PRIVATE sdfmarch CLI11::CLI11 ${CMAKE_DL_LIBS})
+add_dependencies(sdfmarch_cli sdfmarch_image)
 
 # The installed CLI finds the installed library wherever the prefix is (CMake drops the build RPATH).
 set_target_properties(sdfmarch_cli PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")

@@ -1,5 +1,7 @@
 #include "sdfmarch/image.hpp"
 
+#include "image_api.hpp"
+
 #include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
 #include <fcntl.h>
@@ -453,3 +455,18 @@ LoadedImage readImage(const std::string& path) {
 }
 
 }  // namespace sdfmarch
+
+extern "C" __attribute__((visibility("default"))) const sdfmarch::detail::ImageApi* sdfmarch_image_api_v1() {
+    using namespace sdfmarch;
+    static const detail::ImageApi api = {
+        detail::kImageApiVersion,
+        static_cast<void (*)(const std::string&, const Framebuffer&)>(&writeImage),
+        static_cast<void (*)(const std::string&, int, int, const uint8_t*, std::size_t)>(&writeImage),
+        &writeAovExr,
+        &writeImageAndAov,
+        &formatHoldsFloat,
+        &checkWritableFormat,
+        &readImage,
+    };
+    return &api;
+}

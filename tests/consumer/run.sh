@@ -47,6 +47,9 @@ else
     echo "   note: bin/sdfmarch does not link libsdfmarch"
 fi
 env -u LD_LIBRARY_PATH "$PREFIX/bin/sdfmarch" --help >"$WORK/cli-help.txt" || fail "installed CLI --help failed"
+# It opens lib/libsdfmarch_image.so.0 on first use (dlopen through its RUNPATH).
+env -u LD_LIBRARY_PATH "$PREFIX/bin/sdfmarch" render --width 32 --height 18 --out "$WORK/out/cli.png" >/dev/null ||
+    fail "installed CLI could not write a PNG (the image library not found next to libsdfmarch?)"
 
 echo "== configure and build the consumer against the install"
 args=(-S "$SRC/tests/consumer" -B "$WORK/build" -DCMAKE_BUILD_TYPE=Release -DCMAKE_PREFIX_PATH="$PREFIX"
