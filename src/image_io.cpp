@@ -45,6 +45,8 @@ std::unique_ptr<OIIO::ImageOutput> createOutput(const std::string& path) {
     return out;
 }
 
+constexpr int kPngCompressionLevel = 1;
+
 bool holdsFloat(OIIO::ImageOutput& out) {
     const std::string fmt = out.format_name();
     return fmt == "openexr" || fmt == "hdr" || fmt == "tiff" || fmt == "fits" || fmt == "pfm";
@@ -338,6 +340,10 @@ Pending rgba8File(const std::string& path, int width, int height, const uint8_t*
                 f.bytes[(std::size_t(y) * std::size_t(width) + std::size_t(x)) * 3 + std::size_t(k)] =
                     rgba8[std::size_t(y) * rowBytes + std::size_t(x) * 4 + std::size_t(k)];
     f.spec = OIIO::ImageSpec(width, height, 3, OIIO::TypeDesc::UINT8);
+    // zlib's fastest level: at 1280x720 it encodes 2.7x faster than the
+    // default 6 for a file 1.4x larger (251 against 177 kB), where level 6
+    // took several times the 40 ms the frame takes to render (README, Speed).
+    f.spec.attribute("png:compressionLevel", kPngCompressionLevel);
     f.type = OIIO::TypeDesc::UINT8;
     f.data = f.bytes.data();
     return f;
