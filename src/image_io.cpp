@@ -340,9 +340,9 @@ Pending rgba8File(const std::string& path, int width, int height, const uint8_t*
                 f.bytes[(std::size_t(y) * std::size_t(width) + std::size_t(x)) * 3 + std::size_t(k)] =
                     rgba8[std::size_t(y) * rowBytes + std::size_t(x) * 4 + std::size_t(k)];
     f.spec = OIIO::ImageSpec(width, height, 3, OIIO::TypeDesc::UINT8);
-    // zlib's fastest level: at 1280x720 it encodes 2.7x faster than the
-    // default 6 for a file 1.4x larger (251 against 177 kB), where level 6
-    // took several times the 40 ms the frame takes to render (README, Speed).
+    // zlib's fastest level: at 1280x720 it encodes in 27 ms of CPU against
+    // 61 ms at the default 6, for a file 1.4x larger (251 against 177 kB);
+    // the frame renders in about 40 ms (README, Outputs).
     f.spec.attribute("png:compressionLevel", kPngCompressionLevel);
     f.type = OIIO::TypeDesc::UINT8;
     f.data = f.bytes.data();
