@@ -201,7 +201,7 @@ TEST(Validation, TheCommandLineRefusesTheSameWithExitTwo) {
         {"render --light-dir 1e20,0,0", "", "error: invalid setting light-dir = 1e+20,0,0: allowed a direction of length"},
         {"render --fov 1e-40", "", "error: invalid camera: fov = 9.99995e-41 degrees is too narrow"},
         {"render --radius 1e20", "", "error: invalid camera: radius = 1e+20, allowed (0, 1e+18]"},
-        {"render --tmin 2e30", "", "error: invalid setting tmin = 2e+30: allowed [0, 1e+30]"},
+        {"render --tmin 2e30", "", "error: invalid setting tmin = 2e30: allowed [0, 1e+30]"},
         {"render", "SDFMARCH_MAX_ISA=avx3", "error: invalid environment variable SDFMARCH_MAX_ISA = 'avx3'"},
         {"info", "SDFMARCH_MAX_ISA=avx3", "error: invalid environment variable SDFMARCH_MAX_ISA = 'avx3'"},
     };
