@@ -56,7 +56,8 @@ bool holdsFloat(OIIO::ImageOutput& out) {
 //
 // A finished image is written to a temp file created exclusively (mkstemp) in
 // the target's directory, flushed to disk, then renamed over the target. While
-// temp files exist, SIGINT, SIGTERM and SIGHUP unlink them first: the paths
+// temp files exist, SIGINT, SIGTERM and SIGHUP (where they would end the
+// process: default disposition) unlink them first: the paths
 // sit in static buffers the handler reads without allocating, then the
 // previous disposition is restored and the signal raised again.
 
@@ -65,10 +66,16 @@ constexpr int kSignals[] = {SIGINT, SIGTERM, SIGHUP};
 char gTempPath[kTempSlots][PATH_MAX];
 volatile sig_atomic_t gTempUsed[kTempSlots];
 struct sigaction gOldAction[3];
+bool gInstalled[3];
 int gHandlerDepth = 0;  // guarded by gSignalMutex
 std::mutex gSignalMutex;
 
+std::atomic<int> gCreating{0}, gDeferredSignal{0};  // lock-free: safe in a handler
+static_assert(std::atomic<int>::is_always_lock_free, "the signal handler needs lock-free atomics");
+
 extern "C" void cleanupTempsAndReraise(int sig) {
+    gDeferredSignal.store(sig);
+    if (gCreating.load()) return;  // the creating thread finishes the job (TempFile)
     for (int i = 0; i < kTempSlots; ++i)
         if (gTempUsed[i]) ::unlink(gTempPath[i]);
     for (int k = 0; k < 3; ++k)
@@ -86,12 +93,19 @@ public:
         std::memset(&sa, 0, sizeof sa);
         sa.sa_handler = cleanupTempsAndReraise;
         sigfillset(&sa.sa_mask);
-        for (int k = 0; k < 3; ++k) ::sigaction(kSignals[k], &sa, &gOldAction[k]);
+        // Only signals that would end the process: an ignored SIGHUP (nohup)
+        // stays ignored, and a program's own handler stays its own.
+        for (int k = 0; k < 3; ++k) {
+            gInstalled[k] = ::sigaction(kSignals[k], nullptr, &gOldAction[k]) == 0 &&
+                            !(gOldAction[k].sa_flags & SA_SIGINFO) && gOldAction[k].sa_handler == SIG_DFL &&
+                            ::sigaction(kSignals[k], &sa, nullptr) == 0;
+        }
     }
     ~SignalGuard() {
         std::lock_guard<std::mutex> lock(gSignalMutex);
         if (--gHandlerDepth > 0) return;
-        for (int k = 0; k < 3; ++k) ::sigaction(kSignals[k], &gOldAction[k], nullptr);
+        for (int k = 0; k < 3; ++k)
+            if (gInstalled[k]) ::sigaction(kSignals[k], &gOldAction[k], nullptr);
     }
     SignalGuard(const SignalGuard&) = delete;
     SignalGuard& operator=(const SignalGuard&) = delete;
@@ -141,14 +155,18 @@ public:
         const std::string base = slash == std::string::npos ? path : path.substr(slash + 1);
         std::string tmpl = dirOf(path) + "/" + base + ".sdfmarch-tmp-XXXXXX";
         if (tmpl.size() >= PATH_MAX) throw std::runtime_error("cannot write '" + path + "': the path is too long");
+        // A signal that comes (on any thread) while the file is created but
+        // not yet recorded is deferred to here, so no temp file is missed.
+        gCreating.fetch_add(1);
         fd_ = ::mkstemp(&tmpl[0]);
-        if (fd_ < 0) {
-            const int e = errno;
+        const int e = errno;
+        if (fd_ >= 0) slot_ = claimSlot(tmpl);
+        gCreating.fetch_sub(1);
+        if (const int sig = gDeferredSignal.load()) cleanupTempsAndReraise(sig);
+        if (fd_ < 0)
             throw std::runtime_error("cannot write '" + path + "': cannot create a temp file in '" + dirOf(path) +
                                      "': " + errnoText(e));
-        }
         tmp_ = tmpl;
-        slot_ = claimSlot(tmp_);
     }
     ~TempFile() {
         if (fd_ >= 0) ::close(fd_);

@@ -157,15 +157,20 @@ TEST_F(Failsafe, PlantedSymlinkAtTheOldTempNameIsNotFollowed) {
 
 // SIGTERM while the image is being written: the temp file goes, the old file stays.
 TEST_F(Failsafe, SignalDuringTheWriteRemovesTheTempFile) {
-    for (int sig : {SIGTERM, SIGINT, SIGHUP}) {
+    // the last run ignores SIGHUP (as nohup does): it stays ignored and the write completes
+    for (int run = 0; run < 4; ++run) {
+        const int sig = run == 0 ? SIGTERM : run == 1 ? SIGINT : SIGHUP;
+        const bool ignored = run == 3;
         const std::string out = path("signalled.png");
         spit(out, kOld);
+        ASSERT_EQ(files(), std::vector<std::string>{"signalled.png"}) << "left over from the run before";
         const pid_t pid = ::fork();
         ASSERT_GE(pid, 0);
         if (pid == 0) {
             const int devnull = ::open("/dev/null", O_WRONLY);
             ::dup2(devnull, 1);
             ::dup2(devnull, 2);
+            if (ignored) ::signal(SIGHUP, SIG_IGN);
             // cheap pixels, a large file: most of the time goes to encoding
             ::execl(SDFMARCH_CLI_PATH, "sdfmarch", "render", "--width", "4096", "--height", "4096", "--view", "depth",
                     "--out", out.c_str(), static_cast<char*>(nullptr));
@@ -185,6 +190,12 @@ TEST_F(Failsafe, SignalDuringTheWriteRemovesTheTempFile) {
             std::this_thread::sleep_for(std::chrono::microseconds(200));
         }
         ASSERT_TRUE(sawTemp) << "the render ended before its temp file was seen";
+        if (ignored) {
+            EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << "status " << status;
+            EXPECT_EQ(files(), std::vector<std::string>{"signalled.png"});
+            EXPECT_EQ(readImage(out).width, 4096);
+            continue;
+        }
         EXPECT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == sig) << "status " << status;
         EXPECT_EQ(files(), std::vector<std::string>{"signalled.png"}) << "signal " << sig << ": a temp file is left";
         EXPECT_TRUE(slurp(out) == kOld) << "signal " << sig << ": the old file was replaced";

@@ -40,7 +40,8 @@ struct Framebuffer {
 // flush to disk (fsync) and the close are checked, and only then is it
 // renamed over `path`; on any failure the temp file is removed and an
 // existing file at `path` is left as it was. SIGINT, SIGTERM and SIGHUP
-// during the write remove the temp file before the signal takes its course.
+// during the write, where they would end the process (default disposition),
+// remove the temp file before the signal takes its course.
 // Throws std::runtime_error with a clear message (the system's reason
 // included) on an unknown extension, an unwritable path or a failed write.
 void writeImage(const std::string& path, const Framebuffer& fb);
