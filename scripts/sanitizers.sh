@@ -3,11 +3,11 @@
 # Release suite; CI fails on any report):
 #  - AddressSanitizer + UndefinedBehaviorSanitizer: every GoogleTest case,
 #    built -O1 -g in build-asan (no benchmarks), the CLI tests included (the
-#    CLI is built with them). Left out for time: the installed-package and
-#    ISA-leak tests (they build other projects; nothing of theirs is
-#    instrumented) and the equivalence suite's largest frames (Equivalence.*
-#    at full size, about 4 minutes under ASan), whose code paths the smaller
-#    Equivalence and Determinism cases cover.
+#    CLI is built with them). Left out: the installed-package and ISA-leak
+#    tests (they build and inspect other binaries; the leak checker reads
+#    instrumented code as leaks). ASAN_EXCLUDE overrides the list, e.g.
+#    ASAN_EXCLUDE='isa_leak|consumer_install|Equivalence' to drop the
+#    equivalence matrix (the slowest cases) when time is short.
 #  - ThreadSanitizer: test_concurrency (render() from plain std::threads,
 #    threads=1 each, bytes compared) in build-tsan. TBB's own scheduler is not
 #    instrumented and would drown the report in false positives, so only
