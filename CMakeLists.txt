@@ -64,11 +64,25 @@ target_link_libraries(sdfmarch_image PUBLIC sdfmarch PRIVATE PkgConfig::OIIO)
 
 # The CLI opens sdfmarch_image on first use (src/cli/image_loader.cpp), so
 # --help, info, scenes and compare start without OpenImageIO.
-add_executable(sdfmarch_cli src/cli/main.cpp src/cli/commands.cpp src/cli/options.cpp src/cli/image_loader.cpp)
+add_executable(sdfmarch_cli src/cli/main.cpp src/cli/commands.cpp src/cli/options.cpp src/cli/image_loader.cpp
+  src/cli/frames.cpp src/mpi/cluster.cpp)
 set_target_properties(sdfmarch_cli PROPERTIES OUTPUT_NAME sdfmarch)
 target_compile_options(sdfmarch_cli PRIVATE ${SDFMARCH_WARNINGS})
 target_link_libraries(sdfmarch_cli PRIVATE sdfmarch CLI11::CLI11 ${CMAKE_DL_LIBS})
 add_dependencies(sdfmarch_cli sdfmarch_image)
+
+# MPI is optional: without it `render --frames` runs on one process.
+option(SDFMARCH_WITH_MPI "Share frames and bands among the ranks of an MPI job when MPI is found" ON)
+if(SDFMARCH_WITH_MPI)
+  find_package(MPI COMPONENTS CXX QUIET)
+endif()
+if(MPI_CXX_FOUND)
+  message(STATUS "sdfmarch: MPI ${MPI_CXX_VERSION} found: render shares work among MPI ranks")
+  target_link_libraries(sdfmarch_cli PRIVATE MPI::MPI_CXX)
+  target_compile_definitions(sdfmarch_cli PRIVATE SDFMARCH_HAVE_MPI=1)
+else()
+  message(STATUS "sdfmarch: no MPI: render --frames runs on one process")
+endif()
 
 # The installed CLI finds the installed library wherever the prefix is (CMake drops the build RPATH).
 set_target_properties(sdfmarch_cli PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")

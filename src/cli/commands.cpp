@@ -13,6 +13,7 @@
 #include <string>
 #include <cstring>
 
+#include "frames.hpp"
 #include "options.hpp"
 #include "sdfmarch/builtin.hpp"
 #include "sdfmarch/compare.hpp"
@@ -126,10 +127,12 @@ const char* kExitText =
 
 struct RenderCmd {
     RenderArgs args;
+    FrameArgs frames;  // --frames and MPI jobs: frames.cpp
     std::string out, aov;
     bool noProgress = false;
 
     int run() {
+        if (frames.wanted()) return runFrames(args, frames, out, aov);
         const SceneId id = args.sceneId();
         const RenderSettings s = args.resolveSettings();
         const Camera cam = args.resolveCamera(builtinOrbit(id));
@@ -182,6 +185,7 @@ Command addRender(CLI::App& root) {
         ->group("Output");
     cmd->args.add(app, kSceneOpt | kLookOpt | kNormalsOpt | kCameraOpt | kIsaOpt | kRunOpt | kSettingsOpt,
                   builtinOrbits());
+    cmd->frames.add(app);
     app->footer(kExitText);
     return {app, [cmd] { return cmd->run(); }};
 }

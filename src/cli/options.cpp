@@ -265,6 +265,16 @@ Camera RenderArgs::resolveCamera(const OrbitDefaults& d) const {
     return c;
 }
 
+OrbitDefaults RenderArgs::resolveOrbit(const OrbitDefaults& d) const {
+    OrbitDefaults o = d;
+    if (given(targetOpt_)) o.target = parseVec3(target_, "--target");
+    if (given(radiusOpt_)) o.radius = radius_;
+    if (given(yawOpt_)) o.yaw = yaw_;
+    if (given(pitchOpt_)) o.pitch = pitch_;
+    if (given(fovOpt_)) o.fov = fov_;
+    return o;
+}
+
 RenderOptions RenderArgs::resolveOptions() const {
     RenderOptions o;
     o.threads = threads;

@@ -66,6 +66,10 @@ public:
     // The camera: orbit (or look-at with --look-from) around the default
     // target, each absent number taken from `d`; validated.
     Camera resolveCamera(const OrbitDefaults& d) const;
+    // The orbit numbers (target, radius, yaw, pitch, fov) as given, each absent one
+    // taken from `d` (not validated); true from hasLookFrom() when --look-from was given.
+    OrbitDefaults resolveOrbit(const OrbitDefaults& d) const;
+    bool hasLookFrom() const { return lookFromOpt_ && lookFromOpt_->count() > 0; }
     // Threads, tile size, packet feeding and ISA; throws when the ISA cannot run on this CPU.
     RenderOptions resolveOptions() const;
     // A note for stderr when --shadows was given but the shadows stage is off ("" otherwise).

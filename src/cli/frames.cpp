@@ -1,0 +1,574 @@
+#include "frames.hpp"
+
+#include <signal.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <iostream>
+#include <set>
+#include <stdexcept>
+#include <vector>
+
+#include "../mpi/cluster.hpp"
+#include "commands.hpp"
+#include "sdfmarch/builtin.hpp"
+#include "sdfmarch/image.hpp"
+
+namespace sdfmarch::cli {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+std::string fmt(const char* f, double v) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, f, v);
+    return buf;
+}
+
+bool parseInt(const std::string& s, long& v) {
+    if (s.empty() || s.size() > 9) return false;
+    for (char ch : s)
+        if (ch < '0' || ch > '9') return false;
+    v = std::strtol(s.c_str(), nullptr, 10);
+    return true;
+}
+
+// ------------------------------------------------------------ test hook
+//
+// SDFMARCH_TEST_FAIL=<kind>:<rank>[:<item>] makes one rank fail on purpose, for
+// the tests of the failure paths: kind `load` (the rank's set-up fails as if
+// it could not load the scene), `write` (writing the frame fails after it was
+// rendered), `die` (the rank kills itself with SIGKILL when it starts the
+// item). <rank> and <item> (a frame number, or a band index for one large
+// frame) are numbers or *; <item> defaults to *.
+struct TestFailure {
+    std::string kind;
+    int rank = -2, item = -2;  // -1: any
+    bool matches(const char* k, int r, int i) const {
+        return kind == k && (rank == -1 || rank == r) && (item == -1 || item == i);
+    }
+};
+
+TestFailure testFailure() {
+    TestFailure f;
+    const char* env = std::getenv("SDFMARCH_TEST_FAIL");
+    if (!env || !*env) return f;
+    const std::string s = env;
+    std::vector<std::string> parts;
+    std::size_t pos = 0;
+    for (;;) {
+        const std::size_t colon = s.find(':', pos);
+        parts.push_back(s.substr(pos, colon == std::string::npos ? std::string::npos : colon - pos));
+        if (colon == std::string::npos) break;
+        pos = colon + 1;
+    }
+    auto num = [&](const std::string& p) -> int {
+        long v = 0;
+        if (p == "*") return -1;
+        if (!parseInt(p, v)) throw std::invalid_argument("SDFMARCH_TEST_FAIL='" + s + "': '" + p + "' is not a number or *");
+        return int(v);
+    };
+    if (parts.size() < 2 || parts.size() > 3 || (parts[0] != "load" && parts[0] != "write" && parts[0] != "die"))
+        throw std::invalid_argument("SDFMARCH_TEST_FAIL='" + s + "': expected load|write|die:<rank>[:<item>]");
+    f.kind = parts[0];
+    f.rank = num(parts[1]);
+    f.item = parts.size() == 3 ? num(parts[2]) : -1;
+    return f;
+}
+
+// ------------------------------------------------------------ set-up
+
+enum class RankIsa { Same, Own };
+
+struct Setup {
+    SceneId id = SceneId::Hero;
+    RenderSettings s;
+    RenderOptions opt;
+    Isa isa = Isa::Scalar;
+    bool anim = false;
+    FrameRange range;
+    FramePattern outPat, aovPat;
+    OrbitDefaults from, to;
+    Camera cam;  // one frame
+    std::string out, aov;
+    RankIsa rankIsa = RankIsa::Same;
+};
+
+Setup makeSetup(const RenderArgs& args, const FrameArgs& fa, const std::string& out, const std::string& aov) {
+    Setup su;
+    su.id = args.sceneId();
+    su.s = args.resolveSettings();
+    su.opt = args.resolveOptions();
+    su.out = out;
+    su.aov = aov;
+    if (fa.rankIsa == "same") su.rankIsa = RankIsa::Same;
+    else if (fa.rankIsa == "own") su.rankIsa = RankIsa::Own;
+    else throw std::invalid_argument("--rank-isa '" + fa.rankIsa + "': expected same or own");
+    if (fa.bandRows < 0 || fa.bandRows > 16384) throw std::invalid_argument("--band-rows: allowed 0 (auto) to 16384");
+    su.isa = su.opt.isaAuto ? bestIsa() : su.opt.isa;  // the built-in scenes have packet kernels
+    const OrbitDefaults d = builtinOrbit(su.id);
+    su.anim = fa.animation();
+    const bool ends = (fa.yawEndOpt && fa.yawEndOpt->count()) || (fa.pitchEndOpt && fa.pitchEndOpt->count()) ||
+                      (fa.radiusEndOpt && fa.radiusEndOpt->count());
+    if (!su.anim) {
+        if (ends) throw std::invalid_argument("--yaw-end, --pitch-end and --radius-end need --frames A:B");
+        su.cam = args.resolveCamera(d);
+        checkOutputPath(out, "--out");
+        if (!aov.empty()) checkAovPath(aov, "--aov");
+        if (!aov.empty() && std::filesystem::absolute(out) == std::filesystem::absolute(aov))
+            throw std::invalid_argument("--out and --aov name the same file '" + out + "'");
+        return su;
+    }
+    if (args.hasLookFrom())
+        throw std::invalid_argument("--frames sweeps an orbit camera (--yaw/--pitch/--radius to --yaw-end/--pitch-end/"
+                                    "--radius-end): --look-from is not an orbit");
+    su.range = FrameRange::parse(fa.frames);
+    su.outPat = FramePattern::parse(out, "--out");
+    if (!aov.empty()) su.aovPat = FramePattern::parse(aov, "--aov");
+    su.from = args.resolveOrbit(d);
+    su.to = su.from;
+    if (fa.yawEndOpt->count()) su.to.yaw = fa.yawEnd;
+    if (fa.pitchEndOpt->count()) su.to.pitch = fa.pitchEnd;
+    if (fa.radiusEndOpt->count()) su.to.radius = fa.radiusEnd;
+    // Both ends are valid orbits, so every frame between is (pitch and radius are linear).
+    cameraBasis(orbitAt(su.from, su.to, su.range, su.range.first));
+    cameraBasis(orbitAt(su.from, su.to, su.range, su.range.last));
+    // Each directory the frames go to, checked once (format, exists, writable).
+    std::set<std::string> dirs;
+    for (int f = su.range.first; f <= su.range.last; ++f) {
+        const std::string p = su.outPat.format(f);
+        if (dirs.insert(std::filesystem::path(p).parent_path().string()).second) checkOutputPath(p, "--out");
+        if (!aov.empty()) {
+            const std::string a = su.aovPat.format(f);
+            if (p == a) throw std::invalid_argument("--out and --aov name the same file '" + p + "' for frame " + std::to_string(f));
+            if (dirs.insert("aov:" + std::filesystem::path(a).parent_path().string()).second) checkAovPath(a, "--aov");
+        }
+    }
+    return su;
+}
+
+// "avx512x16 on every rank (rank 0's)" or "rank 0 avx512, rank 1 avx2 (--rank-isa own)".
+std::string isaText(const std::vector<int>& isas, RankIsa mode) {
+    bool same = true;
+    for (int i : isas) same = same && i == isas[0];
+    const Isa first = Isa(isas[0]);
+    if (isas.size() == 1) return std::string(isaName(first)) + "x" + std::to_string(isaLanes(first));
+    if (same)
+        return std::string(isaName(first)) + "x" + std::to_string(isaLanes(first)) + " on every rank" +
+               (mode == RankIsa::Same ? " (rank 0's)" : " (--rank-isa own)");
+    std::string t;
+    for (std::size_t r = 0; r < isas.size(); ++r)
+        t += (t.empty() ? "" : ", ") + std::string("rank ") + std::to_string(r) + " " + isaName(Isa(isas[r]));
+    return t + " (--rank-isa own: frames may differ in the last bits)";
+}
+
+std::string ranksText(int n, int threads) {
+    return std::to_string(n) + (n == 1 ? " rank" : " ranks") + " x " +
+           (threads == 0 ? std::string("all cores") : std::to_string(threads) + (threads == 1 ? " thread" : " threads"));
+}
+
+// Points a target made for rows [y0, y0 + h) of a width-W image at row 0, so
+// a render of the band writes its rows at the start of the buffers. Address
+// arithmetic on integers: the shifted pointer is never dereferenced outside the band.
+template <class T>
+T* shiftRows(T* p, std::size_t rows, std::size_t perRow) {
+    if (!p) return nullptr;
+    return reinterpret_cast<T*>(reinterpret_cast<std::uintptr_t>(p) - rows * perRow * sizeof(T));
+}
+
+RenderTarget bandTarget(Framebuffer& fb, int y0) {
+    RenderTarget t = fb.target();
+    const std::size_t W = std::size_t(fb.width), y = std::size_t(y0);
+    t.rgba8 = shiftRows(t.rgba8, y, W * 4);
+    t.rgb = shiftRows(t.rgb, y, W * 3);
+    t.aov.t = shiftRows(t.aov.t, y, W);
+    t.aov.normal = shiftRows(t.aov.normal, y, W * 3);
+    t.aov.albedo = shiftRows(t.aov.albedo, y, W * 3);
+    t.aov.shadow = shiftRows(t.aov.shadow, y, W);
+    t.aov.ao = shiftRows(t.aov.ao, y, W);
+    t.aov.id = shiftRows(t.aov.id, y, W);
+    t.aov.steps = shiftRows(t.aov.steps, y, W);
+    for (auto& s : t.aov.samples) s = shiftRows(s, y, W);
+    return t;
+}
+
+// A band's bytes, in this order: rgba8, then rgb when `withRgb`, then every AOV channel.
+template <class F>
+void forEachChannel(Framebuffer& fb, bool withRgb, F f) {
+    f(fb.rgba8.data(), std::size_t(4), sizeof(uint8_t));
+    if (withRgb) f(reinterpret_cast<uint8_t*>(fb.rgb.data()), std::size_t(3), sizeof(float));
+    if (!fb.hasAovs()) return;
+    f(reinterpret_cast<uint8_t*>(fb.t.data()), std::size_t(1), sizeof(float));
+    f(reinterpret_cast<uint8_t*>(fb.normal.data()), std::size_t(3), sizeof(float));
+    f(reinterpret_cast<uint8_t*>(fb.albedo.data()), std::size_t(3), sizeof(float));
+    f(reinterpret_cast<uint8_t*>(fb.shadow.data()), std::size_t(1), sizeof(float));
+    f(reinterpret_cast<uint8_t*>(fb.ao.data()), std::size_t(1), sizeof(float));
+    f(reinterpret_cast<uint8_t*>(fb.id.data()), std::size_t(1), sizeof(int32_t));
+    f(reinterpret_cast<uint8_t*>(fb.steps.data()), std::size_t(1), sizeof(uint32_t));
+    for (auto& s : fb.samples) f(reinterpret_cast<uint8_t*>(s.data()), std::size_t(1), sizeof(uint32_t));
+}
+
+std::vector<uint8_t> packBand(Framebuffer& band, bool withRgb) {
+    std::size_t bytes = 0;
+    const std::size_t n = std::size_t(band.width) * std::size_t(band.height);
+    forEachChannel(band, withRgb, [&](uint8_t*, std::size_t comps, std::size_t size) { bytes += n * comps * size; });
+    std::vector<uint8_t> out(bytes);
+    std::size_t at = 0;
+    forEachChannel(band, withRgb, [&](uint8_t* p, std::size_t comps, std::size_t size) {
+        std::memcpy(out.data() + at, p, n * comps * size);
+        at += n * comps * size;
+    });
+    return out;
+}
+
+void unpackBand(const std::vector<uint8_t>& in, Framebuffer& fb, int y0, int rows, bool withRgb) {
+    const std::size_t n = std::size_t(fb.width) * std::size_t(rows), off = std::size_t(fb.width) * std::size_t(y0);
+    std::size_t at = 0;
+    forEachChannel(fb, withRgb, [&](uint8_t* p, std::size_t comps, std::size_t size) {
+        if (at + n * comps * size > in.size()) throw std::runtime_error("band payload shorter than its band");
+        std::memcpy(p + off * comps * size, in.data() + at, n * comps * size);
+        at += n * comps * size;
+    });
+    if (at != in.size()) throw std::runtime_error("band payload longer than its band");
+}
+
+bool eightBitName(const std::string& path) {
+    std::string ext = std::filesystem::path(path).extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char ch) { return char(std::tolower(ch)); });
+    return ext == ".png" || ext == ".jpg" || ext == ".jpeg" || ext == ".bmp";
+}
+
+// ------------------------------------------------------------ the two jobs
+
+int runAnimation(dist::Cluster& c, const Setup& su, const TestFailure& hook, const std::string& isaLine) {
+    dist::installStopReport("frame");
+    const int W = su.s.width, H = su.s.height;
+    const bool withAov = !su.aov.empty();
+    int rendered = 0, skipped = 0, threadsSeen = su.opt.threads;
+    double frameSeconds = 0;
+    RenderStats total;
+
+    auto work = [&](int item, bool) {
+        const int frame = su.range.first + item;
+        if (hook.matches("die", c.rank(), frame)) ::raise(SIGKILL);
+        dist::ItemResult r;
+        const std::string path = su.outPat.format(frame), aovPath = withAov ? su.aovPat.format(frame) : "";
+        if (imageComplete(path, W, H) && (!withAov || imageComplete(aovPath, W, H))) {
+            r.status = dist::ItemResult::Skipped;
+            return r;
+        }
+        const auto t0 = Clock::now();
+        Framebuffer fb(W, H, withAov, false, su.s.aa);
+        r.stats = renderBuiltin(su.id, orbitAt(su.from, su.to, su.range, frame), su.s, fb.target(), su.opt);
+        if (hook.matches("write", c.rank(), frame))
+            throw std::runtime_error("cannot write '" + path + "': failure injected by SDFMARCH_TEST_FAIL");
+        if (withAov) writeAovExr(aovPath, fb);  // the image last: it marks the frame complete
+        writeImage(path, fb);
+        r.seconds = since(t0);
+        return r;
+    };
+    auto done = [&](int item, int rank, dist::ItemResult& r) {
+        const int frame = su.range.first + item;
+        if (r.status == dist::ItemResult::Skipped) {
+            ++skipped;
+            std::cout << "frame " << frame << " rank " << rank << " skipped: " << su.outPat.format(frame)
+                      << " is complete" << std::endl;
+            return;
+        }
+        ++rendered;
+        frameSeconds += r.seconds;
+        total.add(r.stats);
+        threadsSeen = std::max(threadsSeen, r.stats.threads);
+        std::cout << "frame " << frame << " rank " << rank << " " << fmt("%.3f", r.seconds) << " s -> "
+                  << su.outPat.format(frame) << std::endl;
+    };
+
+    if (c.root())
+        std::cout << "frames " << su.range.first << ":" << su.range.last << " of " << sceneName(su.id) << " " << W << "x"
+                  << H << " aa" << su.s.aa << " on " << ranksText(c.size(), su.opt.threads) << ", " << isaLine << " -> "
+                  << su.out << std::endl;
+    const dist::RunOutcome o = dist::runDynamic(c, su.range.count(), work, done);
+    if (!o.ok) {
+        if (c.root()) {
+            std::cout.flush();
+            std::cerr << "error: rank " << o.failedRank << ", frame " << (su.range.first + o.failedItem) << ": " << o.error
+                      << " (frames finished before it are complete; run the same command again to resume)" << std::endl;
+        }
+        return kExitError;
+    }
+    if (c.root()) {
+        const double wall = o.wallSeconds > 0 ? o.wallSeconds : 1e-9;
+        std::cout << "frames " << su.range.first << ":" << su.range.last << ": " << rendered << " rendered, " << skipped
+                  << " skipped, on " << ranksText(c.size(), su.opt.threads) << ", " << isaLine << ": " << fmt("%.3f", wall)
+                  << " s, " << fmt("%.2f", rendered / wall) << " frames/s, speedup " << fmt("%.2f", frameSeconds / wall)
+                  << " over one rank (sum of frame times " << fmt("%.3f", frameSeconds) << " s / wall), steps/px "
+                  << fmt("%.2f", total.stepsPerPixel()) << std::endl;
+    }
+    return kExitOk;
+}
+
+int runBands(dist::Cluster& c, const Setup& su, const FrameArgs& fa, const TestFailure& hook, const std::string& isaLine) {
+    dist::installStopReport("band");
+    const int W = su.s.width, H = su.s.height;
+    const bool withAov = !su.aov.empty();
+    const bool withRgb = withAov || !eightBitName(su.out);
+    int rows = fa.bandRows;
+    if (rows == 0) {  // about 16 bands a rank, whole render tiles tall
+        const int t = std::max(4, su.opt.tileSize);
+        rows = std::max(t, (H / (16 * c.size()) + t - 1) / t * t);
+    }
+    rows = std::min(rows, H);
+    const int bands = (H + rows - 1) / rows;
+    Framebuffer image;
+    if (c.root()) image = Framebuffer(W, H, withAov, false, su.s.aa);
+    double bandSeconds = 0, assembly = 0;
+    RenderStats total;
+
+    auto work = [&](int band, bool onRoot) {
+        if (hook.matches("die", c.rank(), band)) ::raise(SIGKILL);
+        dist::ItemResult r;
+        const int y0 = band * rows, y1 = std::min(H, y0 + rows);
+        const Tile tile{0, y0, W, y1};
+        const auto t0 = Clock::now();
+        if (onRoot) {
+            r.stats = renderBuiltinTile(su.id, su.cam, su.s, tile, image.target(), su.opt);
+        } else {
+            Framebuffer fb(W, y1 - y0, withAov, false, su.s.aa);
+            r.stats = renderBuiltinTile(su.id, su.cam, su.s, tile, bandTarget(fb, y0), su.opt);
+            r.payload = packBand(fb, withRgb);
+        }
+        if (hook.matches("write", c.rank(), band))
+            throw std::runtime_error("cannot send band " + std::to_string(band) + ": failure injected by SDFMARCH_TEST_FAIL");
+        r.seconds = since(t0);
+        return r;
+    };
+    auto done = [&](int band, int, dist::ItemResult& r) {
+        bandSeconds += r.seconds;
+        total.add(r.stats);
+        if (r.payload.empty()) return;
+        const auto t0 = Clock::now();
+        const int y0 = band * rows;
+        unpackBand(r.payload, image, y0, std::min(H, y0 + rows) - y0, withRgb);
+        assembly += since(t0);
+    };
+
+    if (c.root())
+        std::cout << sceneName(su.id) << " " << W << "x" << H << " aa" << su.s.aa << " in " << bands << " bands of "
+                  << rows << " rows on " << ranksText(c.size(), su.opt.threads) << ", " << isaLine << " -> " << su.out
+                  << std::endl;
+    dist::RunOutcome o = dist::runDynamic(c, bands, work, done);
+    double writeSeconds = 0;
+    if (o.ok && c.root()) {
+        const auto t0 = Clock::now();
+        try {
+            if (withAov) writeAovExr(su.aov, image);
+            writeImage(su.out, image);
+        } catch (const std::exception& e) {
+            o.ok = false;
+            o.failedRank = 0;
+            o.error = e.what();
+        }
+        writeSeconds = since(t0);
+    }
+    const bool ok = c.allOk(o.ok);  // a failed write on rank 0 fails every rank
+    if (!c.root()) return ok ? kExitOk : kExitError;
+    if (!o.ok) {
+        std::cout.flush();
+        std::cerr << "error: rank " << o.failedRank;
+        if (o.failedItem >= 0) std::cerr << ", band " << o.failedItem << " (rows " << o.failedItem * rows << "-"
+                                         << std::min(H, (o.failedItem + 1) * rows) - 1 << ")";
+        std::cerr << ": " << o.error << " (no file was written)" << std::endl;
+        return kExitError;
+    }
+    const double wall = o.wallSeconds > 0 ? o.wallSeconds : 1e-9;
+    std::string per;
+    for (std::size_t r = 0; r < o.itemsPerRank.size(); ++r)
+        per += (per.empty() ? "" : ", ") + std::string("rank ") + std::to_string(r) + " " + std::to_string(o.itemsPerRank[r]);
+    std::cout << sceneName(su.id) << " " << W << "x" << H << ": " << fmt("%.3f", wall) << " s render (bands: " << per
+              << "), speedup " << fmt("%.2f", bandSeconds / wall) << " over one rank (sum of band times "
+              << fmt("%.3f", bandSeconds) << " s / wall), gather " << fmt("%.3f", o.receiveSeconds + assembly) << " s ("
+              << fmt("%.1f", double(o.payloadBytes) / 1e6) << " MB received in " << fmt("%.3f", o.receiveSeconds)
+              << " s, assembly " << fmt("%.3f", assembly) << " s), write " << fmt("%.3f", writeSeconds) << " s, "
+              << fmt("%.2f", double(total.pixels) / wall / 1e6) << " Mpx/s, steps/px " << fmt("%.2f", total.stepsPerPixel())
+              << std::endl;
+    return kExitOk;
+}
+
+}  // namespace
+
+// ------------------------------------------------------------ public helpers
+
+FrameRange FrameRange::parse(const std::string& text) {
+    const std::size_t colon = text.find(':');
+    long a = 0, b = 0;
+    if (colon == std::string::npos || !parseInt(text.substr(0, colon), a) || !parseInt(text.substr(colon + 1), b))
+        throw std::invalid_argument("--frames '" + text + "': expected A:B, two whole numbers >= 0 (frames A to B, both included)");
+    if (a > b) throw std::invalid_argument("--frames '" + text + "': the first frame is after the last");
+    if (b - a >= 1000000) throw std::invalid_argument("--frames '" + text + "': at most 1000000 frames");
+    FrameRange r;
+    r.first = int(a);
+    r.last = int(b);
+    return r;
+}
+
+FramePattern FramePattern::parse(const std::string& text, const std::string& what) {
+    FramePattern p;
+    int conversions = 0;
+    std::string* part = &p.prefix;
+    const auto bad = [&](const std::string& why) {
+        return std::invalid_argument(what + " '" + text + "': " + why +
+                                     "; with --frames it names each frame with one integer conversion such as "
+                                     "out_%04d.png (%% for a literal %)");
+    };
+    for (std::size_t i = 0; i < text.size(); ++i) {
+        if (text[i] != '%') {
+            *part += text[i];
+            continue;
+        }
+        if (i + 1 < text.size() && text[i + 1] == '%') {
+            *part += '%';
+            ++i;
+            continue;
+        }
+        std::size_t j = i + 1;
+        bool zero = false;
+        if (j < text.size() && text[j] == '0') zero = true, ++j;
+        int width = 0;
+        while (j < text.size() && text[j] >= '0' && text[j] <= '9' && width < 100) width = width * 10 + (text[j++] - '0');
+        if (j >= text.size() || (text[j] != 'd' && text[j] != 'i' && text[j] != 'u'))
+            throw bad("'" + text.substr(i, std::min(text.size(), j + 1) - i) + "' is not an integer conversion");
+        if (width > 12) throw bad("frame number width " + std::to_string(width) + " is more than 12");
+        if (++conversions > 1) throw bad("more than one integer conversion");
+        p.zeroPad = zero;
+        p.width = width;
+        part = &p.suffix;
+        i = j;
+    }
+    if (conversions == 0) throw bad("no frame number");
+    return p;
+}
+
+std::string FramePattern::format(int frame) const {
+    std::string n = std::to_string(frame);
+    if (int(n.size()) < width) n.insert(0, std::size_t(width) - n.size(), zeroPad ? '0' : ' ');
+    return prefix + n + suffix;
+}
+
+Camera orbitAt(const OrbitDefaults& from, const OrbitDefaults& to, const FrameRange& range, int frame) {
+    auto lerp = [&](float a, float b) -> float {
+        if (frame <= range.first) return a;
+        if (frame >= range.last) return b;
+        const double t = double(frame - range.first) / double(range.last - range.first);
+        return float(double(a) + (double(b) - double(a)) * t);
+    };
+    return Camera::orbit(from.target, lerp(from.radius, to.radius), lerp(from.yaw, to.yaw), lerp(from.pitch, to.pitch),
+                         from.fov);
+}
+
+bool imageComplete(const std::string& path, int width, int height) {
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(path, ec)) return false;
+    try {
+        const LoadedImage im = readImage(path);
+        return im.width == width && im.height == height && im.channels >= 3;
+    } catch (const std::exception&) {
+        return false;
+    }
+}
+
+void FrameArgs::add(CLI::App* app) {
+    const std::string g = "Animation and MPI jobs";
+    framesOpt = app->add_option("--frames", frames,
+                                "render frames A to B (both included) of an orbit sweep from --yaw/--pitch/--radius to "
+                                "--yaw-end/--pitch-end/--radius-end; --out (and --aov) is then a pattern with one "
+                                "integer conversion, e.g. out_%04d.png. Frames already complete on disk are skipped "
+                                "(resume). Under mpirun/srun the frames are shared among the ranks")
+                    ->type_name("A:B")
+                    ->group(g);
+    yawEndOpt = app->add_option("--yaw-end", yawEnd, "orbit yaw at the last frame, degrees (default: the start yaw)")->group(g);
+    pitchEndOpt = app->add_option("--pitch-end", pitchEnd, "orbit pitch at the last frame, degrees (default: the start pitch)")
+                      ->group(g);
+    radiusEndOpt = app->add_option("--radius-end", radiusEnd, "orbit radius at the last frame (default: the start radius)")
+                       ->group(g);
+    app->add_option("--rank-isa", rankIsa,
+                    "MPI jobs: same (every rank uses the ISA rank 0 picked, so bytes do not depend on where a frame "
+                    "ran) or own (each rank resolves --isa itself) (default same)")
+        ->check(CLI::IsMember({"same", "own"}))
+        ->group(g);
+    app->add_option("--band-rows", bandRows,
+                    "MPI jobs rendering one frame: rows per band handed out to the ranks, 0 = about 16 bands a rank "
+                    "(default 0)")
+        ->check(CLI::Range(0, 16384))
+        ->group(g);
+}
+
+bool FrameArgs::wanted() const { return animation() || dist::launchedByMpi(); }
+
+int runFrames(const RenderArgs& args, const FrameArgs& fa, const std::string& out, const std::string& aov) {
+    dist::Cluster& c = dist::Cluster::get();
+    const TestFailure hook = testFailure();
+    if (!c.mpi()) {
+        // One process: errors go straight to main ("error: ...", exit 2).
+        Setup su = makeSetup(args, fa, out, aov);
+        su.opt.isaAuto = false;
+        su.opt.isa = su.isa;
+        if (hook.matches("load", 0, -1) || hook.matches("load", 0, 0))
+            throw std::runtime_error("cannot load the scene: failure injected by SDFMARCH_TEST_FAIL");
+        const std::string isaLine = isaText({int(su.isa)}, su.rankIsa);
+        return su.anim ? runAnimation(c, su, hook, isaLine) : runBands(c, su, fa, hook, isaLine);
+    }
+
+    // Every rank sets up; rank 0 reports every rank's failure, then all stop.
+    Setup su;
+    std::string error;
+    try {
+        su = makeSetup(args, fa, out, aov);
+    } catch (const std::exception& e) {
+        error = e.what();
+    }
+    const int rootIsa = c.broadcastInt(error.empty() ? int(su.isa) : -1);
+    if (error.empty() && rootIsa >= 0) {
+        if (su.rankIsa == RankIsa::Same) {
+            if (!cpuHasIsa(Isa(rootIsa)))
+                error = std::string("rank 0 picked ISA ") + isaName(Isa(rootIsa)) +
+                        ", which this rank's CPU cannot run (" + cpuIsaReport() +
+                        "); pass --isa with an ISA every rank has, or --rank-isa own";
+            else
+                su.isa = Isa(rootIsa);
+        }
+        su.opt.isaAuto = false;
+        su.opt.isa = su.isa;
+    }
+    if (error.empty() && (hook.matches("load", c.rank(), -1) || hook.matches("load", c.rank(), 0)))
+        error = "cannot load the scene: failure injected by SDFMARCH_TEST_FAIL";
+    const std::vector<std::string> all = c.gatherText(error.empty() ? "ok " + std::to_string(int(su.isa)) : "error " + error);
+    int failed = 0;
+    std::vector<int> isas;
+    if (c.root()) {
+        std::cout.flush();
+        for (std::size_t r = 0; r < all.size(); ++r) {
+            if (all[r].rfind("error ", 0) == 0) {
+                std::cerr << "error: rank " << r << ": " << all[r].substr(6) << std::endl;
+                ++failed;
+            } else {
+                isas.push_back(std::atoi(all[r].c_str() + 3));
+            }
+        }
+    }
+    if (c.broadcastInt(failed) > 0) {
+        c.finish();
+        return kExitError;
+    }
+    const std::string isaLine = c.root() ? isaText(isas, su.rankIsa) : "";
+    const int code = su.anim ? runAnimation(c, su, hook, isaLine) : runBands(c, su, fa, hook, isaLine);
+    c.finish();
+    return code;
+}
+
+}  // namespace sdfmarch::cli
