@@ -508,7 +508,11 @@ void FrameArgs::add(CLI::App* app) {
         ->group(g);
 }
 
-bool FrameArgs::wanted() const { return animation() || dist::launchedByMpi(); }
+bool FrameArgs::wanted() const {
+    const bool ends = (yawEndOpt && yawEndOpt->count()) || (pitchEndOpt && pitchEndOpt->count()) ||
+                      (radiusEndOpt && radiusEndOpt->count());
+    return animation() || ends || dist::launchedByMpi();  // the end options alone: runFrames says they need --frames
+}
 
 int runFrames(const RenderArgs& args, const FrameArgs& fa, const std::string& out, const std::string& aov) {
     dist::Cluster& c = dist::Cluster::get();
