@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <functional>
 #include <iostream>
 #include <set>
 #include <stdexcept>
@@ -86,8 +87,14 @@ TestFailure testFailure() {
 
 enum class RankIsa { Same, Own };
 
+// What every rank renders: a scene as one function of the camera and a
+// rectangle of the image (the whole image for a frame of an animation).
+using TileRenderer = std::function<RenderStats(const Camera&, const RenderSettings&, const Tile&, const RenderTarget&,
+                                               const RenderOptions&)>;
+
 struct Setup {
-    SceneId id = SceneId::Hero;
+    std::string sceneName;
+    TileRenderer renderTile;
     RenderSettings s;
     RenderOptions opt;
     Isa isa = Isa::Scalar;
@@ -102,7 +109,11 @@ struct Setup {
 
 Setup makeSetup(const RenderArgs& args, const FrameArgs& fa, const std::string& out, const std::string& aov) {
     Setup su;
-    su.id = args.sceneId();
+    const SceneId id = args.sceneId();
+    su.sceneName = sceneName(id);
+    su.renderTile = [id](const Camera& cam, const RenderSettings& s, const Tile& t, const RenderTarget& target,
+                         const RenderOptions& o) { return renderBuiltinTile(id, cam, s, t, target, o); };
+    const OrbitDefaults d = builtinOrbit(id);
     su.s = args.resolveSettings();
     su.opt = args.resolveOptions();
     su.out = out;
@@ -112,7 +123,6 @@ Setup makeSetup(const RenderArgs& args, const FrameArgs& fa, const std::string& 
     else throw std::invalid_argument("--rank-isa '" + fa.rankIsa + "': expected same or own");
     if (fa.bandRows < 0 || fa.bandRows > 16384) throw std::invalid_argument("--band-rows: allowed 0 (auto) to 16384");
     su.isa = su.opt.isaAuto ? bestIsa() : su.opt.isa;  // the built-in scenes have packet kernels
-    const OrbitDefaults d = builtinOrbit(su.id);
     su.anim = fa.animation();
     const bool ends = (fa.yawEndOpt && fa.yawEndOpt->count()) || (fa.pitchEndOpt && fa.pitchEndOpt->count()) ||
                       (fa.radiusEndOpt && fa.radiusEndOpt->count());
@@ -265,7 +275,7 @@ int runAnimation(dist::Cluster& c, const Setup& su, const TestFailure& hook, con
         }
         const auto t0 = Clock::now();
         Framebuffer fb(W, H, withAov, false, su.s.aa);
-        r.stats = renderBuiltin(su.id, orbitAt(su.from, su.to, su.range, frame), su.s, fb.target(), su.opt);
+        r.stats = su.renderTile(orbitAt(su.from, su.to, su.range, frame), su.s, Tile{0, 0, W, H}, fb.target(), su.opt);
         if (hook.matches("write", c.rank(), frame))
             throw std::runtime_error("cannot write '" + path + "': failure injected by SDFMARCH_TEST_FAIL");
         if (withAov) writeAovExr(aovPath, fb);  // the image last: it marks the frame complete
@@ -290,7 +300,7 @@ int runAnimation(dist::Cluster& c, const Setup& su, const TestFailure& hook, con
     };
 
     if (c.root())
-        std::cout << "frames " << su.range.first << ":" << su.range.last << " of " << sceneName(su.id) << " " << W << "x"
+        std::cout << "frames " << su.range.first << ":" << su.range.last << " of " << su.sceneName << " " << W << "x"
                   << H << " aa" << su.s.aa << " on " << ranksText(c.size(), su.opt.threads) << ", " << isaLine << " -> "
                   << su.out << std::endl;
     const dist::RunOutcome o = dist::runDynamic(c, su.range.count(), work, done);
@@ -337,10 +347,10 @@ int runBands(dist::Cluster& c, const Setup& su, const FrameArgs& fa, const TestF
         const Tile tile{0, y0, W, y1};
         const auto t0 = Clock::now();
         if (onRoot) {
-            r.stats = renderBuiltinTile(su.id, su.cam, su.s, tile, image.target(), su.opt);
+            r.stats = su.renderTile(su.cam, su.s, tile, image.target(), su.opt);
         } else {
             Framebuffer fb(W, y1 - y0, withAov, false, su.s.aa);
-            r.stats = renderBuiltinTile(su.id, su.cam, su.s, tile, bandTarget(fb, y0), su.opt);
+            r.stats = su.renderTile(su.cam, su.s, tile, bandTarget(fb, y0), su.opt);
             r.payload = packBand(fb, withRgb);
         }
         if (hook.matches("write", c.rank(), band))
@@ -359,7 +369,7 @@ int runBands(dist::Cluster& c, const Setup& su, const FrameArgs& fa, const TestF
     };
 
     if (c.root())
-        std::cout << sceneName(su.id) << " " << W << "x" << H << " aa" << su.s.aa << " in " << bands << " bands of "
+        std::cout << su.sceneName << " " << W << "x" << H << " aa" << su.s.aa << " in " << bands << " bands of "
                   << rows << " rows on " << ranksText(c.size(), su.opt.threads) << ", " << isaLine << " -> " << su.out
                   << std::endl;
     dist::RunOutcome o = dist::runDynamic(c, bands, work, done);
@@ -390,7 +400,7 @@ int runBands(dist::Cluster& c, const Setup& su, const FrameArgs& fa, const TestF
     std::string per;
     for (std::size_t r = 0; r < o.itemsPerRank.size(); ++r)
         per += (per.empty() ? "" : ", ") + std::string("rank ") + std::to_string(r) + " " + std::to_string(o.itemsPerRank[r]);
-    std::cout << sceneName(su.id) << " " << W << "x" << H << ": " << fmt("%.3f", wall) << " s render (bands: " << per
+    std::cout << su.sceneName << " " << W << "x" << H << ": " << fmt("%.3f", wall) << " s render (bands: " << per
               << "), speedup " << fmt("%.2f", bandSeconds / wall) << " over one rank (sum of band times "
               << fmt("%.3f", bandSeconds) << " s / wall), gather " << fmt("%.3f", o.receiveSeconds + assembly) << " s ("
               << fmt("%.1f", double(o.payloadBytes) / 1e6) << " MB received in " << fmt("%.3f", o.receiveSeconds)

@@ -380,6 +380,7 @@ RunOutcome runDynamic(Cluster& c, int items, const WorkFn& work, const DoneFn& d
             ItemResult r = runGuarded(work, item, true);
             {
                 std::lock_guard<std::mutex> lock(m);
+                if (r.status == ItemResult::Failed) stop = true;  // before this thread takes another item
                 localDone.emplace_back(item, std::move(r));
             }
             cv.notify_one();
