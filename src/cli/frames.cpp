@@ -9,6 +9,7 @@
 #include <cstring>
 #include <filesystem>
 #include <functional>
+#include <memory>
 #include <iostream>
 #include <set>
 #include <stdexcept>
@@ -16,6 +17,13 @@
 
 #include "../mpi/cluster.hpp"
 #include "commands.hpp"
+// Scene files (--scene-file, the `scenes` branch): used once they are in the tree.
+#if __has_include("scene_cmd.hpp")
+#include "scene_cmd.hpp"
+#define SDFMARCH_FRAMES_SCENE_FILES 1
+#else
+#define SDFMARCH_FRAMES_SCENE_FILES 0
+#endif
 #include "sdfmarch/builtin.hpp"
 #include "sdfmarch/image.hpp"
 
@@ -109,12 +117,29 @@ struct Setup {
 
 Setup makeSetup(const RenderArgs& args, const FrameArgs& fa, const std::string& out, const std::string& aov) {
     Setup su;
+#if SDFMARCH_FRAMES_SCENE_FILES
+    // Every rank loads the file itself: a rank that cannot is named by rank 0.
+    const SceneChoice scene = SceneChoice::resolve(args);
+    su.sceneName = scene.name();
+    const OrbitDefaults d = scene.orbit();
+    su.s = scene.settings(args);
+    if (const LoadedScene* f = scene.file()) {
+        auto file = std::make_shared<const LoadedScene>(*f);
+        su.renderTile = [file](const Camera& cam, const RenderSettings& s, const Tile& t, const RenderTarget& target,
+                               const RenderOptions& o) { return sdfmarch::renderTile(*file, cam, s, t, target, o); };
+    } else {
+        const SceneId id = args.sceneId();
+        su.renderTile = [id](const Camera& cam, const RenderSettings& s, const Tile& t, const RenderTarget& target,
+                             const RenderOptions& o) { return renderBuiltinTile(id, cam, s, t, target, o); };
+    }
+#else
     const SceneId id = args.sceneId();
     su.sceneName = sceneName(id);
     su.renderTile = [id](const Camera& cam, const RenderSettings& s, const Tile& t, const RenderTarget& target,
                          const RenderOptions& o) { return renderBuiltinTile(id, cam, s, t, target, o); };
     const OrbitDefaults d = builtinOrbit(id);
     su.s = args.resolveSettings();
+#endif
     su.opt = args.resolveOptions();
     su.out = out;
     su.aov = aov;
@@ -122,7 +147,7 @@ Setup makeSetup(const RenderArgs& args, const FrameArgs& fa, const std::string& 
     else if (fa.rankIsa == "own") su.rankIsa = RankIsa::Own;
     else throw std::invalid_argument("--rank-isa '" + fa.rankIsa + "': expected same or own");
     if (fa.bandRows < 0 || fa.bandRows > 16384) throw std::invalid_argument("--band-rows: allowed 0 (auto) to 16384");
-    su.isa = su.opt.isaAuto ? bestIsa() : su.opt.isa;  // the built-in scenes have packet kernels
+    su.isa = su.opt.isaAuto ? bestIsa() : su.opt.isa;  // built-in scenes and scene files run on every ISA
     su.anim = fa.animation();
     const bool ends = (fa.yawEndOpt && fa.yawEndOpt->count()) || (fa.pitchEndOpt && fa.pitchEndOpt->count()) ||
                       (fa.radiusEndOpt && fa.radiusEndOpt->count());
@@ -267,13 +292,14 @@ int runAnimation(dist::Cluster& c, const Setup& su, const TestFailure& hook, con
     auto work = [&](int item, bool) {
         const int frame = su.range.first + item;
         if (hook.matches("die", c.rank(), frame)) ::raise(SIGKILL);
+        const auto t0 = Clock::now();  // the frame's time: the resume check, the render and the write
         dist::ItemResult r;
         const std::string path = su.outPat.format(frame), aovPath = withAov ? su.aovPat.format(frame) : "";
         if (imageComplete(path, W, H) && (!withAov || imageComplete(aovPath, W, H))) {
             r.status = dist::ItemResult::Skipped;
+            r.seconds = since(t0);
             return r;
         }
-        const auto t0 = Clock::now();
         Framebuffer fb(W, H, withAov, false, su.s.aa);
         r.stats = su.renderTile(orbitAt(su.from, su.to, su.range, frame), su.s, Tile{0, 0, W, H}, fb.target(), su.opt);
         if (hook.matches("write", c.rank(), frame))
@@ -285,6 +311,7 @@ int runAnimation(dist::Cluster& c, const Setup& su, const TestFailure& hook, con
     };
     auto done = [&](int item, int rank, dist::ItemResult& r) {
         const int frame = su.range.first + item;
+        frameSeconds += r.seconds;
         if (r.status == dist::ItemResult::Skipped) {
             ++skipped;
             std::cout << "frame " << frame << " rank " << rank << " skipped: " << su.outPat.format(frame)
@@ -292,7 +319,6 @@ int runAnimation(dist::Cluster& c, const Setup& su, const TestFailure& hook, con
             return;
         }
         ++rendered;
-        frameSeconds += r.seconds;
         total.add(r.stats);
         threadsSeen = std::max(threadsSeen, r.stats.threads);
         std::cout << "frame " << frame << " rank " << rank << " " << fmt("%.3f", r.seconds) << " s -> "
