@@ -114,3 +114,27 @@ TEST_F(Frames, AFrameThatCannotBeWrittenStopsTheRunNamingIt) {
 }
 
 }  // namespace
+
+namespace {
+
+// Scene files (--scene-file, from the scenes work): an animation of
+// scenes/hero.json is the built-in hero's, frame for frame. Skipped until the
+// CLI has --scene-file.
+TEST_F(Frames, SceneFileAnimationEqualsTheBuiltInScene) {
+    const RunResult help = run("render --help");
+    if (help.out.find("--scene-file") == std::string::npos) GTEST_SKIP() << "this CLI has no --scene-file yet";
+    const std::string cam = " --target 0,0.8,0 --fov 45";
+    const RunResult a = run("render" + kSize + kSweep + cam + " --out b_%d.png");
+    ASSERT_EQ(a.code, 0) << a.err;
+    const RunResult b = run("render" + kSize + kSweep + cam + " --scene-file '" + std::string(SDFMARCH_SOURCE_DIR) +
+                            "/scenes/hero.json' --out s_%d.png");
+    ASSERT_EQ(b.code, 0) << b.err;
+    for (int k = 0; k < 4; ++k)
+        EXPECT_EQ(slurp(path("s_" + std::to_string(k) + ".png")), slurp(path("b_" + std::to_string(k) + ".png"))) << k;
+    const RunResult bad = run("render" + kSize + kSweep + " --scene-file nonexistent.json --out x_%d.png");
+    EXPECT_EQ(bad.code, 2);
+    EXPECT_NE(bad.err.find("nonexistent.json"), std::string::npos) << bad.err;
+    for (const std::string& f : filesIn(dir)) EXPECT_EQ(f.rfind("x_", 0), std::string::npos) << f;
+}
+
+}  // namespace
