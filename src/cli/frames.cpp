@@ -115,7 +115,8 @@ struct Setup {
     RankIsa rankIsa = RankIsa::Same;
 };
 
-Setup makeSetup(const RenderArgs& args, const FrameArgs& fa, const std::string& out, const std::string& aov) {
+// `writer`: this rank writes the single frame's files (rank 0); every rank writes an animation's frames.
+Setup makeSetup(const RenderArgs& args, const FrameArgs& fa, const std::string& out, const std::string& aov, bool writer) {
     Setup su;
 #if SDFMARCH_FRAMES_SCENE_FILES
     // Every rank loads the file itself: a rank that cannot is named by rank 0.
@@ -154,6 +155,7 @@ Setup makeSetup(const RenderArgs& args, const FrameArgs& fa, const std::string& 
     if (!su.anim) {
         if (ends) throw std::invalid_argument("--yaw-end, --pitch-end and --radius-end need --frames A:B");
         su.cam = args.resolveCamera(d);
+        if (!writer) return su;
         checkOutputPath(out, "--out");
         if (!aov.empty()) checkAovPath(aov, "--aov");
         if (!aov.empty() && std::filesystem::absolute(out) == std::filesystem::absolute(aov))
@@ -555,12 +557,14 @@ int runFrames(const RenderArgs& args, const FrameArgs& fa, const std::string& ou
     const TestFailure hook = testFailure();
     if (!c.mpi()) {
         // One process: errors go straight to main ("error: ...", exit 2).
-        Setup su = makeSetup(args, fa, out, aov);
+        Setup su = makeSetup(args, fa, out, aov, true);
         su.opt.isaAuto = false;
         su.opt.isa = su.isa;
         if (hook.matches("load", 0, -1) || hook.matches("load", 0, 0))
             throw std::runtime_error("cannot load the scene: failure injected by SDFMARCH_TEST_FAIL");
         const std::string isaLine = isaText({int(su.isa)}, su.rankIsa);
+        const std::string note = args.shadowsNote();
+        if (!note.empty()) std::cerr << note << "\n";
         return su.anim ? runAnimation(c, su, hook, isaLine) : runBands(c, su, fa, hook, isaLine);
     }
 
@@ -568,7 +572,7 @@ int runFrames(const RenderArgs& args, const FrameArgs& fa, const std::string& ou
     Setup su;
     std::string error;
     try {
-        su = makeSetup(args, fa, out, aov);
+        su = makeSetup(args, fa, out, aov, c.root());
     } catch (const std::exception& e) {
         error = e.what();
     }
@@ -606,6 +610,8 @@ int runFrames(const RenderArgs& args, const FrameArgs& fa, const std::string& ou
         return kExitError;
     }
     const std::string isaLine = c.root() ? isaText(isas, su.rankIsa) : "";
+    const std::string note = args.shadowsNote();
+    if (c.root() && !note.empty()) std::cerr << note << "\n";
     const int code = su.anim ? runAnimation(c, su, hook, isaLine) : runBands(c, su, fa, hook, isaLine);
     c.finish();
     return code;
