@@ -35,6 +35,7 @@ add_library(sdfmarch SHARED
   src/isa.cpp
   src/scenes.cpp
   src/settings.cpp
+  src/transform.cpp
   src/packet_sse4.cpp
   src/packet_avx2.cpp
   src/packet_avx512.cpp)

@@ -1,5 +1,6 @@
 #pragma once
 // Signed distance vocabulary (contract section 2), one template for every lane type.
+#include "sdfmarch/transform.hpp"
 #include "sdfmarch/vec3.hpp"
 
 SDFMARCH_KERNEL_BEGIN
@@ -66,6 +67,157 @@ inline T smin(const T& a, const T& b, float k) {
 template <class T>
 inline T opRep(const T& p, float c) {
     return p - T(c) * floor(p / T(c) + T(0.5f));
+}
+
+// ---------------------------------------------------------------------------
+// The rest of the vocabulary (docs/sdf-vocabulary.md lists every function with
+// its parameters and whether it is exact or a bound). Primitives are centred at
+// the origin with Y up; parameters are plain floats, broadcast to the lanes.
+// Lane-dependent choices are selects, never branches.
+
+// Box of half size b (exact).
+template <class T>
+SDFMARCH_INLINE T sdBox(const Vec3<T>& p, const Float3& b) {
+    Vec3<T> q = vabs(p) - Vec3<T>(b);
+    return length(vmax(q, T(0.0f))) + min(max(q.x, max(q.y, q.z)), T(0.0f));
+}
+
+// The twelve edges of a box of half size b, as square bars 2*e thick flush
+// with the box's faces (e is the bars' half thickness). Exact outside; inside
+// a bar it is the depth in the deepest of the three bar families (a bound
+// where bars overlap at the corners).
+template <class T>
+SDFMARCH_INLINE T sdBoxFrame(const Vec3<T>& p0, const Float3& b, float e) {
+    const Vec3<T> p = vabs(p0) - Vec3<T>(b);
+    const T E(e);
+    const Vec3<T> q(abs(p.x + E) - E, abs(p.y + E) - E, abs(p.z + E) - E);
+    const T zero(0.0f);
+    const T dx = length(vmax(Vec3<T>(p.x, q.y, q.z), zero)) + min(max(p.x, max(q.y, q.z)), zero);
+    const T dy = length(vmax(Vec3<T>(q.x, p.y, q.z), zero)) + min(max(q.x, max(p.y, q.z)), zero);
+    const T dz = length(vmax(Vec3<T>(q.x, q.y, p.z), zero)) + min(max(q.x, max(q.y, p.z)), zero);
+    return min(min(dx, dy), dz);
+}
+
+// Cylinder around the y axis, radius r, from y = -h to y = +h (exact).
+template <class T>
+SDFMARCH_INLINE T sdCappedCylinderY(const Vec3<T>& p, float h, float r) {
+    const T dx = sqrt(p.x * p.x + p.z * p.z) - T(r);
+    const T dy = abs(p.y) - T(h);
+    const T ox = max(dx, T(0.0f)), oy = max(dy, T(0.0f));
+    return min(max(dx, dy), T(0.0f)) + sqrt(ox * ox + oy * oy);
+}
+
+// Cone frustum around the y axis: radius r1 at y = -h, r2 at y = +h (exact;
+// h > 0, r1, r2 >= 0).
+template <class T>
+SDFMARCH_INLINE T sdCappedConeY(const Vec3<T>& p, float h, float r1, float r2) {
+    const T qx = sqrt(p.x * p.x + p.z * p.z), qy = p.y;
+    const float k2x = r2 - r1, k2y = 2.0f * h;
+    const float k2k2 = k2x * k2x + k2y * k2y;
+    // distance to the caps (a: the flat discs) and to the slanted side (b)
+    const T capR = select(qy < T(0.0f), T(r1), T(r2));
+    const T cax = qx - min(qx, capR), cay = abs(qy) - T(h);
+    const T t = clamp01(((T(r2) - qx) * T(k2x) + (T(h) - qy) * T(k2y)) / T(k2k2));
+    const T cbx = qx - T(r2) + T(k2x) * t, cby = qy - T(h) + T(k2y) * t;
+    const T s = select((cbx < T(0.0f)) && (cay < T(0.0f)), T(-1.0f), T(1.0f));
+    return s * sqrt(min(cax * cax + cay * cay, cbx * cbx + cby * cby));
+}
+
+// Regular octahedron |x| + |y| + |z| = s (exact): Inigo Quilez's formula with
+// its three branches turned into selects.
+template <class T>
+SDFMARCH_INLINE T sdOctahedron(const Vec3<T>& p0, float s) {
+    const Vec3<T> p = vabs(p0);
+    const T S(s);
+    const T m = p.x + p.y + p.z - S;
+    const auto mx = T(3.0f) * p.x < m;
+    const auto my = T(3.0f) * p.y < m;
+    const auto mz = T(3.0f) * p.z < m;
+    // q = p.xyz where mx, else p.yzx where my, else p.zxy
+    const T qx = select(mx, p.x, select(my, p.y, p.z));
+    const T qy = select(mx, p.y, select(my, p.z, p.x));
+    const T qz = select(mx, p.z, select(my, p.x, p.y));
+    const T k = clamp(T(0.5f) * (qz - qy + S), 0.0f, s);
+    const T edge = length(Vec3<T>(qx, qy - S + k, qz - k));
+    return select(mx || my || mz, edge, m * T(0.57735027f));
+}
+
+// Plane through the points with dot(p, n) = -h, n a unit normal (exact).
+template <class T>
+SDFMARCH_INLINE T sdPlane(const Vec3<T>& p, const Float3& n, float h) {
+    return dot(p, Vec3<T>(n)) + T(h);
+}
+
+// Ellipsoid with semi-axes r (NOT exact: Inigo Quilez's k0*(k0-1)/k1
+// approximation, exact on the axes and for a sphere; see docs/sdf-vocabulary.md
+// for how far it strays). At the centre, where the formula is 0/0, it gives
+// -min(r), the exact value.
+template <class T>
+SDFMARCH_INLINE T sdEllipsoid(const Vec3<T>& p, const Float3& r) {
+    const Vec3<T> q(p.x / T(r.x), p.y / T(r.y), p.z / T(r.z));
+    const Vec3<T> q2(q.x / T(r.x), q.y / T(r.y), q.z / T(r.z));
+    const T k0 = length(q), k1 = length(q2);
+    const float rmin = std::fmin(r.x, std::fmin(r.y, r.z));
+    return select(k1 > T(0.0f), k0 * (k0 - T(1.0f)) / k1, T(-rmin));
+}
+
+// Combinations of two distances.
+template <class T> SDFMARCH_INLINE T opUnion(const T& a, const T& b) { return min(a, b); }
+template <class T> SDFMARCH_INLINE T opIntersection(const T& a, const T& b) { return max(a, b); }
+// a minus b.
+template <class T> SDFMARCH_INLINE T opSubtraction(const T& a, const T& b) { return max(a, -b); }
+// Smooth maximum: never below max(a, b), at most k/4 above it.
+template <class T>
+SDFMARCH_INLINE T smax(const T& a, const T& b, float k) {
+    return -smin(-a, -b, k);
+}
+// a minus b with a blend of size k: never below max(a, -b), at most k/4 above it.
+template <class T>
+SDFMARCH_INLINE T opSmoothSubtraction(const T& a, const T& b, float k) {
+    return smax(a, -b, k);
+}
+
+// Point transforms: each returns the point at which to evaluate the child.
+// Translate the child by t.
+template <class T>
+SDFMARCH_INLINE Vec3<T> opTranslate(const Vec3<T>& p, const Float3& t) {
+    return p - Vec3<T>(t);
+}
+// A child rotated by R (a Mat3 of transform.hpp) then moved by t: pass
+// inv = transpose(R), the inverse rotation; the point is inv * (p - t).
+template <class T>
+SDFMARCH_INLINE Vec3<T> opTransform(const Vec3<T>& p, const Mat3& inv, const Float3& t) {
+    const Vec3<T> q = p - Vec3<T>(t);
+    return {dot(Vec3<T>(inv.r0), q), dot(Vec3<T>(inv.r1), q), dot(Vec3<T>(inv.r2), q)};
+}
+// Uniform scale by s > 0: evaluate the child at opScalePoint(p, s) and multiply
+// its distance by s (exact children stay exact).
+template <class T>
+SDFMARCH_INLINE Vec3<T> opScalePoint(const Vec3<T>& p, float s) {
+    return p / T(s);
+}
+// Mirror: the child's half on the positive side of the axis, reflected onto the other.
+template <class T> SDFMARCH_INLINE Vec3<T> opMirrorX(const Vec3<T>& p) { return {abs(p.x), p.y, p.z}; }
+template <class T> SDFMARCH_INLINE Vec3<T> opMirrorY(const Vec3<T>& p) { return {p.x, abs(p.y), p.z}; }
+template <class T> SDFMARCH_INLINE Vec3<T> opMirrorZ(const Vec3<T>& p) { return {p.x, p.y, abs(p.z)}; }
+// Mirror on several axes at once: bit 0 of axisMask is x, bit 1 y, bit 2 z.
+template <class T>
+SDFMARCH_INLINE Vec3<T> opSymmetry(const Vec3<T>& p, int axisMask) {
+    return {(axisMask & 1) ? abs(p.x) : p.x, (axisMask & 2) ? abs(p.y) : p.y, (axisMask & 4) ? abs(p.z) : p.z};
+}
+
+// Distance modifiers.
+// The surface moved outward by r, which rounds the child's edges (opRound of an
+// exact distance is exact outside the new surface).
+template <class T> SDFMARCH_INLINE T opRound(const T& d, float r) { return d - T(r); }
+// A shell of half thickness `thickness` around the surface.
+template <class T> SDFMARCH_INLINE T opOnion(const T& d, float thickness) { return abs(d) - T(thickness); }
+
+// Finite repetition: like opRep, but only the cells -n..n (2n+1 of them) repeat;
+// beyond them the outermost cell's coordinate continues.
+template <class T>
+SDFMARCH_INLINE T opRepLimited(const T& x, float c, float n) {
+    return x - T(c) * clamp(floor(x / T(c) + T(0.5f)), -n, n);
 }
 
 SDFMARCH_KERNEL_END
