@@ -20,6 +20,7 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
 find_package(TBB REQUIRED)
 find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)  # scene files (src/scene)
 # Only xsimd's headers are used (its CMake target drags in xtl's link name).
 find_path(XSIMD_INCLUDE_DIR xsimd/xsimd.hpp REQUIRED)
 
@@ -38,18 +39,32 @@ add_library(sdfmarch SHARED
   src/transform.cpp
   src/packet_sse4.cpp
   src/packet_avx2.cpp
-  src/packet_avx512.cpp)
+  src/packet_avx512.cpp
+  src/scene/json_dom.cpp
+  src/scene/loader.cpp
+  src/scene/settings_by_name.cpp
+  src/scene/compile.cpp
+  src/scene/tree_walk.cpp
+  src/scene/scene_file.cpp
+  src/scene/tape_sse4.cpp
+  src/scene/tape_avx2.cpp
+  src/scene/tape_avx512.cpp)
 add_library(sdfmarch::sdfmarch ALIAS sdfmarch)
 set_source_files_properties(src/packet_sse4.cpp PROPERTIES COMPILE_OPTIONS "${SDFMARCH_ISA_FLAGS_sse4}")
 set_source_files_properties(src/packet_avx2.cpp PROPERTIES COMPILE_OPTIONS "${SDFMARCH_ISA_FLAGS_avx2}")
 set_source_files_properties(src/packet_avx512.cpp PROPERTIES COMPILE_OPTIONS "${SDFMARCH_ISA_FLAGS_avx512}")
+set_source_files_properties(src/scene/tape_sse4.cpp PROPERTIES COMPILE_OPTIONS "${SDFMARCH_ISA_FLAGS_sse4}")
+set_source_files_properties(src/scene/tape_avx2.cpp PROPERTIES COMPILE_OPTIONS "${SDFMARCH_ISA_FLAGS_avx2}")
+set_source_files_properties(src/scene/tape_avx512.cpp PROPERTIES COMPILE_OPTIONS "${SDFMARCH_ISA_FLAGS_avx512}")
+set_source_files_properties(src/scene/tape_sse4.cpp src/scene/tape_avx2.cpp src/scene/tape_avx512.cpp
+  PROPERTIES OBJECT_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/src/scene/tape_isa.inc")
 target_compile_definitions(sdfmarch PRIVATE SDFMARCH_HAVE_SSE4 SDFMARCH_HAVE_AVX2 SDFMARCH_HAVE_AVX512)
 target_include_directories(sdfmarch PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
   $<BUILD_INTERFACE:${XSIMD_INCLUDE_DIR}>)  # the installed config finds xsimd itself
 target_compile_options(sdfmarch PRIVATE ${SDFMARCH_WARNINGS})
-target_link_libraries(sdfmarch PRIVATE TBB::tbb)
+target_link_libraries(sdfmarch PRIVATE TBB::tbb nlohmann_json::nlohmann_json)
 set_target_properties(sdfmarch PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0)
 
 # Image files through OpenImageIO, apart from the render core: Debian's

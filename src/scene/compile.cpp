@@ -1,0 +1,515 @@
+// The tape compiler: the node tree becomes a flat register program. Chains of
+// translate/rotate/scale compose into one affine map, folded into the
+// primitive that uses it (translations alone stay a subtraction, as a compiled
+// scene writes them); a primitive is one coarse instruction that also joins
+// its value into the accumulator; point modifiers that do not commute with
+// affine maps (mirror, repetition) run once on the point for their subtree.
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <stdexcept>
+
+#include "program.hpp"
+
+namespace sdfmarch::detail {
+namespace {
+
+bool isIdentity(const Mat3& m) {
+    return m.r0.x == 1 && m.r0.y == 0 && m.r0.z == 0 && m.r1.x == 0 && m.r1.y == 1 && m.r1.z == 0 && m.r2.x == 0 &&
+           m.r2.y == 0 && m.r2.z == 1;
+}
+
+// The placement of a subtree in the frame where the point is: x = F(local) = S * R * local + c.
+struct Xf {
+    Mat3 R;
+    float S = 1;
+    Float3 c{0, 0, 0};
+    bool rotated = false;
+    bool translateOnly() const { return !rotated && S == 1.0f; }
+    bool identity() const { return translateOnly() && c.x == 0 && c.y == 0 && c.z == 0; }
+    // The local point is m * (x - c): m = R^T / S.
+    Mat3 inverseLinear() const {
+        Mat3 m = transpose(R);
+        const float inv = 1.0f / S;
+        for (Float3* r : {&m.r0, &m.r1, &m.r2}) r->x *= inv, r->y *= inv, r->z *= inv;
+        return m;
+    }
+};
+
+Xf compose(const Xf& x, const TreeNode& n) {
+    Xf r = x;
+    switch (n.kind) {
+        case NodeKind::Translate:
+            if (x.translateOnly()) {
+                r.c = {x.c.x + n.v[0].x, x.c.y + n.v[0].y, x.c.z + n.v[0].z};
+            } else {
+                const Float3 o = x.R * n.v[0];
+                r.c = {x.c.x + x.S * o.x, x.c.y + x.S * o.y, x.c.z + x.S * o.z};
+            }
+            break;
+        case NodeKind::Rotate:
+            r.R = x.R * n.rot;
+            r.rotated = !isIdentity(r.R);
+            break;
+        case NodeKind::Scale: r.S = x.S * n.f[0]; break;
+        default: break;
+    }
+    return r;
+}
+
+struct Compiler {
+    const SceneProgram& g;
+    std::vector<TapeInstr> out;
+    std::vector<int> constId;             // per node: the one material id of its subtree, or -1
+    std::vector<std::pair<std::size_t, std::size_t>> pointPairs;  // (save, restore) instruction indices
+
+    explicit Compiler(const SceneProgram& prog) : g(prog), constId(prog.nodes.size(), -2) {}
+
+    const TreeNode& node(int i) const { return g.nodes[std::size_t(i)]; }
+
+    int idOf(int i) {
+        int& c = constId[std::size_t(i)];
+        if (c != -2) return c;
+        const TreeNode& n = node(i);
+        if (isPrimitive(n.kind)) return c = int(n.id);
+        int r = idOf(n.children[0]);
+        for (std::size_t k = 1; k < n.children.size(); ++k)
+            if (idOf(n.children[k]) != r) r = -1;
+        return c = r;
+    }
+
+    void emit(const TapeInstr& in) {
+        if (out.size() >= 4 * kMaxNodes) throw std::length_error("tape too long");
+        out.push_back(in);
+    }
+    void emitOp(uint8_t op, uint8_t slot = 0, float k = 0) {
+        TapeInstr in;
+        in.op = op;
+        in.slot = slot;
+        in.k = k;
+        emit(in);
+    }
+    static void checkSlot(int slot) {
+        if (slot >= kTapeStack) throw std::length_error("scene nests deeper than the tape's stack");
+    }
+
+    // A primitive under transforms only: one fused instruction.
+    bool simple(int i) const {
+        const TreeNode* n = &node(i);
+        while (isRigidOrScale(n->kind)) n = &node(n->children[0]);
+        return isPrimitive(n->kind);
+    }
+
+    void emitPrim(const TreeNode& n, const Xf& xf, uint8_t comb, float k) {
+        TapeInstr in;
+        in.comb = comb;
+        in.k = k;
+        in.id = n.id;
+        int prim = TSphere;
+        switch (n.kind) {
+            case NodeKind::Sphere: prim = TSphere; in.a[0] = n.f[0]; break;
+            case NodeKind::Box: prim = TBox; in.a[0] = n.v[0].x, in.a[1] = n.v[0].y, in.a[2] = n.v[0].z; break;
+            case NodeKind::RoundBox:
+                prim = TRoundBox;
+                in.a[0] = n.v[0].x, in.a[1] = n.v[0].y, in.a[2] = n.v[0].z, in.a[3] = n.f[0];
+                break;
+            case NodeKind::BoxFrame:
+                prim = TBoxFrame;
+                in.a[0] = n.v[0].x, in.a[1] = n.v[0].y, in.a[2] = n.v[0].z, in.a[3] = n.f[0];
+                break;
+            case NodeKind::Torus: prim = TTorus; in.a[0] = n.f[0], in.a[1] = n.f[1]; break;
+            case NodeKind::Cylinder: prim = TCylinder; in.a[0] = n.f[0], in.a[1] = n.f[1]; break;
+            case NodeKind::Capsule: {
+                prim = TCapsule;
+                const Float3 a = n.v[0], b = n.v[1];
+                const Float3 ba{b.x - a.x, b.y - a.y, b.z - a.z};
+                in.a[0] = a.x, in.a[1] = a.y, in.a[2] = a.z;
+                in.a[3] = ba.x, in.a[4] = ba.y, in.a[5] = ba.z;
+                in.a[6] = ba.x * ba.x + ba.y * ba.y + ba.z * ba.z;  // as dot(ba, ba) in sdCapsule
+                in.a[7] = n.f[0];
+                break;
+            }
+            case NodeKind::Cone: prim = TCone; in.a[0] = n.f[0], in.a[1] = n.f[1], in.a[2] = n.f[2]; break;
+            case NodeKind::Octahedron: prim = TOctahedron; in.a[0] = n.f[0]; break;
+            case NodeKind::Plane:
+                if (n.v[0].x == 0 && n.v[0].y == 1 && n.v[0].z == 0 && n.f[0] == 0) {
+                    prim = TPlaneY;
+                } else {
+                    prim = TPlane;
+                    in.a[0] = n.v[0].x, in.a[1] = n.v[0].y, in.a[2] = n.v[0].z, in.a[3] = n.f[0];
+                }
+                break;
+            case NodeKind::Ellipsoid:
+                prim = TEllipsoid;
+                in.a[0] = n.v[0].x, in.a[1] = n.v[0].y, in.a[2] = n.v[0].z;
+                break;
+            default: throw std::logic_error("emitPrim: not a primitive");
+        }
+        int variant = 0;
+        if (!xf.translateOnly()) {
+            variant = 2;
+            in.m = xf.inverseLinear();
+            in.post = xf.S;
+        } else if (!xf.identity()) {
+            variant = 1;
+        }
+        in.t[0] = xf.c.x, in.t[1] = xf.c.y, in.t[2] = xf.c.z;
+        in.op = uint8_t(prim * 3 + variant);
+        emit(in);
+    }
+
+    static uint8_t combOf(NodeKind k) {
+        switch (k) {
+            case NodeKind::Union: return CUnion;
+            case NodeKind::Intersection: return CInter;
+            case NodeKind::Subtraction: return CSub;
+            case NodeKind::SmoothUnion: return CSUnion;
+            case NodeKind::SmoothIntersection: return CSInter;
+            default: return CSSub;
+        }
+    }
+
+    // The subtree's value joins the accumulator through comb.
+    void into(int i, const Xf& xf, uint8_t comb, float k, int depth, int pdepth) {
+        if (simple(i)) {
+            Xf x = xf;
+            const TreeNode* n = &node(i);
+            while (isRigidOrScale(n->kind)) {
+                x = compose(x, *n);
+                n = &node(n->children[0]);
+            }
+            emitPrim(*n, x, comb, k);
+            return;
+        }
+        if ((comb & ~1u) == CSet) {
+            value(i, xf, depth, pdepth);
+            return;
+        }
+        checkSlot(depth);
+        emitOp(OpPush, uint8_t(depth));
+        value(i, xf, depth + 1, pdepth);
+        TapeInstr pop;
+        pop.op = OpPop;
+        pop.slot = uint8_t(depth);
+        pop.comb = comb;
+        pop.k = k;
+        emit(pop);
+    }
+
+    // Evaluates the subtree at the point mapped by xf, into the accumulator.
+    void value(int i, const Xf& xf, int depth, int pdepth) {
+        const TreeNode& n = node(i);
+        if (isRigidOrScale(n.kind)) return value(n.children[0], compose(xf, n), depth, pdepth);
+        if (isPrimitive(n.kind)) return emitPrim(n, xf, CSet + 1, 0);
+        const bool pointOp = n.kind == NodeKind::Mirror || n.kind == NodeKind::Repeat || n.kind == NodeKind::RepeatLimited;
+        if ((isCombination(n.kind) && !xf.translateOnly()) || (pointOp && !xf.identity())) return materialise(i, xf, depth, pdepth);
+        if (isCombination(n.kind)) {
+            const uint8_t base = combOf(n.kind);
+            const float k = n.f[0] * xf.S;
+            into(n.children[0], xf, CSet + 1, 0, depth, pdepth);
+            int acc = idOf(n.children[0]);
+            for (std::size_t c = 1; c < n.children.size(); ++c) {
+                const int cid = idOf(n.children[c]);
+                const bool sameId = acc >= 0 && acc == cid;
+                into(n.children[c], xf, uint8_t(base + (sameId ? 0 : 1)), k, depth, pdepth);
+                if (!sameId) acc = -1;
+            }
+            return;
+        }
+        if (pointOp) {
+            checkSlot(pdepth);
+            const std::size_t save = out.size();
+            emitOp(OpPointSave, uint8_t(pdepth));
+            TapeInstr in;
+            if (n.kind == NodeKind::Mirror) {
+                in.op = OpPointMirror;
+                in.mask = uint8_t(n.mask);
+            } else {
+                in.op = n.kind == NodeKind::Repeat ? OpPointRep : OpPointRepLimited;
+                in.mask = uint8_t((n.v[0].x > 0 ? 1 : 0) | (n.v[0].y > 0 ? 2 : 0) | (n.v[0].z > 0 ? 4 : 0));
+                in.t[0] = n.v[0].x, in.t[1] = n.v[0].y, in.t[2] = n.v[0].z;
+                in.a[0] = n.v[1].x, in.a[1] = n.v[1].y, in.a[2] = n.v[1].z;
+            }
+            emit(in);
+            value(n.children[0], Xf{}, depth, pdepth + 1);
+            pointPairs.push_back({save, out.size()});
+            emitOp(OpPointRestore, uint8_t(pdepth));
+            return;
+        }
+        // Round and onion: in the frame of the point, scaled with it.
+        value(n.children[0], xf, depth, pdepth);
+        emitOp(n.kind == NodeKind::Round ? OpRoundD : OpOnionD, 0, n.f[0] * xf.S);
+    }
+
+    // Maps the point once for a subtree that cannot take the map into its primitives.
+    void materialise(int i, const Xf& xf, int depth, int pdepth) {
+        checkSlot(pdepth);
+        const std::size_t save = out.size();
+        emitOp(OpPointSave, uint8_t(pdepth));
+        TapeInstr in;
+        in.t[0] = xf.c.x, in.t[1] = xf.c.y, in.t[2] = xf.c.z;
+        if (xf.translateOnly()) {
+            in.op = OpPointTranslate;
+        } else {
+            in.op = OpPointAffine;
+            in.m = xf.inverseLinear();
+        }
+        emit(in);
+        value(i, Xf{}, depth, pdepth + 1);
+        if (xf.S != 1.0f) emitOp(OpScaleD, 0, xf.S);
+        pointPairs.push_back({save, out.size()});
+        emitOp(OpPointRestore, uint8_t(pdepth));
+    }
+
+    // Drops point restores nothing reads after (and their saves).
+    void dropDeadRestores() {
+        std::vector<bool> dead(out.size(), false);
+        bool live = false;  // some later instruction reads P
+        for (std::size_t j = out.size(); j-- > 0;) {
+            const uint8_t op = out[j].op;
+            if (op <= OpPrimLast || op == OpPointSave || op == OpPointTranslate || op == OpPointAffine ||
+                op == OpPointMirror || op == OpPointRep || op == OpPointRepLimited) {
+                live = true;
+            } else if (op == OpPointRestore) {
+                if (!live) dead[j] = true;
+                live = false;
+            }
+        }
+        for (const auto& pr : pointPairs)
+            if (dead[pr.second]) dead[pr.first] = true;
+        std::vector<TapeInstr> kept;
+        for (std::size_t j = 0; j < out.size(); ++j)
+            if (!dead[j]) kept.push_back(out[j]);
+        out.swap(kept);
+    }
+};
+
+}  // namespace
+
+void compileTape(SceneProgram& prog) {
+    Compiler c(prog);
+    c.value(prog.root, Xf{}, 0, 0);
+    c.dropDeadRestores();
+    TapeInstr end;
+    end.op = OpEnd;
+    c.out.push_back(end);
+    prog.tape = c.out;
+    // The distance-only tape: the same program without the ids.
+    prog.distTape = c.out;
+    for (TapeInstr& in : prog.distTape) {
+        in.comb = uint8_t(in.comb & ~1u);
+        in.id = 0;
+    }
+}
+
+namespace {
+const char* primName(int p) {
+    static const char* names[] = {"plane-y", "plane", "sphere", "box", "round-box", "box-frame",
+                                  "torus", "cylinder", "capsule", "cone", "octahedron", "ellipsoid"};
+    return p >= 0 && p < TPrimCount ? names[p] : "?";
+}
+const char* combName(int c) {
+    static const char* names[] = {"set", "union", "intersection", "subtraction", "smooth-union", "smooth-intersection",
+                                  "smooth-subtraction"};
+    return c >= 0 && c < 7 ? names[c] : "?";
+}
+std::string num(float v) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%.9g", double(v));
+    return b;
+}
+}  // namespace
+
+std::string tapeText(const std::vector<TapeInstr>& tape) {
+    std::string s;
+    for (std::size_t i = 0; i < tape.size(); ++i) {
+        const TapeInstr& in = tape[i];
+        char head[32];
+        std::snprintf(head, sizeof head, "%4zu  ", i);
+        s += head;
+        auto vec = [](const float* v) { return "(" + num(v[0]) + ", " + num(v[1]) + ", " + num(v[2]) + ")"; };
+        auto joined = [&]() {
+            std::string j = std::string(" -> ") + combName(in.comb >> 1);
+            if (in.comb & 1) j += "+id";
+            if ((in.comb >> 1) >= 4) j += " k " + num(in.k);
+            return j;
+        };
+        if (in.op <= OpPrimLast) {
+            const int variant = in.op % 3;
+            s += primName(in.op / 3);
+            if (variant == 1) s += " at p - " + vec(in.t);
+            if (variant == 2) s += " at affine(p - " + vec(in.t) + ") * " + num(in.post);
+            s += joined() + " id " + num(in.id);
+        } else {
+            switch (in.op) {
+                case OpPush: s += "push " + std::to_string(in.slot); break;
+                case OpPop: s += "pop " + std::to_string(in.slot) + joined(); break;
+                case OpScaleD: s += "d *= " + num(in.k); break;
+                case OpRoundD: s += "d -= " + num(in.k); break;
+                case OpOnionD: s += "d = |d| - " + num(in.k); break;
+                case OpPointSave: s += "save p " + std::to_string(in.slot); break;
+                case OpPointRestore: s += "restore p " + std::to_string(in.slot); break;
+                case OpPointTranslate: s += "p -= " + vec(in.t); break;
+                case OpPointAffine: s += "p = affine(p - " + vec(in.t) + ")"; break;
+                case OpPointMirror: s += "p = mirror(p, mask " + std::to_string(in.mask) + ")"; break;
+                case OpPointRep: s += "p = repeat(p, " + vec(in.t) + ")"; break;
+                case OpPointRepLimited: s += "p = repeat(p, " + vec(in.t) + ", count " + vec(in.a) + ")"; break;
+                case OpEnd: s += "end"; break;
+                default: s += "?"; break;
+            }
+        }
+        s += "\n";
+    }
+    return s;
+}
+
+// ---------------------------------------------------------------- bounds
+
+namespace {
+constexpr float kInf = std::numeric_limits<float>::infinity();
+
+struct Box3 {
+    Float3 lo{kInf, kInf, kInf}, hi{-kInf, -kInf, -kInf};
+};
+Box3 sym(float x, float y, float z) { return {{-x, -y, -z}, {x, y, z}}; }
+Box3 everything() { return {{-kInf, -kInf, -kInf}, {kInf, kInf, kInf}}; }
+Box3 unite(const Box3& a, const Box3& b) {
+    return {{std::fmin(a.lo.x, b.lo.x), std::fmin(a.lo.y, b.lo.y), std::fmin(a.lo.z, b.lo.z)},
+            {std::fmax(a.hi.x, b.hi.x), std::fmax(a.hi.y, b.hi.y), std::fmax(a.hi.z, b.hi.z)}};
+}
+Box3 meet(const Box3& a, const Box3& b) {
+    return {{std::fmax(a.lo.x, b.lo.x), std::fmax(a.lo.y, b.lo.y), std::fmax(a.lo.z, b.lo.z)},
+            {std::fmin(a.hi.x, b.hi.x), std::fmin(a.hi.y, b.hi.y), std::fmin(a.hi.z, b.hi.z)}};
+}
+Box3 grow(const Box3& a, float r) {
+    return {{a.lo.x - r, a.lo.y - r, a.lo.z - r}, {a.hi.x + r, a.hi.y + r, a.hi.z + r}};
+}
+float lo(const Float3& v, int k) { return k == 0 ? v.x : (k == 1 ? v.y : v.z); }
+float& at(Float3& v, int k) { return k == 0 ? v.x : (k == 1 ? v.y : v.z); }
+
+// The box of R * b (its 8 corners), with infinite extents kept where any entry touches them.
+Box3 rotateBox(const Box3& b, const Mat3& R) {
+    Box3 r;
+    for (int c = 0; c < 8; ++c) {
+        const Float3 p{(c & 1) ? b.hi.x : b.lo.x, (c & 2) ? b.hi.y : b.lo.y, (c & 4) ? b.hi.z : b.lo.z};
+        const Float3* rows[3] = {&R.r0, &R.r1, &R.r2};
+        Float3 q;
+        for (int k = 0; k < 3; ++k) {
+            float s = 0;
+            for (int j = 0; j < 3; ++j) {
+                const float m = lo(*rows[k], j), x = lo(p, j);
+                if (m != 0) s += m * x;  // 0 * inf contributes nothing
+            }
+            at(q, k) = s;
+        }
+        if (std::isnan(q.x) || std::isnan(q.y) || std::isnan(q.z)) return everything();
+        r = unite(r, Box3{q, q});
+    }
+    return r;
+}
+
+Box3 bound(const SceneProgram& g, int i) {
+    const TreeNode& n = g.nodes[std::size_t(i)];
+    const Float3& v = n.v[0];
+    switch (n.kind) {
+        case NodeKind::Sphere: return sym(n.f[0], n.f[0], n.f[0]);
+        case NodeKind::Box:
+        case NodeKind::RoundBox:
+        case NodeKind::BoxFrame:
+        case NodeKind::Ellipsoid: return sym(v.x, v.y, v.z);
+        case NodeKind::Torus: return sym(n.f[0] + n.f[1], n.f[1], n.f[0] + n.f[1]);
+        case NodeKind::Cylinder: return sym(n.f[1], n.f[0], n.f[1]);
+        case NodeKind::Capsule: {
+            const Float3 a = n.v[0], b = n.v[1];
+            return grow(unite(Box3{a, a}, Box3{b, b}), n.f[0]);
+        }
+        case NodeKind::Cone: {
+            const float r = std::fmax(n.f[1], n.f[2]);
+            return sym(r, n.f[0], r);
+        }
+        case NodeKind::Octahedron: return sym(n.f[0], n.f[0], n.f[0]);
+        case NodeKind::Plane: {
+            // Axis-aligned planes bound one side.
+            Box3 b = everything();
+            for (int k = 0; k < 3; ++k) {
+                const float nk = lo(v, k);
+                const bool axis = std::fabs(nk) == 1.0f;
+                if (!axis) continue;
+                // dot(p, n) + h <= 0 inside: p_k <= -h / n_k (n_k = +1) or p_k >= h (n_k = -1)
+                if (nk > 0) at(b.hi, k) = -n.f[0];
+                else at(b.lo, k) = n.f[0];
+            }
+            return b;
+        }
+        case NodeKind::Union:
+        case NodeKind::SmoothUnion: {
+            Box3 b;
+            for (int c : n.children) b = unite(b, bound(g, c));
+            return n.kind == NodeKind::SmoothUnion ? grow(b, n.f[0] * 0.25f) : b;
+        }
+        case NodeKind::Intersection:
+        case NodeKind::SmoothIntersection: {
+            Box3 b = everything();
+            for (int c : n.children) b = meet(b, bound(g, c));
+            return b;
+        }
+        case NodeKind::Subtraction:
+        case NodeKind::SmoothSubtraction: return bound(g, n.children[0]);
+        case NodeKind::Translate: {
+            const Box3 b = bound(g, n.children[0]);
+            return {{b.lo.x + v.x, b.lo.y + v.y, b.lo.z + v.z}, {b.hi.x + v.x, b.hi.y + v.y, b.hi.z + v.z}};
+        }
+        case NodeKind::Rotate: return rotateBox(bound(g, n.children[0]), n.rot);
+        case NodeKind::Scale: {
+            const Box3 b = bound(g, n.children[0]);
+            const float s = n.f[0];
+            return {{b.lo.x * s, b.lo.y * s, b.lo.z * s}, {b.hi.x * s, b.hi.y * s, b.hi.z * s}};
+        }
+        case NodeKind::Mirror: {
+            Box3 b = bound(g, n.children[0]);
+            for (int k = 0; k < 3; ++k) {
+                if (!(n.mask & (1 << k))) continue;
+                // the child's part at x >= 0, reflected: [-max(hi, 0), max(hi, 0)] on that axis
+                const float h = std::fmax(lo(b.hi, k), 0.0f);
+                at(b.lo, k) = -h;
+                at(b.hi, k) = h;
+            }
+            return b;
+        }
+        case NodeKind::Round:
+        case NodeKind::Onion: return grow(bound(g, n.children[0]), n.f[0]);
+        case NodeKind::Repeat:
+        case NodeKind::RepeatLimited: {
+            Box3 b = bound(g, n.children[0]);
+            for (int k = 0; k < 3; ++k) {
+                const float c = lo(n.v[0], k);
+                if (!(c > 0)) continue;
+                // each cell holds the child's part inside it: at most the cell itself
+                const float half = 0.5f * c;
+                const float l = std::fmax(lo(b.lo, k), -half), h = std::fmin(lo(b.hi, k), half);
+                if (n.kind == NodeKind::Repeat) {
+                    at(b.lo, k) = -kInf;
+                    at(b.hi, k) = kInf;
+                } else {
+                    // the outermost cells continue past their edge: keep the child's own extent there
+                    const float reach = c * lo(n.v[1], k);
+                    at(b.lo, k) = std::fmin(l, lo(b.lo, k)) - reach;
+                    at(b.hi, k) = std::fmax(h, lo(b.hi, k)) + reach;
+                }
+            }
+            return b;
+        }
+    }
+    return everything();
+}
+}  // namespace
+
+SceneBounds computeBounds(const SceneProgram& prog) {
+    const Box3 b = bound(prog, prog.root);
+    SceneBounds r;
+    r.lo = b.lo;
+    r.hi = b.hi;
+    return r;
+}
+
+}  // namespace sdfmarch::detail

@@ -1,0 +1,115 @@
+#pragma once
+// A loaded scene inside the library: the node tree (walked by the scalar
+// oracle), the materials, and the tapes the packet backends run. Plain data,
+// no kernel code (see tape_scene.hpp for the evaluators).
+#include <cstdint>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "sdfmarch/camera.hpp"
+#include "sdfmarch/scene_file.hpp"
+#include "sdfmarch/transform.hpp"
+#include "sdfmarch/types.hpp"
+
+namespace sdfmarch::detail {
+
+enum class NodeKind : uint8_t {
+    // primitives
+    Sphere, Box, RoundBox, BoxFrame, Torus, Cylinder, Capsule, Cone, Octahedron, Plane, Ellipsoid,
+    // combinations (one or more children, folded left to right)
+    Union, Intersection, Subtraction, SmoothUnion, SmoothIntersection, SmoothSubtraction,
+    // modifiers (one child)
+    Translate, Rotate, Scale, Mirror, Round, Onion, Repeat, RepeatLimited,
+};
+inline bool isPrimitive(NodeKind k) { return k <= NodeKind::Ellipsoid; }
+inline bool isCombination(NodeKind k) { return k >= NodeKind::Union && k <= NodeKind::SmoothSubtraction; }
+inline bool isRigidOrScale(NodeKind k) { return k == NodeKind::Translate || k == NodeKind::Rotate || k == NodeKind::Scale; }
+
+// One node. Parameters by kind:
+//   Sphere f0 radius | Box v0 half size | RoundBox v0 half size, f0 radius | BoxFrame v0 half size, f0 edge
+//   Torus f0 major, f1 minor | Cylinder f0 half height, f1 radius | Capsule v0 a, v1 b, f0 radius
+//   Cone f0 half height, f1 bottom radius, f2 top radius | Octahedron f0 size | Plane v0 unit normal, f0 offset
+//   Ellipsoid v0 radii | Smooth* f0 k | Translate v0 offset | Rotate rot (inv = its transpose) | Scale f0 factor
+//   Mirror mask (bit 0 x, 1 y, 2 z) | Round f0 radius | Onion f0 thickness | Repeat v0 period (0: none)
+//   RepeatLimited v0 period, v1 count
+struct TreeNode {
+    NodeKind kind = NodeKind::Sphere;
+    int mask = 0;
+    float id = 0;  // primitives: the id of the material they wear
+    float f[3] = {0, 0, 0};
+    Float3 v[2];
+    Mat3 rot, inv;
+    std::vector<int> children;
+    std::string path;  // JSON path, for messages
+};
+
+enum class MaterialType : uint8_t { Solid, Checker, Stripes, Palette };
+struct MaterialDef {
+    std::string name;
+    int id = 0;
+    MaterialType type = MaterialType::Solid;
+    Float3 a, b, c, d, dir;
+    float scale = 1, freq = 1, gain = 1;
+};
+
+// ---------------------------------------------------------------- the tape
+
+// Primitive opcodes: kind * 3 + how the point reaches it (0: as is, 1: minus
+// an offset, 2: an affine map with the distance scaled after).
+enum TapePrim : uint8_t {
+    TPlaneY, TPlane, TSphere, TBox, TRoundBox, TBoxFrame, TTorus, TCylinder, TCapsule, TCone, TOctahedron, TEllipsoid,
+    TPrimCount
+};
+enum TapeOp : uint8_t {
+    OpPrimLast = TPrimCount * 3 - 1,
+    OpPush,          // stack[slot] = (D, I)
+    OpPop,           // (D, I) = comb(stack[slot], (D, I))
+    OpScaleD,        // D *= k
+    OpRoundD,        // D -= k
+    OpOnionD,        // D = |D| - k
+    OpPointSave,     // saved[slot] = P
+    OpPointRestore,  // P = saved[slot]
+    OpPointTranslate,  // P -= t
+    OpPointAffine,   // P = m * (P - t)
+    OpPointMirror,   // P = |P| on the axes of mask
+    OpPointRep,      // P = opRep(P, t) on the axes of mask
+    OpPointRepLimited,  // P = opRepLimited(P, t, a) on the axes of mask
+    OpEnd,
+};
+// How a value joins the accumulator: base * 2, + 1 when the ids must be selected too.
+enum TapeComb : uint8_t { CSet = 0, CUnion = 2, CInter = 4, CSub = 6, CSUnion = 8, CSInter = 10, CSSub = 12 };
+
+struct TapeInstr {
+    uint8_t op = OpEnd, comb = CSet, slot = 0, mask = 0;
+    float id = 0, k = 0, post = 1;
+    float t[3] = {0, 0, 0};
+    Mat3 m;
+    float a[8] = {0, 0, 0, 0, 0, 0, 0, 0};
+};
+
+// Stack slots a tape may use (the loader's depth limit keeps tapes inside).
+constexpr int kTapeStack = 40;
+constexpr int kMaxNodeDepth = 32;
+constexpr std::size_t kMaxNodes = 100000;
+
+struct SceneProgram {
+    std::string source, name;
+    std::vector<TreeNode> nodes;
+    int root = 0;
+    std::vector<MaterialDef> materials;
+    bool hasCamera = false;
+    Camera camera;
+    std::vector<std::pair<std::string, std::string>> settings;  // CLI name, CLI text, in the order to apply
+    std::vector<TapeInstr> tape;      // map: distance and material id
+    std::vector<TapeInstr> distTape;  // distance only
+    SceneBounds bounds;
+    std::size_t primitives = 0;
+};
+
+// Compiles prog.nodes into prog.tape and prog.distTape.
+void compileTape(SceneProgram& prog);
+std::string tapeText(const std::vector<TapeInstr>& tape);
+SceneBounds computeBounds(const SceneProgram& prog);
+
+}  // namespace sdfmarch::detail
