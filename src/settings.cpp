@@ -1,6 +1,9 @@
 #include "sdfmarch/settings.hpp"
 
+#include <cctype>
+#include <cerrno>
 #include <cmath>
+#include <cstdlib>
 #include <sstream>
 
 namespace sdfmarch {
@@ -198,6 +201,192 @@ std::string stagesText(const Stages& s) {
     add(s.gamma, "gamma");
     add(s.materials, "materials");
     return out.empty() ? "none" : out;
+}
+
+// ---------------------------------------------------------------- settings by name
+
+namespace {
+// Shortest decimal text that reads back to the same float.
+std::string floatText(float v) {
+    for (int digits = 6; digits <= 9; ++digits) {
+        std::ostringstream o;
+        o.precision(digits);
+        o << v;
+        if (std::strtof(o.str().c_str(), nullptr) == v || !std::isfinite(v)) return o.str();
+    }
+    return num(v);
+}
+
+bool startsWithSpace(const std::string& t) { return t.empty() || std::isspace(static_cast<unsigned char>(t[0])); }
+
+// Whole-text base-10 integer; false on anything else (spaces, a fraction, overflow).
+bool readInt(const std::string& t, long& out) {
+    if (startsWithSpace(t)) return false;
+    char* stop = nullptr;
+    errno = 0;
+    out = std::strtol(t.c_str(), &stop, 10);
+    return stop == t.c_str() + t.size() && errno != ERANGE;
+}
+
+// Whole-text float; false on anything else and on overflow (an underflow reads as the tiny value it is).
+bool readFloat(const std::string& t, float& out) {
+    if (startsWithSpace(t)) return false;
+    char* stop = nullptr;
+    errno = 0;
+    out = std::strtof(t.c_str(), &stop);
+    if (stop != t.c_str() + t.size()) return false;
+    return !(errno == ERANGE && std::isinf(out));
+}
+
+[[noreturn]] void unknownEnum(const char* what, const std::string& value, const char* values) {
+    throw std::invalid_argument(std::string("unknown ") + what + " '" + value + "': expected " + values);
+}
+
+constexpr const char* kViewValues = "beauty, normals, steps or depth";
+constexpr const char* kShadowValues = "soft, hard or off";
+constexpr const char* kNormalValues = "tetra or central";
+constexpr const char* kMarchValues = "plain or relaxed";
+
+std::string stagesValue(const Stages& st) {
+    const bool all = st.diffuse && st.specular && st.shadows != ShadowMode::Off && st.ao && st.fog && st.gamma && st.materials;
+    const bool none = !st.diffuse && !st.specular && st.shadows == ShadowMode::Off && !st.ao && !st.fog && !st.gamma &&
+                      !st.materials;
+    if (all) return "all";
+    if (none) return "none";
+    std::string out;
+    auto add = [&](bool on, const char* n) {
+        if (on) out += (out.empty() ? "" : ",") + std::string(n);
+    };
+    add(st.diffuse, "diffuse");
+    add(st.specular, "specular");
+    add(st.shadows != ShadowMode::Off, "shadows");
+    add(st.ao, "ao");
+    add(st.fog, "fog");
+    add(st.gamma, "gamma");
+    add(st.materials, "materials");
+    return out;
+}
+
+const SettingField* findField(const std::string& name) {
+    for (const SettingField& f : settingFields())
+        if (name == f.name) return &f;
+    return nullptr;
+}
+const EnumSetting* findEnum(const std::string& name) {
+    for (const EnumSetting& e : enumSettings())
+        if (name == e.name) return &e;
+    return nullptr;
+}
+
+[[noreturn]] void unknownSetting(const std::string& name) {
+    std::string names;
+    for (const SettingName& n : settingNames()) names += (names.empty() ? "" : ", ") + n.name;
+    throw std::invalid_argument("unknown setting '" + name + "': expected one of " + names);
+}
+}  // namespace
+
+Float3 parseFloat3(const std::string& text, const std::string& what) {
+    const std::string prefix = what.empty() ? std::string() : what + ": ";
+    auto bad = [&]() -> std::invalid_argument {
+        return std::invalid_argument(prefix + "expected three comma-separated numbers x,y,z, got '" + text + "'");
+    };
+    float c[3];
+    std::size_t pos = 0;
+    for (int k = 0; k < 3; ++k) {
+        std::size_t end = text.find(',', pos);
+        if ((k < 2) != (end != std::string::npos)) throw bad();  // exactly two commas
+        std::string part = text.substr(pos, k < 2 ? end - pos : std::string::npos);
+        if (part.empty() || std::isspace(static_cast<unsigned char>(part[0]))) throw bad();
+        char* stop = nullptr;
+        errno = 0;
+        c[k] = std::strtof(part.c_str(), &stop);
+        if (stop != part.c_str() + part.size() || errno == ERANGE) throw bad();
+        pos = end + 1;
+    }
+    return {c[0], c[1], c[2]};
+}
+
+const std::vector<EnumSetting>& enumSettings() {
+    static const std::vector<EnumSetting> rows = {
+        {"view", "what to show: beauty, normals, steps or depth", kViewValues,
+         [](RS& s, const std::string& v) {
+             if (!parseView(v, s.view)) unknownEnum("view", v, kViewValues);
+         },
+         [](const RS& s) { return std::string(viewName(s.view)); }},
+        {"stages",
+         "shading stages that are on: all, none or a comma list of diffuse,specular,shadows,ao,fog,gamma,materials",
+         "all, none or a comma list of diffuse,specular,shadows,ao,fog,gamma,materials",
+         [](RS& s, const std::string& v) {
+             const ShadowMode mode = s.stages.shadows != ShadowMode::Off ? s.stages.shadows : ShadowMode::Soft;
+             s.stages = parseStages(v, mode);
+         },
+         [](const RS& s) { return stagesValue(s.stages); }},
+        {"shadows",
+         "shadow mode: soft, hard or off; the mode of the shadows stage when the stages have it on, off turns it off",
+         kShadowValues,
+         [](RS& s, const std::string& v) {
+             ShadowMode m = ShadowMode::Off;
+             if (!parseShadowMode(v, m)) unknownEnum("shadow mode", v, kShadowValues);
+             if (m == ShadowMode::Off || s.stages.shadows != ShadowMode::Off) s.stages.shadows = m;
+         },
+         [](const RS& s) { return std::string(shadowModeName(s.stages.shadows)); }},
+        {"normals", "normal estimate: tetra (4 field samples) or central (6 samples)", kNormalValues,
+         [](RS& s, const std::string& v) {
+             if (!parseNormalMethod(v, s.normals)) unknownEnum("normal method", v, kNormalValues);
+         },
+         [](const RS& s) { return std::string(normalMethodName(s.normals)); }},
+        {"march",
+         "primary march: plain (the contract's sphere tracing) or relaxed (over-relaxed sphere tracing, see "
+         "relax-omega)",
+         kMarchValues,
+         [](RS& s, const std::string& v) {
+             if (!parseMarchMode(v, s.march)) unknownEnum("march", v, kMarchValues);
+         },
+         [](const RS& s) { return std::string(marchModeName(s.march)); }},
+    };
+    return rows;
+}
+
+std::vector<SettingName> settingNames() {
+    std::vector<SettingName> out;
+    for (const SettingField& f : settingFields()) out.push_back({f.name, std::string(f.help) + " (" + f.rangeText() + ")"});
+    for (const EnumSetting& e : enumSettings()) out.push_back({e.name, e.help});
+    return out;
+}
+
+void applySetting(RenderSettings& s, const std::string& name, const std::string& value) {
+    if (const EnumSetting* e = findEnum(name)) {
+        RenderSettings t = s;  // whole or not at all
+        e->apply(t, value);
+        s = t;
+        return;
+    }
+    const SettingField* f = findField(name);
+    if (!f) unknownSetting(name);
+    if (f->kind == SettingField::Int) {
+        long v = 0;
+        if (!readInt(value, v) || !inRange(double(v), *f)) fail(f->name, value, f->rangeText());
+        s.*(f->intField) = int(v);
+    } else if (f->kind == SettingField::Float) {
+        float v = 0;
+        if (!readFloat(value, v) || !inRange(double(v), *f)) fail(f->name, value, f->rangeText());
+        s.*(f->floatField) = v;
+    } else {
+        const Float3 v = parseFloat3(value, f->name);
+        for (float c : {v.x, v.y, v.z})
+            if (!inRange(double(c), *f)) fail(f->name, value, f->rangeText() + ", finite");
+        s.*(f->vecField) = v;
+    }
+}
+
+std::string settingText(const RenderSettings& s, const std::string& name) {
+    if (const EnumSetting* e = findEnum(name)) return e->text(s);
+    const SettingField* f = findField(name);
+    if (!f) unknownSetting(name);
+    if (f->kind == SettingField::Int) return std::to_string(s.*(f->intField));
+    if (f->kind == SettingField::Float) return floatText(s.*(f->floatField));
+    const Float3 v = s.*(f->vecField);
+    return floatText(v.x) + "," + floatText(v.y) + "," + floatText(v.z);
 }
 
 }  // namespace sdfmarch

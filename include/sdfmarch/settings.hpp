@@ -115,4 +115,56 @@ bool parseNormalMethod(const std::string& s, NormalMethod& m);
 Stages parseStages(const std::string& list, ShadowMode shadowsWhenListed = ShadowMode::Soft);
 std::string stagesText(const Stages& s);
 
+// ---------------------------------------------------------------- settings by name
+// Every setting a caller can name (the CLI's options, scene files, the Python
+// module): the rows of settingFields() (numbers and x,y,z vectors) and the
+// enumerations below, all set through applySetting so each gives the same
+// messages wherever it is spelt.
+
+// One enumerated setting: its name, help, allowed values and parser, in one row.
+struct EnumSetting {
+    const char* name;    // e.g. "view"
+    const char* help;    // one line, allowed values included
+    const char* values;  // e.g. "beauty, normals, steps or depth"
+    // Parses `value` into `s`; throws std::invalid_argument ("unknown view 'x': expected ...").
+    void (*apply)(RenderSettings& s, const std::string& value);
+    // The current value of `s`, spelt so that apply() reads it back to the same settings.
+    std::string (*text)(const RenderSettings& s);
+};
+// In the order they are applied when several are given together: stages before
+// shadows, so "shadows" sets the mode of the stage that "stages" turned on.
+//   view     beauty | normals | steps | depth
+//   stages   all | none | comma list (parseStages); a listed shadows stage keeps
+//            the current shadow mode (soft when the stage was off)
+//   shadows  soft | hard: the mode of the shadows stage when it is on (no effect
+//            when it is off); off: turns the stage off
+//   normals  tetra | central
+//   march    plain | relaxed
+const std::vector<EnumSetting>& enumSettings();
+
+// A setting's name and help (with its allowed values), every kind alike.
+struct SettingName {
+    std::string name, help;
+};
+// Every name applySetting accepts: settingFields() first, then enumSettings().
+std::vector<SettingName> settingNames();
+
+// Sets one setting from its text, e.g. ("shadow-k", "16"), ("light-dir", "1,2,0.5"),
+// ("view", "normals"). Numbers are checked against the field's range at once
+// (the range of validate(), whose message this is: "invalid setting shadow-k = -1:
+// allowed (0, inf)", also for text that is not a number); relations between
+// fields (tmax > tmin, ...) are left to validate(). Throws std::invalid_argument:
+//   unknown setting 'x': expected one of width, height, ...
+//   invalid setting width = 0: allowed integer [1, 16384]
+//   light-dir: expected three comma-separated numbers x,y,z, got '1,2'
+//   unknown view 'x': expected beauty, normals, steps or depth
+void applySetting(RenderSettings& s, const std::string& name, const std::string& value);
+// The current value of a named setting as text applySetting reads back. Throws on an unknown name.
+std::string settingText(const RenderSettings& s, const std::string& name);
+
+// "x,y,z" -> Float3 (three finite-or-not floats, exactly two commas, no spaces);
+// throws std::invalid_argument "<what>: expected three comma-separated numbers x,y,z, got '<text>'"
+// (without "<what>: " when `what` is empty).
+Float3 parseFloat3(const std::string& text, const std::string& what);
+
 }  // namespace sdfmarch

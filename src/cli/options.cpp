@@ -26,6 +26,20 @@ double round4(double v) {
 
 bool given(const CLI::Option* o) { return o && o->count() > 0; }
 
+// Which option group shows an enumerated setting.
+unsigned enumGroup(const EnumSetting& e) {
+    const std::string n = e.name;
+    if (n == "normals" || n == "march") return kNormalsOpt;
+    return kLookOpt;  // view, stages, shadows
+}
+
+// A numeric setting's default as the help shows it.
+std::string defaultText(const RenderSettings& s, const SettingField& f) {
+    if (f.kind == SettingField::Int) return std::to_string(s.*(f.intField));
+    if (f.kind == SettingField::Float) return numberText(s.*(f.floatField));
+    return vec3Text(s.*(f.vecField));
+}
+
 // A validator from a function that throws std::invalid_argument on bad text.
 template <class F>
 CLI::Validator throwingValidator(F f) {
@@ -59,26 +73,7 @@ std::string numberText(double v) {
 
 std::string vec3Text(const Float3& v) { return numberText(v.x) + "," + numberText(v.y) + "," + numberText(v.z); }
 
-Float3 parseVec3(const std::string& text, const std::string& what) {
-    const std::string prefix = what.empty() ? std::string() : what + ": ";
-    auto bad = [&]() -> std::invalid_argument {
-        return std::invalid_argument(prefix + "expected three comma-separated numbers x,y,z, got '" + text + "'");
-    };
-    float c[3];
-    std::size_t pos = 0;
-    for (int k = 0; k < 3; ++k) {
-        std::size_t end = text.find(',', pos);
-        if ((k < 2) != (end != std::string::npos)) throw bad();  // exactly two commas
-        std::string part = text.substr(pos, k < 2 ? end - pos : std::string::npos);
-        if (part.empty() || std::isspace(static_cast<unsigned char>(part[0]))) throw bad();
-        char* stop = nullptr;
-        errno = 0;
-        c[k] = std::strtof(part.c_str(), &stop);
-        if (stop != part.c_str() + part.size() || errno == ERANGE) throw bad();
-        pos = end + 1;
-    }
-    return {c[0], c[1], c[2]};
-}
+Float3 parseVec3(const std::string& text, const std::string& what) { return parseFloat3(text, what); }
 
 OrbitDefaults orbitDefaults(const std::string& label, const Camera& cam) {
     OrbitDefaults d;
@@ -127,47 +122,19 @@ void RenderArgs::add(CLI::App* app, unsigned groups, const std::vector<OrbitDefa
         app->add_option("--scene", scene, "built-in scene: hero, grid or rings (see `sdfmarch scenes`; default " + scene + ")")
             ->check(sceneValidator())
             ->group("Scene and look");
-    if (groups & kLookOpt) {
-        app->add_option("--view", view, "what to show: beauty, normals, steps or depth (default " + view + ")")
-            ->check(throwingValidator([](const std::string& s) {
-                View v;
-                if (!parseView(s, v))
-                    throw std::invalid_argument("unknown view '" + s + "': expected beauty, normals, steps or depth");
-            }))
-            ->group("Scene and look");
-        app->add_option("--stages", stages,
-                        "shading stages that are on: all, none or a comma list of "
-                        "diffuse,specular,shadows,ao,fog,gamma,materials (default " + stages + ")")
-            ->check(throwingValidator([](const std::string& s) { parseStages(s); }))
-            ->group("Scene and look");
-        shadowsOpt_ = app->add_option("--shadows", shadows,
-                                      "shadow mode: soft, hard or off; the mode of the shadows stage when --stages "
-                                      "has it on, off turns it off (default " + shadows + ")")
-                          ->check(throwingValidator([](const std::string& s) {
-                              ShadowMode m;
-                              if (!parseShadowMode(s, m))
-                                  throw std::invalid_argument("unknown shadow mode '" + s + "': expected soft, hard or off");
-                          }))
-                          ->group("Scene and look");
+    // The enumerated settings, one option a row of enumSettings(); checked as they are parsed.
+    for (const EnumSetting& e : enumSettings()) {
+        if (!(groups & enumGroup(e))) continue;
+        CLI::Option* o = app->add_option(std::string("--") + e.name, given_[e.name],
+                                         std::string(e.help) + " (default " + e.text(settings) + ")")
+                             ->type_name("TEXT")
+                             ->check(throwingValidator([&e](const std::string& v) {
+                                 RenderSettings scratch;
+                                 e.apply(scratch, v);
+                             }))
+                             ->group("Scene and look");
+        options_[e.name] = o;
     }
-    if (groups & kNormalsOpt)
-        app->add_option("--normals", normals,
-                        "normal estimate: tetra (4 field samples) or central (6 samples) (default " + normals + ")")
-            ->check(throwingValidator([](const std::string& s) {
-                NormalMethod m;
-                if (!parseNormalMethod(s, m))
-                    throw std::invalid_argument("unknown normal method '" + s + "': expected tetra or central");
-            }))
-            ->group("Scene and look");
-    if (groups & kNormalsOpt)
-        app->add_option("--march", march,
-                        "primary march: plain (the contract's sphere tracing) or relaxed (over-relaxed sphere "
-                        "tracing, see --relax-omega) (default " + march + ")")
-            ->check(throwingValidator([](const std::string& s) {
-                MarchMode m;
-                if (!parseMarchMode(s, m)) throw std::invalid_argument("unknown march '" + s + "': expected plain or relaxed");
-            }))
-            ->group("Scene and look");
 
     if (groups & kCameraOpt) {
         const std::string g = "Camera (orbit around the target unless --look-from is given)";
@@ -235,28 +202,19 @@ void RenderArgs::add(CLI::App* app, unsigned groups, const std::vector<OrbitDefa
             ->group("Running");
     }
 
+    // The numeric settings, one option a row of settingFields(); applied (and
+    // range-checked, with applySetting's messages) when the settings are resolved.
     if (groups & kSettingsOpt) {
         const std::string g = "Render settings (contract constants; checked together before rendering)";
         for (const SettingField& f : settingFields()) {
             const std::string name = std::string("--") + f.name;
-            std::string value;
-            if (f.kind == SettingField::Int) value = std::to_string(settings.*(f.intField));
-            else if (f.kind == SettingField::Float) value = numberText(settings.*(f.floatField));
-            else value = vec3Text(settings.*(f.vecField));
-            const std::string desc = std::string(f.help) + " (" + f.rangeText() + "; default " + value + ")";
-            if (f.kind == SettingField::Int) {
-                app->add_option(name, settings.*(f.intField), desc)->group(g);
-            } else if (f.kind == SettingField::Float) {
-                app->add_option(name, settings.*(f.floatField), desc)->group(g);
-            } else {
-                Float3 RenderSettings::*field = f.vecField;
-                const std::string what = name;
-                app->add_option_function<std::string>(
-                       name, [this, field, what](const std::string& s) { settings.*field = parseVec3(s, what); }, desc)
-                    ->type_name("X,Y,Z")
-                    ->check(throwingValidator([](const std::string& s) { parseVec3(s, ""); }))
-                    ->group(g);
-            }
+            const std::string desc =
+                std::string(f.help) + " (" + f.rangeText() + "; default " + defaultText(settings, f) + ")";
+            CLI::Option* o = app->add_option(name, given_[f.name], desc)->group(g);
+            if (f.kind == SettingField::Int) o->type_name("INT");
+            else if (f.kind == SettingField::Float) o->type_name("FLOAT");
+            else o->type_name("X,Y,Z")->check(throwingValidator([](const std::string& v) { parseVec3(v, ""); }));
+            options_[f.name] = o;
         }
     }
 }
@@ -269,24 +227,24 @@ SceneId RenderArgs::sceneId() const {
 
 RenderSettings RenderArgs::resolveSettings() const {
     RenderSettings s = settings;
-    if (groups_ & kLookOpt) {
-        if (!parseView(view, s.view)) throw std::invalid_argument("unknown view '" + view + "'");
-        ShadowMode mode = ShadowMode::Soft;
-        if (!parseShadowMode(shadows, mode)) throw std::invalid_argument("unknown shadow mode '" + shadows + "'");
-        s.stages = parseStages(stages, mode == ShadowMode::Off ? ShadowMode::Soft : mode);
-        if (mode == ShadowMode::Off) s.stages.shadows = ShadowMode::Off;
+    // Table order (numbers, then the enumerations in enumSettings() order), whatever the command line's order.
+    for (const SettingName& n : settingNames()) {
+        const auto o = options_.find(n.name);
+        if (o != options_.end() && given(o->second)) applySetting(s, n.name, given_.at(n.name));
     }
-    if ((groups_ & kNormalsOpt) && !parseNormalMethod(normals, s.normals))
-        throw std::invalid_argument("unknown normal method '" + normals + "'");
-    if ((groups_ & kNormalsOpt) && !parseMarchMode(march, s.march)) throw std::invalid_argument("unknown march '" + march + "'");
     s.validate();
     return s;
 }
 
 std::string RenderArgs::shadowsNote() const {
-    if (!given(shadowsOpt_) || shadows == "off") return {};
-    if (parseStages(stages).shadows != ShadowMode::Off) return {};
-    return "note: --shadows " + shadows + " has no effect: the shadows stage is not in --stages " + stages;
+    const auto shadows = options_.find("shadows");
+    if (shadows == options_.end() || !given(shadows->second) || given_.at("shadows") == "off") return {};
+    RenderSettings s = settings;
+    const auto stages = options_.find("stages");
+    if (stages != options_.end() && given(stages->second)) applySetting(s, "stages", given_.at("stages"));
+    if (s.stages.shadows != ShadowMode::Off) return {};
+    return "note: --shadows " + given_.at("shadows") + " has no effect: the shadows stage is not in --stages " +
+           settingText(s, "stages");
 }
 
 Camera RenderArgs::resolveCamera(const OrbitDefaults& d) const {

@@ -3,6 +3,7 @@
 // every numeric render setting (generated from settingFields()), the look
 // (view, stages, shadows, normals), the camera and how to run. Built in one
 // place so every command spells and checks them alike.
+#include <map>
 #include <string>
 #include <vector>
 
@@ -50,8 +51,8 @@ class RenderArgs {
 public:
     // Set before add(): the values shown as defaults and used when an option is absent.
     RenderSettings settings;
-    std::string scene = "hero", view = "beauty", stages = "all", shadows = "soft", normals = "tetra", isa = "auto";
-    std::string march = marchModeName(RenderSettings{}.march), packets = packetModeName(RenderOptions{}.packets);
+    std::string scene = "hero", isa = "auto";
+    std::string packets = packetModeName(RenderOptions{}.packets);
     int threads = 0, tile = 32;
 
     // Adds the options of `groups` to `app`. `cameras` are the default orbits
@@ -75,7 +76,10 @@ private:
     float yaw_ = 0, pitch_ = 0, radius_ = 1, fov_ = 45;
     std::string target_, lookFrom_;
     CLI::Option *yawOpt_ = nullptr, *pitchOpt_ = nullptr, *radiusOpt_ = nullptr, *fovOpt_ = nullptr,
-                *targetOpt_ = nullptr, *lookFromOpt_ = nullptr, *shadowsOpt_ = nullptr;
+                *targetOpt_ = nullptr, *lookFromOpt_ = nullptr;
+    // The settings' texts as given, by setting name (applied through applySetting), and their options.
+    std::map<std::string, std::string> given_;
+    std::map<std::string, CLI::Option*> options_;
 };
 
 // Fails (std::runtime_error) unless `path` can be written as an image: a
