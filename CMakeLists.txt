@@ -75,7 +75,7 @@ set_target_properties(sdfmarch_image PROPERTIES EXPORT_NAME image VERSION ${PROJ
 target_compile_options(sdfmarch_image PRIVATE ${SDFMARCH_WARNINGS})
 target_link_libraries(sdfmarch_image PUBLIC sdfmarch PRIVATE PkgConfig::OIIO)
 
-add_executable(sdfmarch_cli src/cli/main.cpp src/cli/commands.cpp src/cli/options.cpp)
+add_executable(sdfmarch_cli src/cli/main.cpp src/cli/commands.cpp src/cli/options.cpp src/cli/scene_cmd.cpp)
 set_target_properties(sdfmarch_cli PROPERTIES OUTPUT_NAME sdfmarch)
 target_compile_options(sdfmarch_cli PRIVATE ${SDFMARCH_WARNINGS})
 target_link_libraries(sdfmarch_cli PRIVATE sdfmarch sdfmarch_image CLI11::CLI11)

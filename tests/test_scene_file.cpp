@@ -212,4 +212,256 @@ TEST(SceneFile, PacketRendersAgreeWithTreeWalkOracle) {
         }
 }
 
+// ---------------------------------------------------------------- bad input
+
+struct BadCase {
+    const char* name;
+    std::string json;
+    const char* where;     // "line:column" the message must name
+    const char* message;   // a part of the message
+};
+
+std::string wrap(const std::string& sceneNode, const std::string& extra = "") {
+    return "{\n  \"sdfmarch\": 1,\n" + extra + "  \"scene\": " + sceneNode + "\n}\n";
+}
+
+std::vector<BadCase> badCases() {
+    const std::string mats = "  \"materials\": {\"red\": {\"type\": \"solid\", \"color\": [1, 0, 0]}},\n";
+    return {
+        {"malformed_json", "{\n  \"sdfmarch\": 1,\n  \"scene\": {\"type\": \"sphere\" \"radius\": 1}\n}\n", "3:31",
+         "invalid JSON: syntax error"},
+        {"truncated", "{\n  \"sdfmarch\": 1,\n  \"scene\": {\"type\": \"sph", "3:23", "invalid JSON"},
+        {"empty_file", "", "1:1", "invalid JSON"},
+        {"duplicate_key", wrap("{\"type\": \"sphere\", \"radius\": 1, \"radius\": 2}"), "3:45", "duplicate key \"radius\""},
+        {"not_an_object", "[1, 2]", "1:1", "$: expected an object (a scene file), got an array"},
+        {"missing_version", "{\"scene\": {\"type\": \"sphere\", \"radius\": 1}}", "1:1", "missing \"sdfmarch\""},
+        {"wrong_version", "{\"sdfmarch\": 2, \"scene\": {\"type\": \"sphere\", \"radius\": 1}}", "1:14",
+         "sdfmarch: expected 1 (the only version of the format), got 2"},
+        {"missing_scene", "{\"sdfmarch\": 1}", "1:1", "missing \"scene\""},
+        {"unknown_top_field", "{\"sdfmarch\": 1, \"scenes\": {}}", "1:16", "unknown field \"scenes\" in the top level"},
+        {"unknown_node", wrap("{\"type\": \"spher\", \"radius\": 1}"), "3:21",
+         "scene.type: unknown node type \"spher\": expected one of sphere, box"},
+        {"unknown_field", wrap("{\"type\": \"sphere\", \"radius\": 1, \"radiu\": 2}"), "3:45",
+         "scene: unknown field \"radiu\" in a sphere node (expected: type, name, material, radius)"},
+        {"missing_field", wrap("{\"type\": \"torus\", \"major-radius\": 1}"), "3:12",
+         "scene: a torus node needs \"minor-radius\" (a number in (0, 1e+06])"},
+        {"wrong_type", wrap("{\"type\": \"sphere\", \"radius\": \"big\"}"), "3:41",
+         "scene.radius: expected a number in (0, 1e+06], got the string \"big\""},
+        {"out_of_range", wrap("{\"type\": \"sphere\", \"radius\": -1}"), "3:41",
+         "scene.radius: expected a number in (0, 1e+06], got -1"},
+        {"non_finite", wrap("{\"type\": \"sphere\", \"radius\": 1e999}"), "3:41", "scene.radius: expected a number in (0, 1e+06], got inf"},
+        {"vector_length", wrap("{\"type\": \"box\", \"half-size\": [1, 2]}"), "3:39",
+         "scene.half-size: expected an array of 3 numbers"},
+        {"vector_element", wrap("{\"type\": \"translate\", \"offset\": [0, null, 0], \"child\": {\"type\": \"sphere\", \"radius\": 1}}"),
+         "3:43", "scene.offset[1]: expected a number in [-1e6, 1e6], got null"},
+        {"deep_path", wrap("{\"type\": \"union\", \"children\": [{\"type\": \"sphere\", \"radius\": 1},\n    {\"type\": \"translate\", \"offset\": [0, 1, 0], \"child\": {\"type\": \"box\", \"half-size\": [1, 0, 1]}}]}"),
+         "4:88", "scene.children[1].child.half-size[1]: expected a number in (0, 1e+06], got 0"},
+        {"unknown_material", wrap("{\"type\": \"sphere\", \"radius\": 1, \"material\": \"gold\"}", mats), "4:48",
+         "scene.material: unknown material \"gold\": expected one of red"},
+        {"bad_material_type", wrap("{\"type\": \"sphere\", \"radius\": 1}", "  \"materials\": {\"m\": {\"type\": \"metal\"}},\n"), "3:30",
+         "materials.m.type: unknown material type \"metal\""},
+        {"empty_children", wrap("{\"type\": \"union\", \"children\": []}"), "3:41", "scene.children: expected an array of one or more nodes"},
+        {"bad_setting", wrap("{\"type\": \"sphere\", \"radius\": 1}", "  \"settings\": {\"max-steps\": 0},\n"), "3:30",
+         "settings.max-steps: invalid setting max-steps = 0: allowed integer [1, 100000]"},
+        {"unknown_setting", wrap("{\"type\": \"sphere\", \"radius\": 1}", "  \"settings\": {\"max-step\": 10},\n"), "3:17",
+         "settings: unknown setting \"max-step\""},
+        {"settings_together", wrap("{\"type\": \"sphere\", \"radius\": 1}", "  \"settings\": {\"tmin\": 50},\n"), "3:15",
+         "settings: invalid setting tmax"},
+        {"bad_camera", wrap("{\"type\": \"sphere\", \"radius\": 1}", "  \"camera\": {\"radius\": 5, \"pitch\": 90},\n"), "3:40",
+         "camera.pitch: expected a number in (-90, 90), got 90"},
+        {"round_box_radius", wrap("{\"type\": \"round-box\", \"half-size\": [1, 0.5, 1], \"radius\": 0.6}"), "3:67",
+         "scene.radius: expected a number in [0, 0.5], got 0.6"},
+        {"mirror_axes", wrap("{\"type\": \"mirror\", \"axes\": \"xw\", \"child\": {\"type\": \"sphere\", \"radius\": 1}}"), "3:37",
+         "scene.axes: expected each of x, y, z at most once"},
+    };
+}
+
+TEST(SceneFileErrors, EachNamesLineColumnPathAndExpectation) {
+    for (const BadCase& c : badCases()) {
+        SCOPED_TRACE(c.name);
+        try {
+            LoadedScene::fromString(c.json, "bad.json");
+            ADD_FAILURE() << c.name << ": loaded without an error";
+        } catch (const SceneError& e) {
+            const std::string what = e.what();
+            std::cout << "[ error    ] " << c.name << ": " << what << "\n";
+            EXPECT_EQ(what.rfind(std::string("bad.json:") + c.where + ": ", 0), 0u) << what;
+            EXPECT_NE(what.find(c.message), std::string::npos) << what;
+        }
+    }
+}
+
+std::string nested(int depth) {
+    std::string s = "{\"type\": \"sphere\", \"radius\": 1}";
+    for (int i = 0; i < depth; ++i) s = "{\"type\": \"translate\", \"offset\": [0, 0, 0], \"child\": " + s + "}";
+    return s;
+}
+
+TEST(SceneFileErrors, TooDeepOrTooLarge) {
+    EXPECT_NO_THROW(LoadedScene::fromString(wrap(nested(30)), "ok.json"));
+    try {
+        LoadedScene::fromString(wrap(nested(40)), "deep.json");
+        ADD_FAILURE() << "a 41-node-deep tree loaded";
+    } catch (const SceneError& e) {
+        EXPECT_NE(std::string(e.what()).find("the tree is deeper than 32 nodes"), std::string::npos) << e.what();
+        EXPECT_EQ(std::string(e.what()).rfind("deep.json:3:", 0), 0u) << e.what();
+    }
+    // JSON nesting alone (an array in an array ...) stops at the parser's depth limit.
+    std::string arrays(100000, '[');
+    try {
+        LoadedScene::fromString(arrays, "arrays.json");
+        ADD_FAILURE();
+    } catch (const SceneError& e) {
+        EXPECT_NE(std::string(e.what()).find("nesting deeper than 200"), std::string::npos) << e.what();
+    }
+    // More than 100,000 nodes.
+    std::string many = "{\"type\": \"union\", \"children\": [";
+    for (int i = 0; i < 100001; ++i) many += std::string(i ? "," : "") + "{\"type\": \"sphere\", \"radius\": 1}";
+    many += "]}";
+    try {
+        LoadedScene::fromString(wrap(many), "many.json");
+        ADD_FAILURE();
+    } catch (const SceneError& e) {
+        EXPECT_NE(std::string(e.what()).find("more than 100000 nodes"), std::string::npos) << e.what();
+    }
+    EXPECT_THROW(LoadedScene::fromFile("/nonexistent/scene.json"), SceneError);
+}
+
+// Mutations and truncations of the shipped files: only SceneError comes out
+// (no crash, hang or other exception; the sanitizer build runs this too), and
+// whatever loads also renders a tiny image on the tape.
+TEST(SceneFileFuzz, MutationsAndTruncationsGiveSceneErrorsOnly) {
+    const std::vector<std::string> files = {"hero.json", "grid.json", "rings.json"};
+    std::mt19937 rng(2026);
+    const char* tokens[] = {"{", "}", "[", "]", ",", ":", "\"", "0", "-1", "1e999", "null", "true", "\"type\"",
+                            "\"sphere\"", "\"children\"", "\"child\"", "\"material\"", "1e-45", "99999999", "\\u0000", "\xff"};
+    int loaded = 0, errors = 0;
+    RenderSettings s = small(8, 6);
+    for (const std::string& f : files) {
+        const std::string text = [&] {
+            std::ifstream in(kScenes + f, std::ios::binary);
+            std::stringstream ss;
+            ss << in.rdbuf();
+            return ss.str();
+        }();
+        for (int iter = 0; iter < 700; ++iter) {
+            std::string m = text;
+            const int kind = iter % 4;
+            std::uniform_int_distribution<std::size_t> pos(0, m.size() - 1);
+            if (kind == 0) {
+                m.resize(pos(rng));  // truncation
+            } else if (kind == 1) {
+                for (int k = 0; k < 3; ++k) m[pos(rng)] = char(rng() % 128);  // byte flips
+            } else if (kind == 2) {
+                m.insert(pos(rng), tokens[rng() % (sizeof tokens / sizeof *tokens)]);  // token insertion
+            } else {
+                const std::size_t a = pos(rng), len = rng() % 40;
+                m.erase(a, len);  // deletion
+            }
+            try {
+                const LoadedScene sc = LoadedScene::fromString(m, f);
+                ++loaded;
+                Framebuffer fb(s.width, s.height);
+                render(sc, sc.camera(), s, fb.target());
+            } catch (const SceneError&) {
+                ++errors;
+            } catch (const std::exception& e) {
+                ADD_FAILURE() << f << " mutation " << iter << ": not a SceneError: " << e.what();
+            }
+        }
+    }
+    std::cout << "[ fuzz     ] " << loaded << " mutants loaded and rendered, " << errors << " refused with SceneError\n";
+    EXPECT_GT(errors, 1000);
+    EXPECT_GT(loaded, 20);
+}
+
+// ---------------------------------------------------------------- builder
+
+TEST(SceneBuilder, BuildsTheHeroExactly) {
+    using SB = SceneBuilder;
+    SB b;
+    b.setName("hero");
+    b.setCamera(HeroScene::defaultCamera());
+    b.checker("ground", {0.30f, 0.30f, 0.30f}, {0.12f, 0.12f, 0.12f});
+    b.palette("blob", {0.5f, 0.5f, 0.5f}, {0.5f, 0.5f, 0.5f}, {1, 1, 1}, {0, 0.33f, 0.67f}, {0.25f, 0.6f, 0}, 0.35f);
+    b.stripes("torus", {0.40f, 0.12f, 0.06f}, {0.42f, 0.36f, 0.22f}, 14, {1, 1, 0});
+    b.solid("capsule", {0.06f, 0.16f, 0.40f});
+    const SceneNode root = SB::unionOf({
+        SB::plane().withMaterial("ground"),
+        SB::smoothUnion(0.3f, {SB::translate({0, 1, 0}, SB::sphere(1)),
+                               SB::translate({1.15f, 0.65f, 0.55f}, SB::roundBox({0.55f, 0.55f, 0.55f}, 0.1f))})
+            .withMaterial("blob"),
+        SB::translate({-2.1f, 0.3f, 0.9f}, SB::torus(0.75f, 0.3f)).withMaterial("torus"),
+        SB::capsule({2.2f, 0.35f, -1.6f}, {1.4f, 1.6f, -2.3f}, 0.35f).withMaterial("capsule"),
+    });
+    const LoadedScene built = b.build(root);
+    EXPECT_EQ(built.name(), "hero");
+    EXPECT_EQ(built.tapeListing(), LoadedScene::fromFile(kScenes + "hero.json").tapeListing());
+    for (Isa isa : kAllIsas) {
+        if (!cpuHasIsa(isa)) continue;
+        RenderSettings s = small(96, 54);
+        Framebuffer fa(s.width, s.height), fb(s.width, s.height);
+        renderBuiltin(SceneId::Hero, defaultCamera(SceneId::Hero), s, fa.target(), isaOpts(isa));
+        render(built, built.camera(), s, fb.target(), isaOpts(isa));
+        EXPECT_EQ(fa.rgba8, fb.rgba8) << isaName(isa);
+    }
+    // A bad value is the same SceneError a file gives.
+    EXPECT_THROW(b.build(SB::sphere(-1)), SceneError);
+    EXPECT_THROW(b.build(SB::sphere(1).withMaterial("nope")), SceneError);
+}
+
+// renderTile writes only its rectangle, with the same pixels as the whole frame.
+TEST(SceneFile, RenderTileMatchesTheFrame) {
+    const LoadedScene sc = LoadedScene::fromString(kEverything, "everything");
+    RenderSettings s = small(64, 40);
+    for (Isa isa : kAllIsas) {
+        if (!cpuHasIsa(isa)) continue;
+        Framebuffer whole(s.width, s.height), part(s.width, s.height);
+        render(sc, sc.camera(), s, whole.target(), isaOpts(isa));
+        std::fill(part.rgba8.begin(), part.rgba8.end(), uint8_t(7));
+        const Tile t{8, 4, 40, 28};
+        renderTile(sc, sc.camera(), s, t, part.target(), isaOpts(isa));
+        for (int y = 0; y < s.height; ++y)
+            for (int x = 0; x < s.width; ++x)
+                for (int c = 0; c < 4; ++c) {
+                    const std::size_t i = (std::size_t(y) * s.width + x) * 4 + c;
+                    const bool inside = x >= t.x0 && x < t.x1 && y >= t.y0 && y < t.y1;
+                    ASSERT_EQ(part.rgba8[i], inside ? whole.rgba8[i] : uint8_t(7)) << isaName(isa) << " " << x << "," << y;
+                }
+    }
+}
+
+TEST(SceneFile, SettingsAndCameraFromTheFile) {
+    const LoadedScene sc = LoadedScene::fromString(R"({"sdfmarch": 1, "name": "x",
+      "camera": {"eye": [1, 2, 3], "target": [0, 0.5, 0], "fov": 30},
+      "light": {"direction": [1, 1, 0], "strength": 3},
+      "settings": {"shadows": "hard", "stages": "diffuse,shadows", "max-steps": 77, "sky-col": [0.1, 0.2, 0.3], "view": "normals"},
+      "scene": {"type": "sphere", "radius": 1}})", "x.json");
+    EXPECT_EQ(sc.name(), "x");
+    EXPECT_TRUE(sc.hasCamera());
+    EXPECT_EQ(sc.camera().ro.y, 2.0f);
+    EXPECT_EQ(sc.camera().fov, 30.0f);
+    RenderSettings s;
+    sc.applySettings(s);
+    EXPECT_EQ(s.maxSteps, 77);
+    EXPECT_EQ(s.view, View::Normals);
+    EXPECT_EQ(s.stages.shadows, ShadowMode::Hard);  // stages before shadows, whatever the order in the file
+    EXPECT_TRUE(s.stages.diffuse);
+    EXPECT_FALSE(s.stages.ao);
+    EXPECT_EQ(s.lightDir.x, 1.0f);
+    EXPECT_EQ(s.sunStrength, 3.0f);
+    EXPECT_EQ(s.skyCol.z, 0.3f);
+    EXPECT_EQ(sc.nodeCount(), 1u);
+    EXPECT_EQ(sc.tapeLength(), 2u);  // the sphere and the end
+    const SceneBounds b = sc.bounds();
+    EXPECT_EQ(b.lo.x, -1.0f);
+    EXPECT_EQ(b.hi.y, 1.0f);
+    EXPECT_TRUE(b.finite());
+    const LoadedScene plain = LoadedScene::fromString(R"({"sdfmarch": 1, "scene": {"type": "plane"}})", "dir/flat.json");
+    EXPECT_EQ(plain.name(), "flat");
+    EXPECT_FALSE(plain.hasCamera());
+    EXPECT_FALSE(plain.bounds().finite());
+    EXPECT_EQ(plain.bounds().hi.y, 0.0f);  // below the plane y = 0
+}
+
 }  // namespace

@@ -14,6 +14,7 @@
 #include <cstring>
 
 #include "options.hpp"
+#include "scene_cmd.hpp"
 #include "sdfmarch/builtin.hpp"
 #include "sdfmarch/compare.hpp"
 #include "sdfmarch/image.hpp"
@@ -129,9 +130,9 @@ struct RenderCmd {
     bool noProgress = false;
 
     int run() {
-        const SceneId id = args.sceneId();
-        const RenderSettings s = args.resolveSettings();
-        const Camera cam = args.resolveCamera(builtinOrbit(id));
+        const SceneChoice scene = SceneChoice::resolve(args);
+        const RenderSettings s = scene.settings(args);
+        const Camera cam = args.resolveCamera(scene.orbit());
         RenderOptions opt = args.resolveOptions();
         checkOutputPath(out, "--out");
         if (!aov.empty()) {
@@ -144,11 +145,11 @@ struct RenderCmd {
         Framebuffer fb(s.width, s.height, !aov.empty(), false, s.aa);
         Progress progress(wantProgress(s, noProgress));
         opt.progress = progress.callback();
-        const RenderStats st = renderBuiltin(id, cam, s, fb.target(), opt);
+        const RenderStats st = scene.render(cam, s, fb.target(), opt);
         progress.finish();
         writeImage(out, fb);
         if (!aov.empty()) writeAovExr(aov, fb);
-        std::cout << summaryLine(sceneName(id), s, st) << std::endl;
+        std::cout << summaryLine(scene.name(), s, st) << std::endl;
         return kExitOk;
     }
 };
@@ -157,7 +158,7 @@ Command addRender(CLI::App& root) {
     auto cmd = std::make_shared<RenderCmd>();
     CLI::App* app = root.add_subcommand(
         "render",
-        "Render a built-in scene to an image file and print one summary line (time, throughput, field samples "
+        "Render a built-in scene (or a scene file, --scene-file) to an image file and print one summary line (time, throughput, field samples "
         "per pixel per stage). Everything is checked before rendering starts.");
     app->add_option("--out,-o", cmd->out, "output image; the format follows the extension (.png 8-bit, .exr float, ...)")
         ->required()
@@ -211,9 +212,9 @@ struct StagesCmd {
     }
 
     int run() {
-        const SceneId id = args.sceneId();
-        const RenderSettings base = args.resolveSettings();
-        const Camera cam = args.resolveCamera(builtinOrbit(id));
+        const SceneChoice scene = SceneChoice::resolve(args);
+        const RenderSettings base = scene.settings(args);
+        const Camera cam = args.resolveCamera(scene.orbit());
         const RenderOptions opt = args.resolveOptions();
         checkOutputPath(out, "--out");
         const std::vector<Cell> list = cells();
@@ -233,12 +234,12 @@ struct StagesCmd {
             s.view = list[i].view;
             s.stages = list[i].stages;
             Framebuffer cell(s.width, s.height, false, false, s.aa);
-            const RenderStats st = renderBuiltin(id, cam, s, cell.target(), opt);
+            const RenderStats st = scene.render(cam, s, cell.target(), opt);
             addSheetCell(total, seconds, st);
             placeCell(sheet, L, int(i), cell, list[i].label);
         }
         writeImage(out, sheet);
-        std::cout << "stages " << sceneName(id) << " " << list.size() << " cells " << base.width << "x" << base.height
+        std::cout << "stages " << scene.name() << " " << list.size() << " cells " << base.width << "x" << base.height
                   << " aa" << base.aa << " " << backendText(total) << ": " << fmt("%.3f", seconds) << " s, sheet "
                   << L.width() << "x" << L.height() << " -> " << out << std::endl;
         return kExitOk;
@@ -398,13 +399,13 @@ struct CompareCmd {
     }
 
     int run() {
-        const SceneId id = args.sceneId();
-        const RenderSettings s = args.resolveSettings();
-        const Camera cam = args.resolveCamera(builtinOrbit(id));
+        const SceneChoice scene = SceneChoice::resolve(args);
+        const RenderSettings s = scene.settings(args);
+        const Camera cam = args.resolveCamera(scene.orbit());
         const RenderOptions base = args.resolveOptions();
         const RenderOptions a = withIsa(base, isaA, "--isa-a"), b = withIsa(base, isaB, "--isa-b");
-        const CompareReport r = compareBuiltin(id, cam, s, a, b);
-        std::cout << sceneName(id) << " " << s.width << "x" << s.height << " aa" << s.aa << " view "
+        const CompareReport r = scene.compare(cam, s, a, b);
+        std::cout << scene.name() << " " << s.width << "x" << s.height << " aa" << s.aa << " view "
                   << viewName(s.view) << " stages " << stagesText(s.stages) << ": " << isaName(a.isa) << " ("
                   << lanesText(a.isa) << ") vs " << isaName(b.isa) << " (" << lanesText(b.isa) << ")\n"
                   << r.text() << std::endl;
@@ -451,7 +452,8 @@ Command addScenes(CLI::App& root) {
 
 std::vector<Command> addCommands(CLI::App& root) {
     root.footer(kExitText);
-    return {addRender(root), addStages(root), addMaterials(root), addInfo(root), addCompare(root), addScenes(root)};
+    return {addRender(root), addStages(root), addMaterials(root), addInfo(root), addCompare(root), addScenes(root),
+            addSceneCommand(root)};
 }
 
 }  // namespace sdfmarch::cli

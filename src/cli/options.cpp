@@ -122,6 +122,12 @@ void RenderArgs::add(CLI::App* app, unsigned groups, const std::vector<OrbitDefa
         app->add_option("--scene", scene, "built-in scene: hero, grid or rings (see `sdfmarch scenes`; default " + scene + ")")
             ->check(sceneValidator())
             ->group("Scene and look");
+    if (groups & kSceneOpt)
+        app->add_option("--scene-file", sceneFile,
+                        "render a scene file (docs/scene-format.md) instead of a built-in scene; its camera and "
+                        "settings apply unless options given here override them")
+            ->excludes("--scene")
+            ->group("Scene and look");
     // The enumerated settings, one option a row of enumSettings(); checked as they are parsed.
     for (const EnumSetting& e : enumSettings()) {
         if (!(groups & enumGroup(e))) continue;
@@ -225,8 +231,10 @@ SceneId RenderArgs::sceneId() const {
     return id;
 }
 
-RenderSettings RenderArgs::resolveSettings() const {
-    RenderSettings s = settings;
+RenderSettings RenderArgs::resolveSettings() const { return resolveSettings(settings); }
+
+RenderSettings RenderArgs::resolveSettings(const RenderSettings& base) const {
+    RenderSettings s = base;
     // Table order (numbers, then the enumerations in enumSettings() order), whatever the command line's order.
     for (const SettingName& n : settingNames()) {
         const auto o = options_.find(n.name);

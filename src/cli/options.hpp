@@ -61,8 +61,11 @@ public:
     void add(CLI::App* app, unsigned groups, const std::vector<OrbitDefaults>& cameras);
 
     SceneId sceneId() const;
+    std::string sceneFile;  // --scene-file (kSceneOpt): a scene file instead of a built-in scene
     // The parsed settings with view, stages, shadow mode and normals applied; validated.
     RenderSettings resolveSettings() const;
+    // The same over `base` (a scene file's settings over the command's defaults): the given options win.
+    RenderSettings resolveSettings(const RenderSettings& base) const;
     // The camera: orbit (or look-at with --look-from) around the default
     // target, each absent number taken from `d`; validated.
     Camera resolveCamera(const OrbitDefaults& d) const;

@@ -1,6 +1,7 @@
 #pragma once
 // Render settings by their command-line names and texts ("max-steps" "128",
-// "light-dir" "1,2,3", "stages" "all"), with the command line's checks.
+// "light-dir" "1,2,3", "stages" "all"): the scene loader's view of
+// applySetting (settings.hpp), which gives the command line's checks and messages.
 #include <string>
 
 #include "sdfmarch/settings.hpp"
