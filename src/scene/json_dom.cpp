@@ -181,15 +181,21 @@ struct DomBuilder {
         top->keyOffsets.push_back(at);
         return true;
     }
-    bool parse_error(std::size_t position, const std::string&, const nlohmann::detail::exception& ex) {
+    bool parse_error(std::size_t position, const std::string& lastToken, const nlohmann::detail::exception& ex) {
         std::string what = ex.what();
         // "[json.exception.parse_error.101] parse error at line 1, column 5: syntax error ..." -> "syntax error ..."
         const std::size_t col = what.find("column ");
-        const std::size_t colon = col == std::string::npos ? what.find(": ") : what.find(": ", col);
-        if (colon != std::string::npos) what = what.substr(colon + 2);
+        if (col != std::string::npos) {
+            const std::size_t colon = what.find(": ", col);
+            if (colon != std::string::npos) what = what.substr(colon + 2);
+        } else if (what.rfind("[json.exception", 0) == 0 && what.find("] ") != std::string::npos) {
+            what = what.substr(what.find("] ") + 2);
+        }
         error = what;
-        // nlohmann counts the characters read; the offending one is the last of them.
-        errorOffset = position > 0 ? position - 1 : 0;
+        // nlohmann counts the characters read; the offending token is the last of them: point at its start.
+        // (At the end of the input nlohmann counts the end as a character read.)
+        const std::size_t read = position < text.size() ? position : text.size();
+        errorOffset = read >= lastToken.size() ? read - lastToken.size() : 0;
         return false;
     }
 };
