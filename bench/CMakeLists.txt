@@ -32,3 +32,8 @@ if(SDFMARCH_BUILD_TESTS)
     set_tests_properties(bench_table PROPERTIES TIMEOUT 60 LABELS bench FIXTURES_REQUIRED bench_json)
   endif()
 endif()
+
+# One render, one thread, no image library: for callgrind A/B counts (see render_probe.cpp).
+add_executable(render_probe render_probe.cpp)
+target_link_libraries(render_probe PRIVATE sdfmarch)
+target_compile_options(render_probe PRIVATE ${SDFMARCH_WARNINGS})

@@ -154,7 +154,8 @@ struct Compiler {
             variant = 1;
         }
         in.t[0] = xf.c.x, in.t[1] = xf.c.y, in.t[2] = xf.c.z;
-        in.op = uint8_t(prim * 3 + variant);
+        const int join = comb == CSet + 1 ? JSet : (comb == CUnion ? JUnion : (comb == CUnion + 1 ? JUnionId : JOther));
+        in.op = primOpcode(prim, variant, join);
         emit(in);
     }
 
@@ -299,6 +300,8 @@ void compileTape(SceneProgram& prog) {
     for (TapeInstr& in : prog.distTape) {
         in.comb = uint8_t(in.comb & ~1u);
         in.id = 0;
+        if (in.op <= OpPrimLast && opcodeJoin(in.op) == JUnionId)
+            in.op = primOpcode(opcodePrim(in.op), opcodeVariant(in.op), JUnion);
     }
 }
 
@@ -335,8 +338,8 @@ std::string tapeText(const std::vector<TapeInstr>& tape) {
             return j;
         };
         if (in.op <= OpPrimLast) {
-            const int variant = in.op % 3;
-            s += primName(in.op / 3);
+            const int variant = opcodeVariant(in.op);
+            s += primName(opcodePrim(in.op));
             if (variant == 1) s += " at p - " + vec(in.t);
             if (variant == 2) s += " at affine(p - " + vec(in.t) + ") * " + num(in.post);
             s += joined() + " id " + num(in.id);

@@ -55,14 +55,21 @@ struct MaterialDef {
 
 // ---------------------------------------------------------------- the tape
 
-// Primitive opcodes: kind * 3 + how the point reaches it (0: as is, 1: minus
-// an offset, 2: an affine map with the distance scaled after).
+// Primitive opcodes: (kind * 3 + how the point reaches it) * 4 + how the
+// value joins the accumulator. The point: 0 as is, 1 minus an offset, 2 an
+// affine map with the distance scaled after. The join (TapeJoin): set (and
+// the id), union without ids, union with ids, or any other (by comb).
 enum TapePrim : uint8_t {
     TPlaneY, TPlane, TSphere, TBox, TRoundBox, TBoxFrame, TTorus, TCylinder, TCapsule, TCone, TOctahedron, TEllipsoid,
     TPrimCount
 };
+enum TapeJoin : uint8_t { JSet = 0, JUnion = 1, JUnionId = 2, JOther = 3 };
+inline uint8_t primOpcode(int prim, int variant, int join) { return uint8_t((prim * 3 + variant) * 4 + join); }
+inline int opcodePrim(int op) { return op / 12; }
+inline int opcodeVariant(int op) { return (op / 4) % 3; }
+inline int opcodeJoin(int op) { return op % 4; }
 enum TapeOp : uint8_t {
-    OpPrimLast = TPrimCount * 3 - 1,
+    OpPrimLast = TPrimCount * 12 - 1,
     OpPush,          // stack[slot] = (D, I)
     OpPop,           // (D, I) = comb(stack[slot], (D, I))
     OpScaleD,        // D *= k

@@ -18,7 +18,7 @@
 #if SDFMARCH_TAPE_INLINE
 #define SDFMARCH_TAPE_FN SDFMARCH_INLINE
 #else
-#define SDFMARCH_TAPE_FN __attribute__((noinline))
+#define SDFMARCH_TAPE_FN __attribute__((noinline, visibility("hidden")))
 #endif
 
 SDFMARCH_KERNEL_BEGIN
@@ -82,71 +82,138 @@ SDFMARCH_INLINE T primitive(int kind, const Vec3<T>& q, const float* a) {
     }
 }
 
-// Runs a tape on one packet of points; (d, id) is the field there.
-template <bool WithId, class T>
-SDFMARCH_TAPE_FN void run(const detail::TapeInstr* code, const Vec3<T>& p0, T& D, T& I) {
+// The point a primitive instruction sees: as is, minus an offset, or through an affine map.
+template <int V, class T>
+SDFMARCH_INLINE Vec3<T> primPoint(const Vec3<T>& P, const detail::TapeInstr* in) {
+    if constexpr (V == 0) return P;
+    else if constexpr (V == 1) return P - Vec3<T>(Float3{in->t[0], in->t[1], in->t[2]});
+    else return opTransform(P, in->m, Float3{in->t[0], in->t[1], in->t[2]});
+}
+
+// How a primitive's value joins the accumulator (detail::TapeJoin).
+template <bool WithId, int C, class T>
+SDFMARCH_INLINE void primJoin(T& D, T& I, const T& v, const detail::TapeInstr* in) {
     using namespace detail;
-    Vec3<T> P = p0;
-    T sd[kTapeStack], si[kTapeStack];
-    Vec3<T> sp[kTapeStack];
-    D = T(0.0f);
-    I = T(0.0f);
-    for (const TapeInstr* in = code;; ++in) {
-        T v;
-        switch (in->op) {
-#define SDFMARCH_TAPE_PRIM(K)                                                                       \
-    case K * 3 + 0: v = primitive<T>(K, P, in->a); break;                                          \
-    case K * 3 + 1: v = primitive<T>(K, P - Vec3<T>(Float3{in->t[0], in->t[1], in->t[2]}), in->a); break; \
-    case K * 3 + 2:                                                                                 \
-        v = primitive<T>(K, opTransform(P, in->m, Float3{in->t[0], in->t[1], in->t[2]}), in->a) * T(in->post); \
-        break;
-            SDFMARCH_TAPE_PRIM(TPlaneY)
-            SDFMARCH_TAPE_PRIM(TPlane)
-            SDFMARCH_TAPE_PRIM(TSphere)
-            SDFMARCH_TAPE_PRIM(TBox)
-            SDFMARCH_TAPE_PRIM(TRoundBox)
-            SDFMARCH_TAPE_PRIM(TBoxFrame)
-            SDFMARCH_TAPE_PRIM(TTorus)
-            SDFMARCH_TAPE_PRIM(TCylinder)
-            SDFMARCH_TAPE_PRIM(TCapsule)
-            SDFMARCH_TAPE_PRIM(TCone)
-            SDFMARCH_TAPE_PRIM(TOctahedron)
-            SDFMARCH_TAPE_PRIM(TEllipsoid)
-#undef SDFMARCH_TAPE_PRIM
-            case OpPush:
-                sd[in->slot] = D;
-                if (WithId) si[in->slot] = I;
-                continue;
-            case OpPop: {
-                T a = sd[in->slot], ai = WithId ? si[in->slot] : T(0.0f);
-                combine<WithId>(in->comb, a, ai, D, I, in->k);
-                D = a;
-                I = ai;
-                continue;
-            }
-            case OpScaleD: D = D * T(in->k); continue;
-            case OpRoundD: D = opRound(D, in->k); continue;
-            case OpOnionD: D = opOnion(D, in->k); continue;
-            case OpPointSave: sp[in->slot] = P; continue;
-            case OpPointRestore: P = sp[in->slot]; continue;
-            case OpPointTranslate: P = opTranslate(P, Float3{in->t[0], in->t[1], in->t[2]}); continue;
-            case OpPointAffine: P = opTransform(P, in->m, Float3{in->t[0], in->t[1], in->t[2]}); continue;
-            case OpPointMirror: P = opSymmetry(P, in->mask); continue;
-            case OpPointRep:
-                if (in->mask & 1) P.x = opRep(P.x, in->t[0]);
-                if (in->mask & 2) P.y = opRep(P.y, in->t[1]);
-                if (in->mask & 4) P.z = opRep(P.z, in->t[2]);
-                continue;
-            case OpPointRepLimited:
-                if (in->mask & 1) P.x = opRepLimited(P.x, in->t[0], in->a[0]);
-                if (in->mask & 2) P.y = opRepLimited(P.y, in->t[1], in->a[1]);
-                if (in->mask & 4) P.z = opRepLimited(P.z, in->t[2], in->a[2]);
-                continue;
-            default: return;  // OpEnd
+    if constexpr (C == JSet) {
+        D = v;
+        if (WithId) I = T(in->id);
+    } else if constexpr (C == JUnion) {
+        D = min(D, v);
+    } else if constexpr (C == JUnionId) {
+        if constexpr (WithId) {
+            const auto m = v < D;
+            D = select(m, v, D);
+            I = select(m, T(in->id), I);
+        } else {
+            D = min(D, v);
         }
+    } else {
         combine<WithId>(in->comb, D, I, v, T(in->id), in->k);
     }
 }
+
+// Runs a tape on one packet of points; (outD, outI) is the field there.
+// Direct-threaded: every handler ends in its own jump to the next
+// instruction's handler (a computed goto), so one dispatch is an add, a load
+// and an indirect jump, and the branch predictor sees each handler's
+// successor apart. A primitive and the way it joins the accumulator are one
+// opcode. The accumulator (D, I) and the point P live in registers; the
+// stacks are plain arrays that nothing initialises.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wpedantic"  // labels as values (GCC and clang)
+template <bool WithId, class T>
+SDFMARCH_TAPE_FN void run(const detail::TapeInstr* code, const Vec3<T>& p0, T& outD, T& outI) {
+    using namespace detail;
+    static_assert(std::is_trivially_default_constructible<T>::value, "lane type with a trivial default constructor");
+    Vec3<T> P = p0;
+    T D(0.0f), I(0.0f);
+    T sd[kTapeStack], si[kTapeStack], spx[kTapeStack], spy[kTapeStack], spz[kTapeStack];
+    const TapeInstr* in = code;
+#define SDFMARCH_TAPE_L(K, V, C) &&prim_##K##_##V##_##C
+#define SDFMARCH_TAPE_LK(K)                                                                                     \
+    SDFMARCH_TAPE_L(K, 0, 0), SDFMARCH_TAPE_L(K, 0, 1), SDFMARCH_TAPE_L(K, 0, 2), SDFMARCH_TAPE_L(K, 0, 3),      \
+        SDFMARCH_TAPE_L(K, 1, 0), SDFMARCH_TAPE_L(K, 1, 1), SDFMARCH_TAPE_L(K, 1, 2), SDFMARCH_TAPE_L(K, 1, 3),  \
+        SDFMARCH_TAPE_L(K, 2, 0), SDFMARCH_TAPE_L(K, 2, 1), SDFMARCH_TAPE_L(K, 2, 2), SDFMARCH_TAPE_L(K, 2, 3)
+    static const void* const handlers[] = {
+        SDFMARCH_TAPE_LK(0), SDFMARCH_TAPE_LK(1), SDFMARCH_TAPE_LK(2), SDFMARCH_TAPE_LK(3),
+        SDFMARCH_TAPE_LK(4), SDFMARCH_TAPE_LK(5), SDFMARCH_TAPE_LK(6), SDFMARCH_TAPE_LK(7),
+        SDFMARCH_TAPE_LK(8), SDFMARCH_TAPE_LK(9), SDFMARCH_TAPE_LK(10), SDFMARCH_TAPE_LK(11),
+        &&op_push, &&op_pop, &&op_scale, &&op_round, &&op_onion, &&op_psave, &&op_prestore, &&op_ptranslate,
+        &&op_paffine, &&op_pmirror, &&op_prep, &&op_preplimited, &&op_end};
+    static_assert(sizeof(handlers) / sizeof(handlers[0]) == OpEnd + 1, "one handler per opcode");
+#undef SDFMARCH_TAPE_LK
+#undef SDFMARCH_TAPE_L
+#define SDFMARCH_TAPE_NEXT() goto* handlers[(++in)->op]
+#define SDFMARCH_TAPE_H(K, V, C)                                                   \
+    prim_##K##_##V##_##C : {                                                      \
+        T v = primitive<T>(K, primPoint<V>(P, in), in->a);                         \
+        if constexpr (V == 2) v = v * T(in->post);                                 \
+        primJoin<WithId, C>(D, I, v, in);                                          \
+        SDFMARCH_TAPE_NEXT();                                                      \
+    }
+#define SDFMARCH_TAPE_HK(K)                                                                                     \
+    SDFMARCH_TAPE_H(K, 0, 0) SDFMARCH_TAPE_H(K, 0, 1) SDFMARCH_TAPE_H(K, 0, 2) SDFMARCH_TAPE_H(K, 0, 3)          \
+    SDFMARCH_TAPE_H(K, 1, 0) SDFMARCH_TAPE_H(K, 1, 1) SDFMARCH_TAPE_H(K, 1, 2) SDFMARCH_TAPE_H(K, 1, 3)          \
+    SDFMARCH_TAPE_H(K, 2, 0) SDFMARCH_TAPE_H(K, 2, 1) SDFMARCH_TAPE_H(K, 2, 2) SDFMARCH_TAPE_H(K, 2, 3)
+    goto* handlers[in->op];
+    SDFMARCH_TAPE_HK(0) SDFMARCH_TAPE_HK(1) SDFMARCH_TAPE_HK(2) SDFMARCH_TAPE_HK(3)
+    SDFMARCH_TAPE_HK(4) SDFMARCH_TAPE_HK(5) SDFMARCH_TAPE_HK(6) SDFMARCH_TAPE_HK(7)
+    SDFMARCH_TAPE_HK(8) SDFMARCH_TAPE_HK(9) SDFMARCH_TAPE_HK(10) SDFMARCH_TAPE_HK(11)
+#undef SDFMARCH_TAPE_HK
+#undef SDFMARCH_TAPE_H
+op_push:
+    sd[in->slot] = D;
+    if (WithId) si[in->slot] = I;
+    SDFMARCH_TAPE_NEXT();
+op_pop : {
+    T a = sd[in->slot], ai = WithId ? si[in->slot] : T(0.0f);
+    combine<WithId>(in->comb, a, ai, D, I, in->k);
+    D = a;
+    I = ai;
+    SDFMARCH_TAPE_NEXT();
+}
+op_scale:
+    D = D * T(in->k);
+    SDFMARCH_TAPE_NEXT();
+op_round:
+    D = opRound(D, in->k);
+    SDFMARCH_TAPE_NEXT();
+op_onion:
+    D = opOnion(D, in->k);
+    SDFMARCH_TAPE_NEXT();
+op_psave:
+    spx[in->slot] = P.x;
+    spy[in->slot] = P.y;
+    spz[in->slot] = P.z;
+    SDFMARCH_TAPE_NEXT();
+op_prestore:
+    P = Vec3<T>(spx[in->slot], spy[in->slot], spz[in->slot]);
+    SDFMARCH_TAPE_NEXT();
+op_ptranslate:
+    P = opTranslate(P, Float3{in->t[0], in->t[1], in->t[2]});
+    SDFMARCH_TAPE_NEXT();
+op_paffine:
+    P = opTransform(P, in->m, Float3{in->t[0], in->t[1], in->t[2]});
+    SDFMARCH_TAPE_NEXT();
+op_pmirror:
+    P = opSymmetry(P, in->mask);
+    SDFMARCH_TAPE_NEXT();
+op_prep:
+    if (in->mask & 1) P.x = opRep(P.x, in->t[0]);
+    if (in->mask & 2) P.y = opRep(P.y, in->t[1]);
+    if (in->mask & 4) P.z = opRep(P.z, in->t[2]);
+    SDFMARCH_TAPE_NEXT();
+op_preplimited:
+    if (in->mask & 1) P.x = opRepLimited(P.x, in->t[0], in->a[0]);
+    if (in->mask & 2) P.y = opRepLimited(P.y, in->t[1], in->a[1]);
+    if (in->mask & 4) P.z = opRepLimited(P.z, in->t[2], in->a[2]);
+    SDFMARCH_TAPE_NEXT();
+#undef SDFMARCH_TAPE_NEXT
+op_end:
+    outD = D;
+    outI = I;
+}
+#pragma GCC diagnostic pop
 
 template <class T>
 SDFMARCH_INLINE Vec3<T> material(const detail::MaterialDef& m, const Vec3<T>& p) {
