@@ -611,10 +611,13 @@ void registerAll() {
         }
 }
 
+#include "scene_file_bench.inc"
+
 void printUsage() {
     std::printf(
         "sdfmarch_bench: frame cost per backend, stage configuration, scene, resolution and thread count.\n"
         "  --smoke        tiny images and a minimal time: checks that every benchmark runs (ctest)\n"
+        "  --scene-file=F also time scene file F (scene_file/ cases; scenes/*.json always run)\n"
         "                 (also SDFMARCH_BENCH_SMOKE=1)\n"
         "  default        --benchmark_min_time=0.1 unless given; steadier runs:\n"
         "                 --benchmark_min_time=2 --benchmark_repetitions=5\n"
@@ -640,6 +643,10 @@ int main(int argc, char** argv) {
             g_smoke = true;
             continue;
         }
+        if (std::strncmp(argv[i], "--scene-file=", 13) == 0) {
+            g_sceneFiles.push_back(argv[i] + 13);
+            continue;
+        }
         if (std::strncmp(argv[i], "--benchmark_min_time", 20) == 0) hasMinTime = true;
         if (std::strcmp(argv[i], "--help") == 0 || std::strcmp(argv[i], "-h") == 0) help = true;
         args.push_back(argv[i]);
@@ -661,6 +668,7 @@ int main(int argc, char** argv) {
     if (benchmark::ReportUnrecognizedArguments(n, args.data())) return 1;
 
     registerAll();
+    registerSceneFiles();
     std::string backends;
     for (Isa i : availableIsas()) backends += std::string(backends.empty() ? "" : " ") + isaName(i);
     benchmark::AddCustomContext("cpu_model", cpuModel());

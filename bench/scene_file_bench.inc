@@ -1,0 +1,117 @@
+// Scene files against compiled scenes (issue 9), included by bench_main.cpp.
+//   scene_file/<file>/<isa>/<W>x<H>/threads:1   every stage; the compiled twin (if the
+//        file is one of scenes/{hero,grid,rings}.json) is timed in the same benchmark,
+//        alternating with the file: counters ns_per_px, compiled_ns_per_px, vs_compiled
+//   bare_tape/<file>/<isa>    the tape's map on the bare-field points of its compiled twin:
+//        samples_per_s, compiled_samples_per_s, vs_compiled (time ratio)
+// --scene-file=path adds scene_file/ cases for any file (no twin: no ratio).
+#include "sdfmarch/scene_file.hpp"
+
+namespace {
+
+std::vector<std::string> g_sceneFiles;  // --scene-file=...
+
+std::string sceneDir() { return std::string(SDFMARCH_SOURCE_DIR) + "/scenes/"; }
+
+// The built-in scene a shipped file reproduces, if any.
+bool twinOf(const std::string& path, SceneId& id) {
+    const std::size_t s = path.find_last_of('/');
+    std::string n = s == std::string::npos ? path : path.substr(s + 1);
+    if (n.size() > 5) n.resize(n.size() - 5);
+    return parseScene(n, id) && path.rfind(sceneDir(), 0) == 0;
+}
+
+std::string shortName(const std::string& path) {
+    const std::size_t s = path.find_last_of('/');
+    return s == std::string::npos ? path : path.substr(s + 1);
+}
+
+void BM_SceneFile(benchmark::State& st, std::string path, Isa isa) {
+    try {
+        const LoadedScene scene = LoadedScene::fromFile(path);
+        RenderSettings s;
+        scene.applySettings(s);
+        s.width = defaultSize().w;
+        s.height = defaultSize().h;
+        RenderOptions o;
+        o.isaAuto = false;
+        o.isa = isa;
+        o.threads = 1;
+        std::vector<uint8_t> rgba(std::size_t(s.width) * std::size_t(s.height) * 4);
+        RenderTarget t;
+        t.rgba8 = rgba.data();
+        SceneId twin;
+        const bool hasTwin = twinOf(path, twin);
+        Timing mine, compiled;
+        RenderStats last;
+        for (auto _ : st) {
+            const Clock::time_point a = Clock::now();
+            last = render(scene, scene.camera(), s, t, o);
+            const double dt = seconds(a, Clock::now());
+            st.SetIterationTime(dt);
+            mine.add(dt);
+            if (hasTwin) {  // alternate, so both see the same machine
+                const Clock::time_point b = Clock::now();
+                renderBuiltin(twin, defaultCamera(twin), s, t, o);
+                compiled.add(seconds(b, Clock::now()));
+            }
+        }
+        const double px = double(s.width) * double(s.height);
+        st.counters["ns_per_px"] = 1e9 * mine.mean() / px;
+        st.counters["steps_px"] = last.stepsPerPixel();
+        st.counters["samples_px"] = last.totalSamples() / px;
+        st.counters["tape_length"] = double(scene.tapeLength());
+        st.counters["primitives"] = double(scene.primitiveCount());
+        if (hasTwin) {
+            st.counters["compiled_ns_per_px"] = 1e9 * compiled.mean() / px;
+            st.counters["vs_compiled"] = mine.mean() / compiled.mean();
+        }
+    } catch (const std::exception& e) {
+        fail(st, "scene_file/" + path + ": " + e.what());
+    }
+}
+
+// The bare tape: map() of the file's tape on packets of points, as the bare field.
+void BM_BareTape(benchmark::State& st, std::string path, SceneId twin, Isa isa) {
+    try {
+        const LoadedScene scene = LoadedScene::fromFile(path);
+        const PointSet& p = pointsFor(twin);
+        const double compiledRate = bareFieldRate(twin, isa);
+        const std::size_t n = p.x.size();
+        std::vector<float> d(n), id(n);
+        const Timing mine = timeIterations(st, [&] {
+            sampleField(scene, isa, p.x.data(), p.y.data(), p.z.data(), n, d.data(), id.data());
+            benchmark::DoNotOptimize(d.data());
+        });
+        const double rate = double(n) / mine.mean();
+        st.counters["samples_per_s"] = rate;
+        st.counters["compiled_samples_per_s"] = compiledRate;
+        st.counters["vs_compiled"] = compiledRate / rate;
+    } catch (const std::exception& e) {
+        fail(st, "bare_tape/" + path + ": " + e.what());
+    }
+}
+
+void registerSceneFiles() {
+    std::vector<std::string> files = {sceneDir() + "hero.json", sceneDir() + "grid.json", sceneDir() + "rings.json",
+                                      sceneDir() + "field.json"};
+    for (const std::string& f : g_sceneFiles) files.push_back(f);
+    const Size size = defaultSize();
+    for (const std::string& f : files)
+        for (Isa i : availableIsas()) {
+            if (i == Isa::Scalar && f.find("field.json") != std::string::npos) continue;  // minutes a frame
+            const std::string name = "scene_file/" + shortName(f) + "/" + isaName(i) + "/" + std::to_string(size.w) +
+                                     "x" + std::to_string(size.h) + "/threads:1";
+            benchmark::RegisterBenchmark(name.c_str(), BM_SceneFile, f, i)->UseManualTime()->Unit(benchmark::kMillisecond);
+        }
+    for (const std::string& f : files) {
+        SceneId twin;
+        if (!twinOf(f, twin)) continue;
+        for (Isa i : availableIsas()) {
+            const std::string name = "bare_tape/" + shortName(f) + "/" + isaName(i);
+            benchmark::RegisterBenchmark(name.c_str(), BM_BareTape, f, twin, i)->UseManualTime()->Unit(benchmark::kMicrosecond);
+        }
+    }
+}
+
+}  // namespace
