@@ -17,13 +17,13 @@ struct MarchResult {
     unsigned steps = 0;
 };
 
-// Sphere tracing (section 4).
+// Sphere tracing (docs/renderer.md section 4.1).
 template <class Scene>
 MarchResult march(const Scene& scene, const FrameContext& ctx, const Vec3<float>& ro, const Vec3<float>& rd, float t0) {
     MarchResult r;
     float t = t0;
     for (int i = 0; i < ctx.s.maxSteps; ++i) {
-        Dist<float> h = scene.map(ro + rd * t);
+        Dist<float> h = sceneMap(scene, ro + rd * t);
         r.steps = unsigned(i + 1);
         if (h.d < ctx.s.surfEps * t) {
             r.hit = true;
@@ -50,7 +50,7 @@ MarchResult marchRelaxed(const Scene& scene, const FrameContext& ctx, const Vec3
     MarchResult r;
     float t = t0, prevD = 0.0f, stepLen = 0.0f, omega = ctx.s.relaxOmega;
     for (int i = 0; i < ctx.s.maxSteps; ++i) {
-        Dist<float> h = scene.map(ro + rd * t);
+        Dist<float> h = sceneMap(scene, ro + rd * t);
         r.steps = unsigned(i + 1);
         if (omega > 1.0f && (h.d < 0.0f || h.d + prevD < stepLen)) {
             t = t - stepLen + prevD;
@@ -75,7 +75,7 @@ MarchResult marchRelaxed(const Scene& scene, const FrameContext& ctx, const Vec3
     return r;
 }
 
-// Hard shadow (section 6): 0 when something blocks the light, else 1.
+// Hard shadow (docs/renderer.md section 6): 0 when something blocks the light, else 1.
 template <class Scene>
 float calcHardShadow(const Scene& scene, const FrameContext& ctx, const Vec3<float>& o, const Vec3<float>& lig,
                      unsigned& samples) {
@@ -90,7 +90,7 @@ float calcHardShadow(const Scene& scene, const FrameContext& ctx, const Vec3<flo
     return 1.0f;
 }
 
-// Soft shadow (section 6): the worst clearance-over-distance k*h/t along the way.
+// Soft shadow (docs/renderer.md section 6): the worst clearance-over-distance k*h/t along the way.
 template <class Scene>
 float calcSoftShadow(const Scene& scene, const FrameContext& ctx, const Vec3<float>& o, const Vec3<float>& lig,
                      unsigned& samples) {
@@ -140,7 +140,7 @@ SampleRecord renderSample(const Scene& scene, const FrameContext& ctx, int px, i
             n = surfaceNormal(scene, ctx, p);
             rec.samples[StageNormal] = unsigned(normalSamples(ctx));
         }
-        Vec3<float> alb = s.stages.materials ? scene.albedoAt(p, m.id)
+        Vec3<float> alb = s.stages.materials ? sceneAlbedo(scene, p, m.id)
                                              : (s.stages.lit() ? Vec3<float>(s.unlitAlbedo) : Vec3<float>(1, 1, 1));
         float sha = 1.0f, ao = 1.0f;
         if (ctx.needShadow) {

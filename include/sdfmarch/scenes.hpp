@@ -4,7 +4,7 @@
 //   template <class T> Vec3<T> albedoAt(const Vec3<T>& p, const T& id) const;
 // and optionally, for the stages that need no material (normals, shadows, AO),
 //   template <class T> T dist(const Vec3<T>& p) const;               // must equal map(p).d
-// instantiated for T = float by the scalar renderer and for xsimd batches by
+// instantiated for T = ScalarLane (scalar_lane.hpp) by the scalar renderer and for xsimd batches by
 // the packet renderer (see SDFMARCH_PACKET_SCENE in render.hpp).
 #include "sdfmarch/camera.hpp"
 #include "sdfmarch/materials.hpp"
@@ -12,7 +12,7 @@
 
 namespace sdfmarch {
 
-// Contract section 3: ground, blob (sphere smoothly welded to a rounded box), torus, capsule.
+// docs/renderer.md section 3.1: ground, blob (sphere smoothly welded to a rounded box), torus, capsule.
 struct HeroScene {
     static constexpr const char* name = "hero";
     static Camera defaultCamera();  // out of line: no ISA-specific copy of it can exist
