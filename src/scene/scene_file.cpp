@@ -10,7 +10,11 @@
 
 #include "loader.hpp"
 #include "settings_by_name.hpp"
+#include "sdfmarch/packet_scene_units.hpp"
 #include "tape_scene.hpp"
+
+// The tape scene's packet kernels are the library's own units (tape_*.cpp).
+SDFMARCH_PACKET_SCENE_UNITS(sdfmarch::detail::TapeScene)
 
 namespace sdfmarch {
 
@@ -105,10 +109,10 @@ void sampleField(const LoadedScene& scene, Isa isa, const float* x, const float*
     const detail::TapeScene ts(g);
     for (std::size_t i = 0; i < n; ++i) {
         const Vec3<float> p(x[i], y[i], z[i]);
-        const Dist<float> r = ts.map(p);
+        const Dist<float> r = sceneMap(ts, p);
         d[i] = r.d;
         id[i] = r.id;
-        if (dist) dist[i] = ts.dist(p);
+        if (dist) dist[i] = fieldDistance(ts, p);
     }
 }
 
@@ -124,7 +128,7 @@ void sampleAlbedo(const LoadedScene& scene, Isa isa, const float* x, const float
     }
     const detail::TapeScene ts(g);
     for (std::size_t i = 0; i < n; ++i) {
-        const Vec3<float> a = ts.albedoAt(Vec3<float>(x[i], y[i], z[i]), id[i]);
+        const Vec3<float> a = sceneAlbedo(ts, Vec3<float>(x[i], y[i], z[i]), id[i]);
         rgb[i * 3] = a.x;
         rgb[i * 3 + 1] = a.y;
         rgb[i * 3 + 2] = a.z;

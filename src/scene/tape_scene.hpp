@@ -243,10 +243,12 @@ struct TapeScene {
         : prog(&p), mapCode(p.tape.data()), distCode(p.distTape.data()), mats(p.materials.data()),
           matCount(int(p.materials.size())) {}
 
+    // The scalar renderer calls with T = ScalarLane (scalar_lane.hpp): the tree walk.
     template <class T>
     SDFMARCH_INLINE Dist<T> map(const Vec3<T>& p) const {
-        if constexpr (std::is_same<T, float>::value) {
-            return tape::walkMap(*prog, p);
+        if constexpr (std::is_same<T, ScalarLane>::value) {
+            const Dist<float> r = tape::walkMap(*prog, Vec3<float>(p.x.v, p.y.v, p.z.v));
+            return {T(r.d), T(r.id)};
         } else {
             Dist<T> r;
             tape::run<true>(mapCode, p, r.d, r.id);
@@ -255,8 +257,8 @@ struct TapeScene {
     }
     template <class T>
     SDFMARCH_INLINE T dist(const Vec3<T>& p) const {
-        if constexpr (std::is_same<T, float>::value) {
-            return tape::walkDist(*prog, p);
+        if constexpr (std::is_same<T, ScalarLane>::value) {
+            return T(tape::walkDist(*prog, Vec3<float>(p.x.v, p.y.v, p.z.v)));
         } else {
             T d, unused;
             tape::run<false>(distCode, p, d, unused);
