@@ -28,6 +28,7 @@
 
 #include "bare_field.hpp"
 #include "sdfmarch/builtin.hpp"
+#include "sdfmarch/scene_file.hpp"
 
 namespace {
 

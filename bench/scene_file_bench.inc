@@ -5,7 +5,7 @@
 //   bare_tape/<file>/<isa>    the tape's map on the bare-field points of its compiled twin:
 //        samples_per_s, compiled_samples_per_s, vs_compiled (time ratio)
 // --scene-file=path adds scene_file/ cases for any file (no twin: no ratio).
-#include "sdfmarch/scene_file.hpp"
+// (sdfmarch/scene_file.hpp is included at the top of bench_main.cpp)
 
 namespace {
 

@@ -13,6 +13,9 @@
 #include <string>
 #include <vector>
 
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include "sdfmarch/scene_file.hpp"
 #include "sdfmarch/sdfmarch.hpp"
 
@@ -470,6 +473,47 @@ TEST(SceneFile, SettingsAndCameraFromTheFile) {
     EXPECT_FALSE(plain.hasCamera());
     EXPECT_FALSE(plain.bounds().finite());
     EXPECT_EQ(plain.bounds().hi.y, 0.0f);  // below the plane y = 0
+}
+
+// ---------------------------------------------------------------- command line
+
+int runCli(const std::string& args, std::string& out) {
+    const std::string cmd = std::string(SDFMARCH_CLI_PATH) + " " + args + " 2>&1";
+    FILE* p = popen(cmd.c_str(), "r");
+    out.clear();
+    char buf[4096];
+    while (p && fgets(buf, sizeof buf, p)) out += buf;
+    const int status = p ? pclose(p) : -1;
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+TEST(SceneFileCli, RenderCheckAndErrors) {
+    const std::string tmp = std::string(SDFMARCH_TEST_TMPDIR) + "/scene_cli";
+    std::string out;
+    // A file renders the built-in's bytes; options override the file's settings.
+    ASSERT_EQ(runCli("render --scene-file " + kScenes + "hero.json --width 64 --height 36 --out " + tmp + "_a.png", out), 0) << out;
+    ASSERT_EQ(runCli("render --scene hero --width 64 --height 36 --out " + tmp + "_b.png", out), 0) << out;
+    EXPECT_EQ(readText(tmp + "_a.png"), readText(tmp + "_b.png"));
+    ASSERT_EQ(runCli("render --scene-file " + kScenes + "field.json --width 32 --height 18 --tmax 5 --out " + tmp + "_c.png", out), 0) << out;
+    EXPECT_NE(out.find("field 32x18"), std::string::npos) << out;
+    // scene check prints the figures.
+    ASSERT_EQ(runCli("scene check " + kScenes + "field.json", out), 0) << out;
+    EXPECT_NE(out.find("nodes 775 (299 primitives)"), std::string::npos) << out;
+    EXPECT_NE(out.find("tape length"), std::string::npos) << out;
+    // A bad file: exit 2, the message names file:line:column, nothing written.
+    {
+        std::ofstream bad(tmp + "_bad.json");
+        bad << "{\"sdfmarch\": 1,\n \"scene\": {\"type\": \"sphere\", \"radius\": 0}}\n";
+    }
+    std::remove((tmp + "_d.png").c_str());
+    EXPECT_EQ(runCli("render --scene-file " + tmp + "_bad.json --out " + tmp + "_d.png", out), 2) << out;
+    EXPECT_NE(out.find("_bad.json:2:40: scene.radius: expected a number in (0, 1000000], got 0"), std::string::npos) << out;
+    EXPECT_FALSE(std::ifstream(tmp + "_d.png").good());
+    EXPECT_EQ(runCli("scene check " + tmp + "_bad.json", out), 2) << out;
+    EXPECT_EQ(runCli("scene check " + tmp + "_missing.json", out), 2) << out;
+    EXPECT_NE(out.find("cannot open the scene file"), std::string::npos) << out;
+    EXPECT_EQ(runCli("compare --scene-file " + kScenes + "rings.json --width 48 --height 27", out), 0) << out;
+    EXPECT_EQ(runCli("render --scene hero --scene-file " + kScenes + "hero.json --out " + tmp + "_e.png", out), 2) << out;
 }
 
 }  // namespace
