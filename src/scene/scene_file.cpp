@@ -101,9 +101,9 @@ void sampleField(const LoadedScene& scene, Isa isa, const float* x, const float*
     const detail::SceneProgram& g = scene.program();
     needIsa(isa);
     switch (isa) {
-        case Isa::SSE4: return detail::tapeSampleSse4(g, x, y, z, n, d, id, dist);
-        case Isa::AVX2: return detail::tapeSampleAvx2(g, x, y, z, n, d, id, dist);
-        case Isa::AVX512: return detail::tapeSampleAvx512(g, x, y, z, n, d, id, dist);
+        case Isa::SSE4: return isa_sse4::tapeSample(g, x, y, z, n, d, id, dist);
+        case Isa::AVX2: return isa_avx2::tapeSample(g, x, y, z, n, d, id, dist);
+        case Isa::AVX512: return isa_avx512::tapeSample(g, x, y, z, n, d, id, dist);
         case Isa::Scalar: break;
     }
     const detail::TapeScene ts(g);
@@ -121,9 +121,9 @@ void sampleAlbedo(const LoadedScene& scene, Isa isa, const float* x, const float
     const detail::SceneProgram& g = scene.program();
     needIsa(isa);
     switch (isa) {
-        case Isa::SSE4: return detail::tapeAlbedoSse4(g, x, y, z, id, n, rgb);
-        case Isa::AVX2: return detail::tapeAlbedoAvx2(g, x, y, z, id, n, rgb);
-        case Isa::AVX512: return detail::tapeAlbedoAvx512(g, x, y, z, id, n, rgb);
+        case Isa::SSE4: return isa_sse4::tapeAlbedo(g, x, y, z, id, n, rgb);
+        case Isa::AVX2: return isa_avx2::tapeAlbedo(g, x, y, z, id, n, rgb);
+        case Isa::AVX512: return isa_avx512::tapeAlbedo(g, x, y, z, id, n, rgb);
         case Isa::Scalar: break;
     }
     const detail::TapeScene ts(g);

@@ -1,12 +1,13 @@
-// Included by each per-ISA unit (tape_sse4.cpp, ...), which defines
-// SDFMARCH_TAPE_SAMPLE_FN and SDFMARCH_TAPE_ALBEDO_FN: the tape scene's packet
+// Included by each per-ISA unit (tape_sse4.cpp, ...): the tape scene's packet
 // kernels and its field sampler, compiled with that unit's target flags.
 #include "sdfmarch/packet_renderer.hpp"
 #include "tape_scene.hpp"
 
 SDFMARCH_INSTANTIATE_PACKET(sdfmarch::detail::TapeScene)
 
-namespace sdfmarch::detail {
+SDFMARCH_KERNEL_BEGIN
+using detail::SceneProgram;
+using detail::TapeScene;
 
 namespace {
 using B = xsimd::batch<float, SDFMARCH_ARCH>;
@@ -25,7 +26,7 @@ void storePartial(const B& b, float* out, std::size_t i, std::size_t n) {
 }
 }  // namespace
 
-void SDFMARCH_TAPE_SAMPLE_FN(const SceneProgram& prog, const float* x, const float* y, const float* z, std::size_t n,
+void tapeSample(const SceneProgram& prog, const float* x, const float* y, const float* z, std::size_t n,
                              float* d, float* id, float* dist) {
     const TapeScene scene(prog);
     for (std::size_t i = 0; i < n; i += W) {
@@ -37,7 +38,7 @@ void SDFMARCH_TAPE_SAMPLE_FN(const SceneProgram& prog, const float* x, const flo
     }
 }
 
-void SDFMARCH_TAPE_ALBEDO_FN(const SceneProgram& prog, const float* x, const float* y, const float* z, const float* id,
+void tapeAlbedo(const SceneProgram& prog, const float* x, const float* y, const float* z, const float* id,
                              std::size_t n, float* rgb) {
     const TapeScene scene(prog);
     for (std::size_t i = 0; i < n; i += W) {
@@ -52,4 +53,4 @@ void SDFMARCH_TAPE_ALBEDO_FN(const SceneProgram& prog, const float* x, const flo
     }
 }
 
-}  // namespace sdfmarch::detail
+SDFMARCH_KERNEL_END

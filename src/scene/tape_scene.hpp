@@ -282,16 +282,18 @@ struct TapeScene {
 #include "sdfmarch/render.hpp"
 SDFMARCH_PACKET_SCENE(sdfmarch::detail::TapeScene)
 
-namespace sdfmarch::detail {
-// Field and albedo samples on packets, one function per ISA unit (tape_isa.inc).
-using TapeSampleFn = void (*)(const SceneProgram&, const float*, const float*, const float*, std::size_t, float*, float*,
-                              float*);
-using TapeAlbedoFn = void (*)(const SceneProgram&, const float*, const float*, const float*, const float*, std::size_t,
-                              float*);
-void tapeSampleSse4(const SceneProgram&, const float*, const float*, const float*, std::size_t, float*, float*, float*);
-void tapeSampleAvx2(const SceneProgram&, const float*, const float*, const float*, std::size_t, float*, float*, float*);
-void tapeSampleAvx512(const SceneProgram&, const float*, const float*, const float*, std::size_t, float*, float*, float*);
-void tapeAlbedoSse4(const SceneProgram&, const float*, const float*, const float*, const float*, std::size_t, float*);
-void tapeAlbedoAvx2(const SceneProgram&, const float*, const float*, const float*, const float*, std::size_t, float*);
-void tapeAlbedoAvx512(const SceneProgram&, const float*, const float*, const float*, const float*, std::size_t, float*);
-}  // namespace sdfmarch::detail
+// Field and albedo samples on packets, one pair per ISA unit (tape_isa.inc),
+// each in its ISA's namespace (the ISA-leak check names code by namespace).
+#define SDFMARCH_TAPE_SAMPLER_DECL(ns)                                                                          \
+    namespace sdfmarch {                                                                                        \
+    namespace ns {                                                                                              \
+    void tapeSample(const detail::SceneProgram&, const float*, const float*, const float*, std::size_t, float*,  \
+                    float*, float*);                                                                            \
+    void tapeAlbedo(const detail::SceneProgram&, const float*, const float*, const float*, const float*,         \
+                    std::size_t, float*);                                                                       \
+    }                                                                                                           \
+    }
+SDFMARCH_TAPE_SAMPLER_DECL(isa_sse4)
+SDFMARCH_TAPE_SAMPLER_DECL(isa_avx2)
+SDFMARCH_TAPE_SAMPLER_DECL(isa_avx512)
+#undef SDFMARCH_TAPE_SAMPLER_DECL
