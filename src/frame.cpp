@@ -1,5 +1,5 @@
 // Frame set-up, pixel output and the tile scheduler shared by every backend.
-#include "sdfmarch/frame.hpp"
+#include "sdfmarch/detail/frame.hpp"
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
@@ -13,10 +13,12 @@
 #include <string>
 #include <vector>
 
-#include "sdfmarch/pixel_out.hpp"
+#include "sdfmarch/detail/pixel_out.hpp"
 #include "sdfmarch/render.hpp"
 
 namespace sdfmarch {
+
+int32_t materialIdToInt(float id) { return materialIdInt(id); }
 
 const char* stageName(int stage) {
     static const char* names[StageCount] = {"primary", "normal", "shadow", "ao"};
@@ -38,6 +40,8 @@ void RenderStats::add(const RenderStats& o) {
         stage[i].laneSlots += o.stage[i].laneSlots;
     }
 }
+
+namespace detail {
 
 FrameContext makeFrameContext(const Camera& cam, const RenderSettings& s) {
     s.validate();
@@ -73,9 +77,14 @@ float* threadScratch(std::size_t floats) {
 
 uint8_t toByte(float c) { return toByte8(c); }
 
-namespace detail {
-
 Isa resolveIsa(const RenderOptions& opt, bool scenePacketKernels) {
+    // Enumerations set from code may hold any integer.
+    if (!opt.isaAuto && (int(opt.isa) < 0 || int(opt.isa) > int(Isa::AVX512)))
+        throw std::invalid_argument("invalid option isa = " + std::to_string(int(opt.isa)) +
+                                    " (not a named value): allowed one of scalar, sse4, avx2, avx512");
+    if (int(opt.packets) < 0 || int(opt.packets) > int(PacketMode::Stream))
+        throw std::invalid_argument("invalid option packets = " + std::to_string(int(opt.packets)) +
+                                    " (not a named value): allowed one of plain, stream");
     Isa isa = opt.isaAuto ? bestIsa() : opt.isa;
     if (!cpuHasIsa(isa))
         throw std::invalid_argument(std::string("ISA '") + isaName(isa) +

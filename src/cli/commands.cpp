@@ -18,6 +18,7 @@
 #include "sdfmarch/builtin.hpp"
 #include "sdfmarch/compare.hpp"
 #include "sdfmarch/image.hpp"
+#include "sdfmarch/memory.hpp"
 #include "sdfmarch/render.hpp"
 #include "sdfmarch/scenes.hpp"
 #include "sheet.hpp"
@@ -142,13 +143,24 @@ struct RenderCmd {
         const std::string note = args.shadowsNote();
         if (!note.empty()) std::cerr << note << "\n";
 
-        Framebuffer fb(s.width, s.height, !aov.empty(), false, s.aa);
+        // An 8-bit file needs no float colour (12 of 16 bytes a pixel without AOVs).
+        const bool floatFormat = formatHoldsFloat(out), floatColour = !aov.empty() || floatFormat;
+        // Refuse before rendering what cannot fit (with overcommit, the kernel
+        // would rather kill the process part way than fail an allocation).
+        const uint64_t fbBytes = framebufferBytes(s.width, s.height, !aov.empty(), false, s.aa, floatColour);
+        const uint64_t fileBytes = imageStagingBytes(s.width, s.height, floatFormat, !aov.empty());
+        checkMemoryFits(fbBytes + fileBytes,
+                        "a " + std::to_string(s.width) + "x" + std::to_string(s.height) + " render" +
+                            (aov.empty() ? "" : " with --aov"),
+                        "framebuffer " + bytesText(fbBytes) + ", file encoding " + bytesText(fileBytes));
+        Framebuffer fb(s.width, s.height, !aov.empty(), false, s.aa, floatColour);
         Progress progress(wantProgress(s, noProgress));
         opt.progress = progress.callback();
         const RenderStats st = scene.render(cam, s, fb.target(), opt);
         progress.finish();
-        writeImage(out, fb);
-        if (!aov.empty()) writeAovExr(aov, fb);
+        // Both files are written before either replaces an old one.
+        if (aov.empty()) writeImage(out, fb);
+        else writeImageAndAov(out, aov, fb);
         std::cout << summaryLine(scene.name(), s, st) << std::endl;
         return kExitOk;
     }

@@ -10,7 +10,7 @@
 
 #include "loader.hpp"
 #include "settings_by_name.hpp"
-#include "sdfmarch/packet_scene_units.hpp"
+#include "sdfmarch/detail/packet_scene_units.hpp"
 #include "tape_scene.hpp"
 
 // The tape scene's packet kernels are the library's own units (tape_*.cpp).

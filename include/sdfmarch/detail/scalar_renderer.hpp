@@ -4,11 +4,13 @@
 // control flow (the marching loops and their exits) is deliberately its own.
 #include <limits>
 
-#include "sdfmarch/kernels.hpp"
-#include "sdfmarch/pixel_out.hpp"
+#include "sdfmarch/detail/kernels.hpp"
+#include "sdfmarch/detail/pixel_out.hpp"
 
 SDFMARCH_KERNEL_BEGIN
 namespace scalar {
+using detail::FrameContext;
+using detail::PixelAccum;
 
 struct MarchResult {
     bool hit = false;
@@ -133,7 +135,7 @@ SampleRecord renderSample(const Scene& scene, const FrameContext& ctx, int px, i
         if (s.view == View::Beauty) col = applyGamma(ctx, col);
     } else {
         rec.t = m.t;
-        rec.id = int32_t(m.id);
+        rec.id = materialIdInt(m.id);
         Vec3<float> p = ro + rd * m.t;
         Vec3<float> n;
         if (ctx.needNormal) {
