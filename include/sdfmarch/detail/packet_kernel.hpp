@@ -6,6 +6,7 @@
 
 #include "sdfmarch/detail/lane_ops.hpp"  // xsimd first, as the kernels expect batches
 #include "sdfmarch/detail/kernels.hpp"
+#include "sdfmarch/detail/pixel_out.hpp"  // materialIdInt
 
 SDFMARCH_KERNEL_BEGIN
 namespace packet {
