@@ -14,6 +14,7 @@ set_source_files_properties(bare_field_avx512.cpp PROPERTIES COMPILE_OPTIONS "${
 set_source_files_properties(bare_field_scalar.cpp bare_field_sse4.cpp bare_field_avx2.cpp bare_field_avx512.cpp
   PROPERTIES OBJECT_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/bare_field_impl.inc")
 target_include_directories(sdfmarch_bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(sdfmarch_bench PRIVATE SDFMARCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(sdfmarch_bench PRIVATE sdfmarch benchmark::benchmark)
 target_compile_options(sdfmarch_bench PRIVATE ${SDFMARCH_WARNINGS})
 
@@ -32,3 +33,8 @@ if(SDFMARCH_BUILD_TESTS)
     set_tests_properties(bench_table PROPERTIES TIMEOUT 60 LABELS bench FIXTURES_REQUIRED bench_json)
   endif()
 endif()
+
+# One render, one thread, no image library: for callgrind A/B counts (see render_probe.cpp).
+add_executable(render_probe render_probe.cpp)
+target_link_libraries(render_probe PRIVATE sdfmarch)
+target_compile_options(render_probe PRIVATE ${SDFMARCH_WARNINGS})

@@ -17,13 +17,7 @@
 
 #include "../mpi/cluster.hpp"
 #include "commands.hpp"
-// Scene files (--scene-file, the `scenes` branch): used once they are in the tree.
-#if __has_include("scene_cmd.hpp")
 #include "scene_cmd.hpp"
-#define SDFMARCH_FRAMES_SCENE_FILES 1
-#else
-#define SDFMARCH_FRAMES_SCENE_FILES 0
-#endif
 #include "sdfmarch/builtin.hpp"
 #include "sdfmarch/image.hpp"
 
@@ -118,7 +112,6 @@ struct Setup {
 // `writer`: this rank writes the single frame's files (rank 0); every rank writes an animation's frames.
 Setup makeSetup(const RenderArgs& args, const FrameArgs& fa, const std::string& out, const std::string& aov, bool writer) {
     Setup su;
-#if SDFMARCH_FRAMES_SCENE_FILES
     // Every rank loads the file itself: a rank that cannot is named by rank 0.
     const SceneChoice scene = SceneChoice::resolve(args);
     su.sceneName = scene.name();
@@ -133,14 +126,6 @@ Setup makeSetup(const RenderArgs& args, const FrameArgs& fa, const std::string& 
         su.renderTile = [id](const Camera& cam, const RenderSettings& s, const Tile& t, const RenderTarget& target,
                              const RenderOptions& o) { return renderBuiltinTile(id, cam, s, t, target, o); };
     }
-#else
-    const SceneId id = args.sceneId();
-    su.sceneName = sceneName(id);
-    su.renderTile = [id](const Camera& cam, const RenderSettings& s, const Tile& t, const RenderTarget& target,
-                         const RenderOptions& o) { return renderBuiltinTile(id, cam, s, t, target, o); };
-    const OrbitDefaults d = builtinOrbit(id);
-    su.s = args.resolveSettings();
-#endif
     su.opt = args.resolveOptions();
     su.out = out;
     su.aov = aov;

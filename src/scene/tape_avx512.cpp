@@ -1,0 +1,2 @@
+// Built with the avx512 target flags (see CMakeLists.txt): the tape scene's packet kernels.
+#include "tape_isa.inc"

@@ -1,0 +1,299 @@
+#pragma once
+// The scene type a loaded scene renders as. For T = float (the scalar
+// oracle) map, dist and albedoAt walk the node tree (tree_walk.cpp, plain
+// recursion); for packets they run the tape: one dispatch per instruction
+// serves every lane. Included by the library's base unit and by the per-ISA
+// units (tape_*.cpp), so the kernel code lands in each ISA's own namespace.
+#include <type_traits>
+
+#include "program.hpp"
+#include "sdfmarch/materials.hpp"
+#include "sdfmarch/sdf.hpp"
+
+// Whether the tape interpreter is inlined into every field call of the
+// renderer (see config.hpp) or called out of line. Measured in docs/scene-format.md.
+#ifndef SDFMARCH_TAPE_INLINE
+#define SDFMARCH_TAPE_INLINE 0
+#endif
+#if SDFMARCH_TAPE_INLINE
+#define SDFMARCH_TAPE_FN SDFMARCH_INLINE
+#else
+#define SDFMARCH_TAPE_FN __attribute__((noinline, visibility("hidden")))
+#endif
+
+SDFMARCH_KERNEL_BEGIN
+namespace tape {
+
+// The tree walk (defined once, in the base unit).
+Dist<float> walkMap(const detail::SceneProgram& prog, const Vec3<float>& p);
+float walkDist(const detail::SceneProgram& prog, const Vec3<float>& p);
+
+// acc (d, id) = comb(acc, (v, vid)).
+template <bool WithId, class T>
+SDFMARCH_INLINE void combine(uint8_t comb, T& d, T& id, const T& v, const T& vid, float k) {
+    using namespace detail;
+    if (!WithId) comb = uint8_t(comb & ~1u);
+    switch (comb) {
+        case CSet: d = v; break;
+        case CSet + 1: d = v; id = vid; break;
+        case CUnion: d = min(d, v); break;
+        case CUnion + 1: { const auto m = v < d; d = select(m, v, d); id = select(m, vid, id); } break;
+        case CInter: d = max(d, v); break;
+        case CInter + 1: { const auto m = v > d; d = select(m, v, d); id = select(m, vid, id); } break;
+        case CSub: d = opSubtraction(d, v); break;
+        case CSub + 1: { const T nv = -v; const auto m = nv > d; d = select(m, nv, d); id = select(m, vid, id); } break;
+        case CSUnion: d = smin(d, v, k); break;
+        case CSUnion + 1: { id = select(v < d, vid, id); d = smin(d, v, k); } break;
+        case CSInter: d = smax(d, v, k); break;
+        case CSInter + 1: { id = select(v > d, vid, id); d = smax(d, v, k); } break;
+        case CSSub: d = opSmoothSubtraction(d, v, k); break;
+        case CSSub + 1: { id = select(-v > d, vid, id); d = opSmoothSubtraction(d, v, k); } break;
+        default: break;
+    }
+}
+
+// The capsule with its constant vector and length folded (the same
+// operations as sdCapsule, so the same bits).
+template <class T>
+SDFMARCH_INLINE T capsule(const Vec3<T>& p, const float* a) {
+    const Vec3<T> pa = p - Vec3<T>(Float3{a[0], a[1], a[2]});
+    const Vec3<T> ba(Float3{a[3], a[4], a[5]});
+    const T h = clamp01(dot(pa, ba) / T(a[6]));
+    return length(pa - ba * h) - T(a[7]);
+}
+
+template <class T>
+SDFMARCH_INLINE T primitive(int kind, const Vec3<T>& q, const float* a) {
+    using namespace detail;
+    switch (kind) {
+        case TPlaneY: return q.y;
+        case TPlane: return sdPlane(q, Float3{a[0], a[1], a[2]}, a[3]);
+        case TSphere: return sdSphere(q, a[0]);
+        case TBox: return sdBox(q, Float3{a[0], a[1], a[2]});
+        case TRoundBox: return sdRoundBox(q, Float3{a[0], a[1], a[2]}, a[3]);
+        case TBoxFrame: return sdBoxFrame(q, Float3{a[0], a[1], a[2]}, a[3]);
+        case TTorus: return sdTorusY(q, a[0], a[1]);
+        case TCylinder: return sdCappedCylinderY(q, a[0], a[1]);
+        case TCapsule: return capsule(q, a);
+        case TCone: return sdCappedConeY(q, a[0], a[1], a[2]);
+        case TOctahedron: return sdOctahedron(q, a[0]);
+        case TEllipsoid: return sdEllipsoid(q, Float3{a[0], a[1], a[2]});
+        default: return T(0.0f);
+    }
+}
+
+// The point a primitive instruction sees: as is, minus an offset, or through an affine map.
+template <int V, class T>
+SDFMARCH_INLINE Vec3<T> primPoint(const Vec3<T>& P, const detail::TapeInstr* in) {
+    if constexpr (V == 0) return P;
+    else if constexpr (V == 1) return P - Vec3<T>(Float3{in->t[0], in->t[1], in->t[2]});
+    else return opTransform(P, in->m, Float3{in->t[0], in->t[1], in->t[2]});
+}
+
+// How a primitive's value joins the accumulator (detail::TapeJoin).
+template <bool WithId, int C, class T>
+SDFMARCH_INLINE void primJoin(T& D, T& I, const T& v, const detail::TapeInstr* in) {
+    using namespace detail;
+    if constexpr (C == JSet) {
+        D = v;
+        if (WithId) I = T(in->id);
+    } else if constexpr (C == JUnion) {
+        D = min(D, v);
+    } else if constexpr (C == JUnionId) {
+        if constexpr (WithId) {
+            const auto m = v < D;
+            D = select(m, v, D);
+            I = select(m, T(in->id), I);
+        } else {
+            D = min(D, v);
+        }
+    } else {
+        combine<WithId>(in->comb, D, I, v, T(in->id), in->k);
+    }
+}
+
+// Runs a tape on one packet of points; (outD, outI) is the field there.
+// Direct-threaded: every handler ends in its own jump to the next
+// instruction's handler (a computed goto), so one dispatch is an add, a load
+// and an indirect jump, and the branch predictor sees each handler's
+// successor apart. A primitive and the way it joins the accumulator are one
+// opcode. The accumulator (D, I) and the point P live in registers; the
+// stacks are plain arrays that nothing initialises.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wpedantic"  // labels as values (GCC and clang)
+template <bool WithId, class T>
+SDFMARCH_TAPE_FN void run(const detail::TapeInstr* code, const Vec3<T>& p0, T& outD, T& outI) {
+    using namespace detail;
+    static_assert(std::is_trivially_default_constructible<T>::value, "lane type with a trivial default constructor");
+    Vec3<T> P = p0;
+    T D(0.0f), I(0.0f);
+    T sd[kTapeStack], si[kTapeStack], spx[kTapeStack], spy[kTapeStack], spz[kTapeStack];
+    const TapeInstr* in = code;
+#define SDFMARCH_TAPE_L(K, V, C) &&prim_##K##_##V##_##C
+#define SDFMARCH_TAPE_LK(K)                                                                                     \
+    SDFMARCH_TAPE_L(K, 0, 0), SDFMARCH_TAPE_L(K, 0, 1), SDFMARCH_TAPE_L(K, 0, 2), SDFMARCH_TAPE_L(K, 0, 3),      \
+        SDFMARCH_TAPE_L(K, 1, 0), SDFMARCH_TAPE_L(K, 1, 1), SDFMARCH_TAPE_L(K, 1, 2), SDFMARCH_TAPE_L(K, 1, 3),  \
+        SDFMARCH_TAPE_L(K, 2, 0), SDFMARCH_TAPE_L(K, 2, 1), SDFMARCH_TAPE_L(K, 2, 2), SDFMARCH_TAPE_L(K, 2, 3)
+    static const void* const handlers[] = {
+        SDFMARCH_TAPE_LK(0), SDFMARCH_TAPE_LK(1), SDFMARCH_TAPE_LK(2), SDFMARCH_TAPE_LK(3),
+        SDFMARCH_TAPE_LK(4), SDFMARCH_TAPE_LK(5), SDFMARCH_TAPE_LK(6), SDFMARCH_TAPE_LK(7),
+        SDFMARCH_TAPE_LK(8), SDFMARCH_TAPE_LK(9), SDFMARCH_TAPE_LK(10), SDFMARCH_TAPE_LK(11),
+        &&op_push, &&op_pop, &&op_scale, &&op_round, &&op_onion, &&op_psave, &&op_prestore, &&op_ptranslate,
+        &&op_paffine, &&op_pmirror, &&op_prep, &&op_preplimited, &&op_end};
+    static_assert(sizeof(handlers) / sizeof(handlers[0]) == OpEnd + 1, "one handler per opcode");
+#undef SDFMARCH_TAPE_LK
+#undef SDFMARCH_TAPE_L
+#define SDFMARCH_TAPE_NEXT() goto* handlers[(++in)->op]
+#define SDFMARCH_TAPE_H(K, V, C)                                                   \
+    prim_##K##_##V##_##C : {                                                      \
+        T v = primitive<T>(K, primPoint<V>(P, in), in->a);                         \
+        if constexpr (V == 2) v = v * T(in->post);                                 \
+        primJoin<WithId, C>(D, I, v, in);                                          \
+        SDFMARCH_TAPE_NEXT();                                                      \
+    }
+#define SDFMARCH_TAPE_HK(K)                                                                                     \
+    SDFMARCH_TAPE_H(K, 0, 0) SDFMARCH_TAPE_H(K, 0, 1) SDFMARCH_TAPE_H(K, 0, 2) SDFMARCH_TAPE_H(K, 0, 3)          \
+    SDFMARCH_TAPE_H(K, 1, 0) SDFMARCH_TAPE_H(K, 1, 1) SDFMARCH_TAPE_H(K, 1, 2) SDFMARCH_TAPE_H(K, 1, 3)          \
+    SDFMARCH_TAPE_H(K, 2, 0) SDFMARCH_TAPE_H(K, 2, 1) SDFMARCH_TAPE_H(K, 2, 2) SDFMARCH_TAPE_H(K, 2, 3)
+    goto* handlers[in->op];
+    SDFMARCH_TAPE_HK(0) SDFMARCH_TAPE_HK(1) SDFMARCH_TAPE_HK(2) SDFMARCH_TAPE_HK(3)
+    SDFMARCH_TAPE_HK(4) SDFMARCH_TAPE_HK(5) SDFMARCH_TAPE_HK(6) SDFMARCH_TAPE_HK(7)
+    SDFMARCH_TAPE_HK(8) SDFMARCH_TAPE_HK(9) SDFMARCH_TAPE_HK(10) SDFMARCH_TAPE_HK(11)
+#undef SDFMARCH_TAPE_HK
+#undef SDFMARCH_TAPE_H
+op_push:
+    sd[in->slot] = D;
+    if (WithId) si[in->slot] = I;
+    SDFMARCH_TAPE_NEXT();
+op_pop : {
+    T a = sd[in->slot], ai = WithId ? si[in->slot] : T(0.0f);
+    combine<WithId>(in->comb, a, ai, D, I, in->k);
+    D = a;
+    I = ai;
+    SDFMARCH_TAPE_NEXT();
+}
+op_scale:
+    D = D * T(in->k);
+    SDFMARCH_TAPE_NEXT();
+op_round:
+    D = opRound(D, in->k);
+    SDFMARCH_TAPE_NEXT();
+op_onion:
+    D = opOnion(D, in->k);
+    SDFMARCH_TAPE_NEXT();
+op_psave:
+    spx[in->slot] = P.x;
+    spy[in->slot] = P.y;
+    spz[in->slot] = P.z;
+    SDFMARCH_TAPE_NEXT();
+op_prestore:
+    P = Vec3<T>(spx[in->slot], spy[in->slot], spz[in->slot]);
+    SDFMARCH_TAPE_NEXT();
+op_ptranslate:
+    P = opTranslate(P, Float3{in->t[0], in->t[1], in->t[2]});
+    SDFMARCH_TAPE_NEXT();
+op_paffine:
+    P = opTransform(P, in->m, Float3{in->t[0], in->t[1], in->t[2]});
+    SDFMARCH_TAPE_NEXT();
+op_pmirror:
+    P = opSymmetry(P, in->mask);
+    SDFMARCH_TAPE_NEXT();
+op_prep:
+    if (in->mask & 1) P.x = opRep(P.x, in->t[0]);
+    if (in->mask & 2) P.y = opRep(P.y, in->t[1]);
+    if (in->mask & 4) P.z = opRep(P.z, in->t[2]);
+    SDFMARCH_TAPE_NEXT();
+op_preplimited:
+    if (in->mask & 1) P.x = opRepLimited(P.x, in->t[0], in->a[0]);
+    if (in->mask & 2) P.y = opRepLimited(P.y, in->t[1], in->a[1]);
+    if (in->mask & 4) P.z = opRepLimited(P.z, in->t[2], in->a[2]);
+    SDFMARCH_TAPE_NEXT();
+#undef SDFMARCH_TAPE_NEXT
+op_end:
+    outD = D;
+    outI = I;
+}
+#pragma GCC diagnostic pop
+
+template <class T>
+SDFMARCH_INLINE Vec3<T> material(const detail::MaterialDef& m, const Vec3<T>& p) {
+    using detail::MaterialType;
+    switch (m.type) {
+        case MaterialType::Solid: return solidAlbedo(p, m.a);
+        case MaterialType::Checker: return checkerAlbedo(p, m.a, m.b, m.scale);
+        case MaterialType::Stripes: return stripesAlbedo(p, m.a, m.b, m.freq, m.dir);
+        case MaterialType::Palette: return paletteAlbedo(p, m.a, m.b, m.c, m.d, m.dir, m.gain);
+    }
+    return Vec3<T>();
+}
+
+}  // namespace tape
+SDFMARCH_KERNEL_END
+
+namespace sdfmarch::detail {
+
+struct TapeScene {
+    const SceneProgram* prog = nullptr;
+    const TapeInstr* mapCode = nullptr;
+    const TapeInstr* distCode = nullptr;
+    const MaterialDef* mats = nullptr;
+    int matCount = 0;
+
+    explicit TapeScene(const SceneProgram& p)
+        : prog(&p), mapCode(p.tape.data()), distCode(p.distTape.data()), mats(p.materials.data()),
+          matCount(int(p.materials.size())) {}
+
+    // The scalar renderer calls with T = ScalarLane (scalar_lane.hpp): the tree walk.
+    template <class T>
+    SDFMARCH_INLINE Dist<T> map(const Vec3<T>& p) const {
+        if constexpr (std::is_same<T, ScalarLane>::value) {
+            const Dist<float> r = tape::walkMap(*prog, Vec3<float>(p.x.v, p.y.v, p.z.v));
+            return {T(r.d), T(r.id)};
+        } else {
+            Dist<T> r;
+            tape::run<true>(mapCode, p, r.d, r.id);
+            return r;
+        }
+    }
+    template <class T>
+    SDFMARCH_INLINE T dist(const Vec3<T>& p) const {
+        if constexpr (std::is_same<T, ScalarLane>::value) {
+            return T(tape::walkDist(*prog, Vec3<float>(p.x.v, p.y.v, p.z.v)));
+        } else {
+            T d, unused;
+            tape::run<false>(distCode, p, d, unused);
+            return d;
+        }
+    }
+    // Materials only where some lane wears them.
+    template <class T>
+    SDFMARCH_INLINE Vec3<T> albedoAt(const Vec3<T>& p, const T& id) const {
+        Vec3<T> a;
+        for (int i = 0; i < matCount; ++i) {
+            const MaterialDef& m = mats[i];
+            blendWhere(a, id == T(float(m.id)), [&] { return tape::material(m, p); });
+        }
+        return a;
+    }
+};
+
+}  // namespace sdfmarch::detail
+
+#include "sdfmarch/render.hpp"
+SDFMARCH_PACKET_SCENE(sdfmarch::detail::TapeScene)
+
+// Field and albedo samples on packets, one pair per ISA unit (tape_isa.inc),
+// each in its ISA's namespace (the ISA-leak check names code by namespace).
+#define SDFMARCH_TAPE_SAMPLER_DECL(ns)                                                                          \
+    namespace sdfmarch {                                                                                        \
+    namespace ns {                                                                                              \
+    void tapeSample(const detail::SceneProgram&, const float*, const float*, const float*, std::size_t, float*,  \
+                    float*, float*);                                                                            \
+    void tapeAlbedo(const detail::SceneProgram&, const float*, const float*, const float*, const float*,         \
+                    std::size_t, float*);                                                                       \
+    }                                                                                                           \
+    }
+SDFMARCH_TAPE_SAMPLER_DECL(isa_sse4)
+SDFMARCH_TAPE_SAMPLER_DECL(isa_avx2)
+SDFMARCH_TAPE_SAMPLER_DECL(isa_avx512)
+#undef SDFMARCH_TAPE_SAMPLER_DECL
