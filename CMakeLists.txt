@@ -98,6 +98,7 @@ if(MPI_CXX_FOUND)
 else()
   message(STATUS "sdfmarch: no MPI: render --frames runs on one process")
 endif()
+include(src/viewer/viewer.cmake)  # `sdfmarch view` (SDL2 optional)
 
 # The installed CLI finds the installed library wherever the prefix is (CMake drops the build RPATH).
 set_target_properties(sdfmarch_cli PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")

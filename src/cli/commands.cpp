@@ -23,6 +23,7 @@
 #include "sdfmarch/render.hpp"
 #include "sdfmarch/scenes.hpp"
 #include "sheet.hpp"
+#include "view.hpp"
 
 namespace sdfmarch::cli {
 
@@ -469,7 +470,7 @@ Command addScenes(CLI::App& root) {
 std::vector<Command> addCommands(CLI::App& root) {
     root.footer(kExitText);
     return {addRender(root), addStages(root), addMaterials(root), addInfo(root), addCompare(root), addScenes(root),
-            addSceneCommand(root)};
+            addSceneCommand(root), addView(root)};
 }
 
 }  // namespace sdfmarch::cli

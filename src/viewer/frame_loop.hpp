@@ -1,0 +1,71 @@
+#pragma once
+// The viewer's frame loop without a window: one frame rendered from a
+// snapshot of the state, and a worker thread that renders the newest request
+// while the event thread goes on taking input (it never waits for a frame).
+#include <condition_variable>
+#include <cstdint>
+#include <functional>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "scene_source.hpp"
+#include "view_state.hpp"
+
+namespace sdfmarch::viewer {
+
+struct FrameRequest {
+    uint64_t serial = 0;  // the state's version: a frame is current when its serial is the newest
+    ViewState state;      // settings.width/height: the full (window) size
+    SceneSource scene;
+    int scale = 1;        // 1: full resolution; n: 1/n of the width and height (while moving)
+};
+
+struct Frame {
+    uint64_t serial = 0;
+    int scale = 1;
+    int width = 0, height = 0;  // the rendered size (the full size divided by scale, at least 1)
+    std::vector<uint8_t> rgba;  // width * height * 4
+    RenderStats stats;
+    double ms = 0;              // wall time of the render call
+    ViewState state;
+    SceneSource scene;
+    std::string error;          // non-empty when the render threw (rgba is then untouched)
+    bool full() const { return scale == 1 && error.empty(); }
+};
+
+// The rendered size of a full size at a scale.
+inline int scaledSize(int full, int scale) { return full / scale > 0 ? full / scale : 1; }
+
+// Renders the request into `f` (its buffer is reused); never throws.
+void renderFrame(const FrameRequest& r, Frame& f);
+
+// One render thread. post() replaces a request that has not started yet, so
+// the worker always starts on the newest state; take() hands over the newest
+// finished frame. onFrame runs on the worker after each frame (to wake the
+// event loop).
+class FrameWorker {
+public:
+    explicit FrameWorker(std::function<void()> onFrame = {});
+    ~FrameWorker();
+    FrameWorker(const FrameWorker&) = delete;
+    FrameWorker& operator=(const FrameWorker&) = delete;
+
+    void post(FrameRequest r);
+    bool take(Frame& out);  // swaps the newest finished frame into `out`; false when none came since the last take
+    void waitIdle();        // until nothing is pending or rendering (scripted runs)
+    void waitTake(Frame& out);  // blocks until a finished frame is there, then take()s it (benchmark)
+
+private:
+    void loop();
+    std::function<void()> onFrame_;
+    std::mutex m_;
+    std::condition_variable cv_;
+    FrameRequest pending_;
+    bool hasPending_ = false, busy_ = false, hasDone_ = false, stop_ = false;
+    Frame done_, spare_;
+    std::thread thread_;
+};
+
+}  // namespace sdfmarch::viewer
