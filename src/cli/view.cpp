@@ -182,7 +182,12 @@ void Viewer::open() {
         throw std::runtime_error("view: cannot open a window (video driver " +
                                  std::string(SDL_GetCurrentVideoDriver() ? SDL_GetCurrentVideoDriver() : "none") +
                                  "): " + sdlError() + ". Without a display, set SDL_VIDEODRIVER=offscreen (or dummy)");
-    renderer_ = SDL_CreateRenderer(window_, -1, 0);
+    // Headless drivers get SDL's software renderer unless SDL_RENDER_DRIVER says otherwise: their GL path
+    // would be Mesa's llvmpipe, which spends CPU the frame needs (a 1280x720 upload cost 30 ms there).
+    const std::string driver = SDL_GetCurrentVideoDriver() ? SDL_GetCurrentVideoDriver() : "";
+    const char* renderDriver = SDL_getenv("SDL_RENDER_DRIVER");
+    const bool headless = driver == "offscreen" || driver == "dummy";
+    renderer_ = SDL_CreateRenderer(window_, -1, headless && !(renderDriver && *renderDriver) ? SDL_RENDERER_SOFTWARE : 0);
     if (!renderer_) renderer_ = SDL_CreateRenderer(window_, -1, SDL_RENDERER_SOFTWARE);
     if (!renderer_) throw std::runtime_error("view: cannot create a renderer for the window: " + sdlError());
     wakeEvent_ = SDL_RegisterEvents(1);
@@ -344,7 +349,7 @@ void Viewer::drawScreen(bool present) {
     SDL_SetRenderDrawColor(renderer_, 0, 0, 0, 255);
     SDL_RenderClear(renderer_);
     if (frameTex_) SDL_RenderCopy(renderer_, frameTex_, nullptr, nullptr);  // stretched when moving
-    if (state_.overlay && overlayTex_ && overlay_.width > 0) {
+    if (state_.overlay && !state_.help && overlayTex_ && overlay_.width > 0) {
         SDL_Rect src{0, 0, overlay_.width, overlay_.height}, dst{8, 8, overlay_.width, overlay_.height};
         SDL_RenderCopy(renderer_, overlayTex_, &src, &dst);
     }
@@ -597,15 +602,18 @@ int Viewer::runBench(int frames) {
     }
     const double secs = std::chrono::duration<double>(Clock::now() - t0).count();
     const double n = double(frames);
-    char buf[512];
+    SDL_RendererInfo info{};
+    SDL_GetRendererInfo(renderer_, &info);
+    const char* driver = SDL_GetCurrentVideoDriver();
+    char buf[768];
     std::snprintf(buf, sizeof buf,
                   "view bench %s %dx%d %sx%d %d %s: %d frames in %.3f s = %.1f fps (after %d warm-up frames, overlay "
                   "%s); per frame: render %.2f ms, overlay %.3f ms, texture upload %.3f ms, present %.3f ms "
-                  "(window and upload %.3f ms)",
+                  "(window and upload %.3f ms); video driver %s, renderer %s",
                   scene_.name().c_str(), state_.settings.width, state_.settings.height, isaName(shown_.stats.isa),
                   shown_.stats.lanes, shown_.stats.threads, shown_.stats.threads == 1 ? "thread" : "threads", frames,
                   secs, n / secs, kWarmup, state_.overlay ? "on" : "off", renderMs / n, overlayMs / n, uploadMs / n,
-                  presentMs / n, (uploadMs + presentMs) / n);
+                  presentMs / n, (uploadMs + presentMs) / n, driver ? driver : "?", info.name ? info.name : "?");
     std::cout << buf << std::endl;
     return kExitOk;
 }

@@ -1,0 +1,411 @@
+// `sdfmarch view`, run headless (SDL's offscreen and dummy video drivers) and
+// driven by --script: the controls change the camera by the documented
+// amounts, the frame on screen (read back from the window's renderer) is
+// byte-identical to `sdfmarch render` run with the command line the
+// screenshot printed, each stage key changes exactly that stage, and the
+// window's exits are the documented ones.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "../src/viewer/view_state.hpp"
+#include "sdfmarch/image.hpp"
+
+namespace fs = std::filesystem;
+using namespace sdfmarch;
+
+namespace {
+
+struct RunResult {
+    int code = -1;
+    std::string out, err;
+};
+
+std::string slurp(const std::string& path) {
+    std::ifstream f(path, std::ios::binary);
+    std::ostringstream s;
+    s << f.rdbuf();
+    return s.str();
+}
+
+std::vector<std::string> words(const std::string& line) {
+    std::istringstream in(line);
+    std::vector<std::string> v;
+    for (std::string w; in >> w;) v.push_back(w);
+    return v;
+}
+
+// The options of a command line "sdfmarch render --a x --b y ..." as a map.
+std::map<std::string, std::string> optionsOf(const std::string& line) {
+    std::map<std::string, std::string> m;
+    const std::vector<std::string> w = words(line);
+    for (std::size_t i = 2; i + 1 < w.size(); i += 2) m[w[i]] = w[i + 1];
+    return m;
+}
+
+// Lines of `text` that start with `prefix`, prefix removed.
+std::vector<std::string> linesWith(const std::string& text, const std::string& prefix) {
+    std::istringstream in(text);
+    std::vector<std::string> v;
+    for (std::string l; std::getline(in, l);)
+        if (l.rfind(prefix, 0) == 0) v.push_back(l.substr(prefix.size()));
+    return v;
+}
+
+struct Viewer : ::testing::Test {
+    std::string dir;
+    void SetUp() override {
+        const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+        dir = (fs::path(SDFMARCH_TEST_TMPDIR) / (std::string("view_") + info->name())).string();
+        fs::remove_all(dir);
+        fs::create_directories(dir);
+        if (!SDFMARCH_HAVE_VIEWER) {
+            const RunResult r = run("view --script /dev/null");
+            EXPECT_EQ(r.code, 2);
+            EXPECT_NE(r.err.find("error: view: this sdfmarch was built without a viewer"), std::string::npos) << r.err;
+            GTEST_SKIP() << "built without SDL2: only the message is checked";
+        }
+    }
+    std::string path(const std::string& name) const { return dir + "/" + name; }
+
+    RunResult shell(const std::string& cmd) {
+        static int counter = 0;
+        const std::string base = dir + "/.run" + std::to_string(++counter);
+        const int status = std::system((cmd + " >'" + base + ".out' 2>'" + base + ".err' </dev/null").c_str());
+        RunResult r;
+        r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+        r.out = slurp(base + ".out");
+        r.err = slurp(base + ".err");
+        return r;
+    }
+    RunResult run(const std::string& args, const std::string& env = "SDL_VIDEODRIVER=offscreen") {
+        return shell(env + " '" + std::string(SDFMARCH_CLI_PATH) + "' " + args);
+    }
+    // Runs a script (the lines given) in a window of w x h.
+    RunResult script(const std::string& text, int w = 96, int h = 54, const std::string& extra = "",
+                     const std::string& env = "SDL_VIDEODRIVER=offscreen") {
+        const std::string file = path("script.txt");
+        std::ofstream(file) << text;
+        return run("view --width " + std::to_string(w) + " --height " + std::to_string(h) + " --script '" + file + "' " + extra,
+                   env);
+    }
+    // Runs a printed `sdfmarch render ... --out X` command line with the output sent to `out`.
+    RunResult renderLine(const std::string& line, const std::string& out) {
+        std::vector<std::string> w = words(line);
+        EXPECT_GE(w.size(), 4u);
+        EXPECT_EQ(w[0], "sdfmarch");
+        EXPECT_EQ(w[w.size() - 2], "--out");
+        std::string cmd = "'" + std::string(SDFMARCH_CLI_PATH) + "'";
+        for (std::size_t i = 1; i + 1 < w.size(); ++i) cmd += " " + w[i];
+        return shell(cmd + " '" + out + "'");
+    }
+};
+
+void expectSamePixels(const std::string& a, const std::string& b) {
+    const LoadedImage x = readImage(a), y = readImage(b);
+    ASSERT_EQ(x.width, y.width) << a << " vs " << b;
+    ASSERT_EQ(x.height, y.height) << a << " vs " << b;
+    ASSERT_EQ(x.channels, y.channels);
+    std::size_t diff = 0;
+    for (std::size_t i = 0; i < x.pixels.size(); ++i) diff += x.pixels[i] != y.pixels[i];
+    EXPECT_EQ(diff, 0u) << a << " vs " << b << ": channel values that differ";
+}
+
+float num(const std::map<std::string, std::string>& o, const std::string& k) {
+    auto it = o.find(k);
+    EXPECT_NE(it, o.end()) << k;
+    return it == o.end() ? 0.0f : std::strtof(it->second.c_str(), nullptr);
+}
+
+}  // namespace
+
+TEST_F(Viewer, NoDisplayAndNoHeadlessDriverSaysSoAndExits2) {
+    RunResult r = run("view --width 32 --height 18", "SDL_VIDEODRIVER=nonexistent");
+    EXPECT_EQ(r.code, 2) << r.err;
+    EXPECT_NE(r.err.find("error: view: cannot open a window: no display and no usable video driver"), std::string::npos)
+        << r.err;
+    EXPECT_NE(r.err.find("SDL_VIDEODRIVER=offscreen"), std::string::npos) << r.err;
+    r = run("view --width 32 --height 18", "env -u DISPLAY -u WAYLAND_DISPLAY SDL_VIDEODRIVER=x11");
+    EXPECT_EQ(r.code, 2) << r.err;
+    EXPECT_NE(r.err.find("cannot open a window"), std::string::npos) << r.err;
+}
+
+TEST_F(Viewer, ClosingTheWindowExits0) {
+    for (const char* env : {"SDL_VIDEODRIVER=offscreen", "SDL_VIDEODRIVER=dummy"}) {
+        RunResult r = script("0 quit\n", 32, 18, "", env);
+        EXPECT_EQ(r.code, 0) << env << ": " << r.err;
+        r = script("0 key Escape\n5 state\n", 32, 18, "", env);  // the quit key: nothing after it runs
+        EXPECT_EQ(r.code, 0) << r.err;
+        EXPECT_TRUE(linesWith(r.out, "state: ").empty()) << r.out;
+    }
+}
+
+TEST_F(Viewer, BadScriptIsAnErrorNamingTheLine) {
+    RunResult r = script("0 state\n10 jump 3\n");
+    EXPECT_EQ(r.code, 2);
+    EXPECT_NE(r.err.find("line 2: unknown event 'jump'"), std::string::npos) << r.err;
+    r = script("10 state\n5 state\n");
+    EXPECT_EQ(r.code, 2);
+    EXPECT_NE(r.err.find("line 2: time 5 is before the previous event's"), std::string::npos) << r.err;
+    r = script("0 key Z\n");
+    EXPECT_EQ(r.code, 2);
+    EXPECT_NE(r.err.find("line 1: unknown key 'Z'"), std::string::npos) << r.err;
+    r = run("view --script '" + path("missing.txt") + "'");
+    EXPECT_EQ(r.code, 2);
+    EXPECT_NE(r.err.find("--script: cannot read"), std::string::npos) << r.err;
+}
+
+TEST_F(Viewer, DragWheelAndResetChangeTheCameraByTheDocumentedAmounts) {
+    const RunResult r = script(
+        "0 state\n"
+        "10 drag left 20 20 60 8 4\n"      // dx +40, dy -12 in 4 motions
+        "20 state\n"
+        "30 drag left 0 0 0 2000 10\n"     // far down: pitch clamps
+        "40 state\n"
+        "50 key R\n"
+        "60 wheel 2\n"
+        "70 state\n"
+        "80 wheel -1 ctrl\n"
+        "90 state\n"
+        "100 key R\n"
+        "110 drag right 50 30 60 30 2\n"   // pan: the target moves, yaw and pitch stay
+        "120 state\n"
+        "130 key R\n"
+        "140 state\n");
+    ASSERT_EQ(r.code, 0) << r.err;
+    const std::vector<std::string> st = linesWith(r.out, "state: ");
+    ASSERT_EQ(st.size(), 7u) << r.out;
+    const auto s0 = optionsOf(st[0]), s1 = optionsOf(st[1]), s2 = optionsOf(st[2]), s3 = optionsOf(st[3]),
+               s4 = optionsOf(st[4]), s5 = optionsOf(st[5]), s6 = optionsOf(st[6]);
+    const float yaw0 = num(s0, "--yaw"), pitch0 = num(s0, "--pitch");
+    EXPECT_EQ(yaw0, 35.0f);  // hero's default camera
+    EXPECT_EQ(pitch0, 18.0f);
+    EXPECT_EQ(viewer::kOrbitDegPerPixel, 0.25f);
+    EXPECT_EQ(num(s1, "--yaw"), yaw0 - 0.25f * 40);     // 25
+    EXPECT_EQ(num(s1, "--pitch"), pitch0 + 0.25f * -12);  // 15
+    EXPECT_EQ(num(s2, "--pitch"), 89.0f);
+    EXPECT_EQ(num(s2, "--yaw"), num(s1, "--yaw"));
+    float radius = num(s0, "--radius");
+    radius *= 0.9f;
+    radius *= 0.9f;
+    EXPECT_EQ(num(s3, "--radius"), radius);
+    EXPECT_EQ(num(s3, "--yaw"), yaw0);  // reset before the wheel
+    EXPECT_EQ(num(s4, "--fov"), num(s0, "--fov") + 2.0f);
+    EXPECT_EQ(num(s4, "--radius"), radius);
+    EXPECT_EQ(num(s5, "--yaw"), yaw0);
+    EXPECT_EQ(num(s5, "--pitch"), pitch0);
+    EXPECT_NE(s5.at("--target"), s0.at("--target"));
+    EXPECT_EQ(st[6], st[0]);  // reset: all of the camera back
+}
+
+TEST_F(Viewer, PanMovesTheTargetAlongTheCameraRightByTheViewPlaneWidthOfAPixel) {
+    const RunResult r = script("0 state\n10 drag middle 10 10 30 10 1\n20 state\n", 96, 54);
+    ASSERT_EQ(r.code, 0) << r.err;
+    const std::vector<std::string> st = linesWith(r.out, "state: ");
+    ASSERT_EQ(st.size(), 2u);
+    viewer::ViewState s;
+    s.settings.height = 54;
+    s.orbit = {{0, 0.8f, 0}, 7, 35, 18, 45};
+    viewer::panDrag(s, 20, 0);
+    EXPECT_EQ(optionsOf(st[1]).at("--target"),
+              viewer::floatText(s.orbit.target.x) + "," + viewer::floatText(s.orbit.target.y) + "," +
+                  viewer::floatText(s.orbit.target.z));
+    // 20 pixels of a 54-pixel-high view at distance 7, fov 45: 20 * 2 * 7 * tan(22.5 deg) / 54 to the left.
+    const CameraBasis b = cameraBasis(Camera::orbit({0, 0.8f, 0}, 7, 35, 18, 45));
+    const double d = 20 * 2 * 7 * std::tan(22.5 * 3.14159265358979 / 180) / 54;
+    EXPECT_NEAR(s.orbit.target.x, -d * b.right.x, 1e-5);
+    EXPECT_NEAR(s.orbit.target.y, 0.8 - d * b.right.y, 1e-5);
+    EXPECT_NEAR(s.orbit.target.z, -d * b.right.z, 1e-5);
+}
+
+TEST_F(Viewer, ScreenOnScreenIsByteIdenticalToTheScreenshotsRenderCommandLine) {
+    const RunResult r = script("0 drag left 40 20 21 31 3\n"
+                               "200 wheel 1\n"
+                               "400 key O\n"  // the overlay off: only the frame on screen
+                               "400 screenshot " + path("shot.png") + "\n"
+                               "400 readback " + path("screen.png") + "\n"
+                               "410 quit\n",
+                               120, 68);
+    ASSERT_EQ(r.code, 0) << r.err;
+    const std::string txt = slurp(path("shot.txt"));
+    ASSERT_FALSE(txt.empty());
+    const std::vector<std::string> printed = linesWith(r.out, "sdfmarch render ");
+    ASSERT_EQ(printed.size(), 1u) << r.out;
+    EXPECT_EQ(txt, "sdfmarch render " + printed[0] + "\n");  // printed and saved alike
+    const auto o = optionsOf(txt);
+    EXPECT_EQ(o.at("--width"), "120");
+    EXPECT_EQ(o.at("--height"), "68");
+    EXPECT_EQ(o.at("--yaw"), "39.75");
+    EXPECT_EQ(o.at("--out"), path("shot.png"));
+    const RunResult re = renderLine(txt, path("render.png"));
+    ASSERT_EQ(re.code, 0) << re.err;
+    expectSamePixels(path("render.png"), path("shot.png"));
+    expectSamePixels(path("render.png"), path("screen.png"));
+}
+
+TEST_F(Viewer, MovingRendersAtLowerResolutionAndRefinesWhenStill) {
+    const std::string s = "0 key O\n"
+                          "0 drag left 10 10 30 10 2\n"
+                          "0 readback " + path("moving.png") + "\n"  // same script time: no refinement yet
+                          "500 readback " + path("still.png") + "\n"  // still for 500 ms: refined
+                          "500 screenshot " + path("shot.png") + "\n";
+    RunResult r = script(s, 64, 36);
+    ASSERT_EQ(r.code, 0) << r.err;
+    ASSERT_EQ(renderLine(slurp(path("shot.txt")), path("full.png")).code, 0);
+    expectSamePixels(path("full.png"), path("still.png"));
+    const LoadedImage m = readImage(path("moving.png"));
+    ASSERT_EQ(m.width, 64);
+    // Half resolution stretched by nearest: every 2x2 block is one colour.
+    int blocksOff = 0;
+    for (int y = 0; y < 36; y += 2)
+        for (int x = 0; x < 64; x += 2)
+            for (int c = 0; c < m.channels; ++c) {
+                const auto at = [&](int xx, int yy) { return m.pixels[(std::size_t(yy) * 64 + std::size_t(xx)) * std::size_t(m.channels) + std::size_t(c)]; };
+                blocksOff += at(x, y) != at(x + 1, y) || at(x, y) != at(x, y + 1) || at(x, y) != at(x + 1, y + 1);
+            }
+    EXPECT_EQ(blocksOff, 0);
+    // --no-lowres: the frame right after the drag is already the full one.
+    r = script(s, 64, 36, "--no-lowres");
+    ASSERT_EQ(r.code, 0) << r.err;
+    expectSamePixels(path("full.png"), path("moving.png"));
+}
+
+TEST_F(Viewer, EachStageKeyChangesExactlyThatStage) {
+    const char* names[] = {"diffuse", "specular", "shadows", "ao", "fog", "gamma", "materials"};
+    std::string s = "0 key O\n0 screenshot " + path("base.png") + "\n";
+    for (int k = 1; k <= 7; ++k) {
+        const std::string t = std::to_string(k * 10);
+        s += t + " key " + std::to_string(k) + "\n" + t + " screenshot " + path("stage" + std::to_string(k) + ".png") +
+             "\n" + t + " key " + std::to_string(k) + "\n";
+    }
+    s += "100 state\n";
+    const RunResult r = script(s, 64, 36);
+    ASSERT_EQ(r.code, 0) << r.err;
+    const std::string base = slurp(path("base.txt"));
+    const auto b = optionsOf(base);
+    EXPECT_EQ(b.at("--stages"), "all");
+    EXPECT_EQ(b.at("--shadows"), "soft");
+    const std::vector<std::string> st = linesWith(r.out, "state: ");
+    ASSERT_EQ(st.size(), 1u);
+    EXPECT_EQ(optionsOf(st[0]).at("--stages"), "all");  // each key twice: back to all
+    for (int k = 1; k <= 7; ++k) {
+        const std::string png = path("stage" + std::to_string(k) + ".png");
+        const std::string txt = slurp(path("stage" + std::to_string(k) + ".txt"));
+        auto o = optionsOf(txt);
+        std::string expect;
+        for (int j = 0; j < 7; ++j)
+            if (j != k - 1) expect += (expect.empty() ? "" : ",") + std::string(names[j]);
+        EXPECT_EQ(o.at("--stages"), expect) << "key " << k;
+        EXPECT_EQ(o.at("--shadows"), k == 3 ? "off" : "soft") << "key " << k;
+        // Nothing else differs from the base command line.
+        o.erase("--stages");
+        o.erase("--shadows");
+        o.erase("--out");
+        auto bo = b;
+        bo.erase("--stages");
+        bo.erase("--shadows");
+        bo.erase("--out");
+        EXPECT_EQ(o, bo) << "key " << k;
+        ASSERT_EQ(renderLine(txt, png + ".render.png").code, 0);
+        expectSamePixels(png + ".render.png", png);
+        // And the stage shows: the frame is not the base frame.
+        const LoadedImage x = readImage(png), y = readImage(path("base.png"));
+        std::size_t diff = 0;
+        for (std::size_t i = 0; i < x.pixels.size(); ++i) diff += x.pixels[i] != y.pixels[i];
+        EXPECT_GT(diff, 0u) << "key " << k << " changed nothing on screen";
+    }
+}
+
+TEST_F(Viewer, ModeKeysCycleViewShadowsNormalsIsaPacketsThreads) {
+    const RunResult r = script("0 state\n1 key V\n2 key S\n3 key N\n4 key P\n5 key T\n6 key M\n7 state\n"
+                               "8 key V\n9 key V\n10 key S\n11 state\n12 key V\n13 key S\n14 key I\n15 state\n");
+    ASSERT_EQ(r.code, 0) << r.err;
+    const std::vector<std::string> st = linesWith(r.out, "state: ");
+    ASSERT_EQ(st.size(), 4u);
+    auto a = optionsOf(st[0]), b = optionsOf(st[1]), c = optionsOf(st[2]), d = optionsOf(st[3]);
+    EXPECT_EQ(a.at("--view"), "beauty");
+    EXPECT_EQ(b.at("--view"), "normals");
+    EXPECT_EQ(c.at("--view"), "depth");
+    EXPECT_EQ(d.at("--view"), "beauty");
+    EXPECT_EQ(b.at("--shadows"), "hard");
+    EXPECT_EQ(c.at("--shadows"), "off");
+    EXPECT_EQ(c.at("--stages"), "diffuse,specular,ao,fog,gamma,materials");
+    EXPECT_EQ(d.at("--shadows"), "soft");
+    EXPECT_EQ(d.at("--stages"), "all");
+    EXPECT_EQ(a.at("--normals"), "tetra");
+    EXPECT_EQ(b.at("--normals"), "central");
+    EXPECT_EQ(a.at("--packets"), "stream");
+    EXPECT_EQ(b.at("--packets"), "plain");
+    EXPECT_EQ(a.at("--threads"), "0");
+    EXPECT_EQ(b.at("--threads"), "1");
+    EXPECT_EQ(a.at("--march"), "plain");
+    EXPECT_EQ(b.at("--march"), "relaxed");
+    EXPECT_EQ(a.at("--isa"), isaName(bestIsa()));
+    // I: the next ISA this CPU runs, wrapping to scalar after the widest.
+    Isa next = bestIsa();
+    do next = next == Isa::AVX512 ? Isa::Scalar : Isa(int(next) + 1);
+    while (!cpuHasIsa(next));
+    EXPECT_EQ(d.at("--isa"), isaName(next));
+}
+
+TEST_F(Viewer, ResizeRendersAtTheNewSize) {
+    const RunResult r = script("0 resize 100 40\n"
+                               "10 key O\n"
+                               "10 readback " + path("screen.png") + "\n"
+                               "10 screenshot " + path("shot.png") + "\n",
+                               64, 36);
+    ASSERT_EQ(r.code, 0) << r.err;
+    const auto o = optionsOf(slurp(path("shot.txt")));
+    EXPECT_EQ(o.at("--width"), "100");
+    EXPECT_EQ(o.at("--height"), "40");
+    ASSERT_EQ(renderLine(slurp(path("shot.txt")), path("render.png")).code, 0);
+    expectSamePixels(path("render.png"), path("screen.png"));
+}
+
+TEST_F(Viewer, RenderOptionsApplyAndTheCommandLineCarriesThem) {
+    const RunResult r = script("0 key O\n0 screenshot " + path("shot.png") + "\n", 48, 32,
+                               "--scene rings --view steps --shadow-k 4.5 --light-dir 0.3,0.8,-0.2 --aa 2 --yaw 12.3 --tile 8");
+    ASSERT_EQ(r.code, 0) << r.err;
+    const std::string txt = slurp(path("shot.txt"));
+    const auto o = optionsOf(txt);
+    EXPECT_EQ(o.at("--scene"), "rings");
+    EXPECT_EQ(o.at("--view"), "steps");
+    EXPECT_EQ(o.at("--shadow-k"), "4.5");
+    EXPECT_EQ(o.at("--light-dir"), "0.3,0.8,-0.2");
+    EXPECT_EQ(o.at("--aa"), "2");
+    EXPECT_EQ(o.at("--yaw"), "12.3");
+    EXPECT_EQ(o.at("--tile"), "8");
+    ASSERT_EQ(renderLine(txt, path("render.png")).code, 0);
+    expectSamePixels(path("render.png"), path("shot.png"));
+}
+
+TEST(ViewerState, FloatTextReadsBackExactly) {
+    for (float v : {0.1f, 35.0f, -89.0f, 1e-7f, 3.14159274f, 12345.678f, 0.3f * 0.9f * 0.9f})
+        EXPECT_EQ(std::strtof(viewer::floatText(v).c_str(), nullptr), v) << viewer::floatText(v);
+    EXPECT_EQ(viewer::floatText(-0.0f), "0");
+}
+
+TEST_F(Viewer, BenchPrintsTheFrameRateAndTheWindowCost) {
+    const RunResult r = run("view --bench 3 --width 64 --height 36", "SDL_VIDEODRIVER=dummy");
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_NE(r.out.find("view bench hero 64x36 "), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find(" fps "), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("texture upload "), std::string::npos) << r.out;
+}
+
+TEST_F(Viewer, HelpListsTheControls) {
+    const RunResult r = run("view --help");
+    EXPECT_EQ(r.code, 0);
+    for (const std::string& l : viewer::controlsText()) EXPECT_NE(r.out.find(l), std::string::npos) << l;
+    EXPECT_NE(r.out.find("--script"), std::string::npos);
+    EXPECT_NE(r.out.find("--shadow-k"), std::string::npos);  // the render settings apply
+}
