@@ -38,3 +38,12 @@ endif()
 add_executable(render_probe render_probe.cpp)
 target_link_libraries(render_probe PRIVATE sdfmarch)
 target_compile_options(render_probe PRIVATE ${SDFMARCH_WARNINGS})
+
+# sdfmarch_view_bench: the viewer's frame loop without a window (bench_view.cpp).
+add_executable(sdfmarch_view_bench bench_view.cpp)
+target_link_libraries(sdfmarch_view_bench PRIVATE sdfmarch_viewer_core benchmark::benchmark)
+target_compile_options(sdfmarch_view_bench PRIVATE ${SDFMARCH_WARNINGS})
+if(SDFMARCH_BUILD_TESTS)
+  add_test(NAME view_bench_smoke COMMAND sdfmarch_view_bench --benchmark_filter=/64x36/ --benchmark_min_time=0.01)
+  set_tests_properties(view_bench_smoke PROPERTIES TIMEOUT 120 LABELS bench)
+endif()
