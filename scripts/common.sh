@@ -6,7 +6,7 @@ ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 BUILD_DIR="${BUILD_DIR:-$ROOT/build}"
 PACKAGES=(cmake g++ make pkg-config libxsimd-dev xtl-dev libopenimageio-dev openimageio-tools libtbb-dev
           libcli11-dev nlohmann-json3-dev libgtest-dev libbenchmark-dev gnuplot-nox python3 binutils openmpi-bin libopenmpi-dev
-          libsdl2-dev)
+          libsdl2-dev xvfb xauth)
 
 missing_packages() {
     local p missing=()

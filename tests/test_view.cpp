@@ -252,6 +252,17 @@ TEST_F(Viewer, ScreenOnScreenIsByteIdenticalToTheScreenshotsRenderCommandLine) {
     expectSamePixels(path("render.png"), path("screen.png"));
 }
 
+// The same under a virtual X server (the x11 driver and whatever renderer SDL picks there), where xvfb-run exists.
+TEST_F(Viewer, UnderXvfbTheScreenIsTheRenderToo) {
+    if (shell("command -v xvfb-run").code != 0) GTEST_SKIP() << "no xvfb-run";
+    const RunResult r = script("0 drag left 40 20 21 31 3\n300 key O\n300 screenshot " + path("shot.png") + "\n300 readback " +
+                                   path("screen.png") + "\n",
+                               120, 68, "", "xvfb-run -a env -u SDL_VIDEODRIVER");
+    ASSERT_EQ(r.code, 0) << r.err;
+    ASSERT_EQ(renderLine(slurp(path("shot.txt")), path("render.png")).code, 0);
+    expectSamePixels(path("render.png"), path("screen.png"));
+}
+
 TEST_F(Viewer, MovingRendersAtLowerResolutionAndRefinesWhenStill) {
     const std::string s = "0 key O\n"
                           "0 drag left 10 10 30 10 2\n"
