@@ -45,7 +45,8 @@ std::string controlsFooter() {
 
 struct ViewCmd {
     RenderArgs args;
-    std::string script, shotDir = ".";
+    CLI::App* app = nullptr;
+    std::string script, shotDir = ".", sceneFile;
     int bench = 0;
     bool noLowRes = false;
     int lowResScale = 2;
@@ -81,7 +82,10 @@ std::string txtBeside(const std::string& png) {
 
 class Viewer {
 public:
-    Viewer(ViewState state, SceneSource scene, const ViewCmd& cmd) : cmd_(cmd), state_(std::move(state)), scene_(std::move(scene)) {}
+    Viewer(ViewState state, SceneSource scene, const ViewCmd& cmd)
+        : cmd_(cmd), state_(std::move(state)), scene_(std::move(scene)), watch_(scene_.path()) {
+        watch_.changed();  // records the contents loaded
+    }
     ~Viewer() { close(); }
 
     // Throws std::runtime_error with the headless hint when no window can be opened.
@@ -137,12 +141,15 @@ private:
     void writeShot(const std::string& path);
     void readback(const std::string& path);
     void resizeTo(int w, int h);
+    void checkReload();
     void syncOutputSize();
     void close();
 
     const ViewCmd& cmd_;
     ViewState state_;
     SceneSource scene_;
+    FileWatch watch_;
+    double lastWatch_ = -1e9;
     std::unique_ptr<FrameWorker> worker_;
     SDL_Window* window_ = nullptr;
     SDL_Renderer* renderer_ = nullptr;
@@ -233,6 +240,33 @@ void Viewer::resizeTo(int w, int h) {
     SDL_SetWindowSize(window_, w, h);
     pumpEvents();
     syncOutputSize();
+}
+
+// A scene file that changed on disk is loaded again; a broken one keeps the
+// last good scene on screen and shows the error until the file is fixed.
+void Viewer::checkReload() {
+    if (!scene_.isFile() || !watch_.changed()) return;
+#if SDFMARCH_VIEWER_SCENE_FILES
+    try {
+        SceneSource fresh = SceneSource::file(scene_.path());
+        RenderSettings before, after;
+        scene_.applySettings(before);
+        fresh.applySettings(after);
+        applyChangedSettings(before, after, state_.settings);
+        scene_ = std::move(fresh);
+        error_.clear();
+        message_ = "reloaded " + scene_.path();
+        std::cout << "reloaded: " << scene_.path() << std::endl;
+        changed(false);
+    } catch (const std::exception& e) {
+        error_ = e.what();
+        std::cerr << "error: reload: " << e.what() << " (the last good scene stays on screen)" << std::endl;
+        if (haveFrame_) {
+            updateOverlay();
+            drawScreen();
+        }
+    }
+#endif
 }
 
 void Viewer::act(Action a) {
@@ -384,7 +418,7 @@ bool Viewer::presentNewest() {
     }
     std::swap(shown_, f);
     haveFrame_ = true;
-    error_.clear();
+    if (error_.rfind("render failed: ", 0) == 0) error_.clear();
     uploadFrame();
     updateOverlay();
     drawScreen();
@@ -436,10 +470,14 @@ void Viewer::readback(const std::string& path) {
 
 int Viewer::runInteractive() {
     while (running_) {
+        if (now() - lastWatch_ >= 250) {
+            lastWatch_ = now();
+            checkReload();
+        }
         postIfDirty();
         if (refineDue()) post(1);
         // Sleep until an event or a finished frame; wake in time for the refinement.
-        int timeout = 100;
+        int timeout = scene_.isFile() ? 50 : 100;
         if (postedScale_ > 1 && !dirty_) timeout = int(std::clamp(cmd_.refineMs - (now() - lastMove_), 1.0, 100.0));
         SDL_Event e;
         if (SDL_WaitEventTimeout(&e, timeout)) {
@@ -475,6 +513,8 @@ int Viewer::runScript(const std::vector<ScriptEvent>& events) {
     };
     for (const ScriptEvent& ev : events) {
         if (!running_) break;
+        settle(ev.ms);
+        checkReload();  // a file the events before changed
         settle(ev.ms);
         auto push = [&](SDL_Event e) {
             SDL_PushEvent(&e);
@@ -619,16 +659,39 @@ int Viewer::runBench(int frames) {
 }
 
 int ViewCmd::run() {
-    const SceneId id = args.sceneId();
-    const SceneSource scene = SceneSource::builtin(id);
+    SceneSource scene = SceneSource::builtin(args.sceneId());
     ViewState st;
     st.settings = args.resolveSettings();
+#if SDFMARCH_VIEWER_SCENE_FILES
+    if (!sceneFile.empty()) {
+        scene = SceneSource::file(sceneFile);
+        // The file's settings, then the ones given on the command line over them.
+        const RenderSettings cli = st.settings;
+        RenderSettings fromFile;
+        scene.applySettings(fromFile);
+        fromFile.width = cli.width;
+        fromFile.height = cli.height;
+        auto given = [&](const std::string& name) { return app->count("--" + name) > 0; };
+        for (const SettingField& f : settingFields()) {
+            if (!given(f.name)) continue;
+            if (f.kind == SettingField::Int) fromFile.*(f.intField) = cli.*(f.intField);
+            else if (f.kind == SettingField::Float) fromFile.*(f.floatField) = cli.*(f.floatField);
+            else fromFile.*(f.vecField) = cli.*(f.vecField);
+        }
+        if (given("view")) fromFile.view = cli.view;
+        if (given("stages") || given("shadows")) fromFile.stages = cli.stages;
+        if (given("normals")) fromFile.normals = cli.normals;
+        if (given("march")) fromFile.march = cli.march;
+        fromFile.validate();
+        st.settings = fromFile;
+    }
+#endif
     st.options = args.resolveOptions();
     if (st.options.isaAuto) {  // explicit, so the screenshot's command line names it and the ISA key cycles from it
         st.options.isaAuto = false;
         st.options.isa = bestIsa();
     }
-    const OrbitDefaults d = orbitDefaults(scene.name(), args.resolveCamera(builtinOrbit(id)));
+    const OrbitDefaults d = orbitDefaults(scene.name(), args.resolveCamera(orbitDefaults(scene.name(), scene.defaultCamera())));
     st.orbit.target = d.target;
     st.orbit.radius = d.radius;
     st.orbit.yaw = d.yaw;
@@ -681,9 +744,18 @@ Command addView(CLI::App& root) {
                     "milliseconds the camera must be still before the full-resolution frame (default 150)")
         ->check(CLI::Range(0.0, 60000.0))
         ->group("Viewer");
+    cmd->app = app;
     app->add_option("--shot-dir", cmd->shotDir, "directory for the screenshot key's files (default .)")->group("Viewer");
     cmd->args.add(app, kSceneOpt | kLookOpt | kNormalsOpt | kCameraOpt | kIsaOpt | kRunOpt | kSettingsOpt,
                   builtinOrbits());
+#if SDFMARCH_VIEWER_SCENE_FILES
+    app->add_option("--scene-file", cmd->sceneFile,
+                    "a scene file (docs/scene-format.md) instead of a built-in scene; reloaded when it changes on "
+                    "disk (a broken file keeps the last good scene on screen and shows the error)")
+        ->check(CLI::ExistingFile)
+        ->excludes(app->get_option("--scene"))
+        ->group("Scene and look");
+#endif
     app->footer(controlsFooter());
     return {app, [cmd] { return cmd->run(); }};
 }

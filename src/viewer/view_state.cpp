@@ -208,6 +208,31 @@ std::vector<std::string> controlsText() {
     return v;
 }
 
+void applyChangedSettings(const RenderSettings& from, const RenderSettings& to, RenderSettings& dst) {
+    for (const SettingField& f : settingFields()) {
+        if (std::string(f.name) == "width" || std::string(f.name) == "height") continue;  // the window's
+        if (f.kind == SettingField::Int) {
+            if (from.*(f.intField) != to.*(f.intField)) dst.*(f.intField) = to.*(f.intField);
+        } else if (f.kind == SettingField::Float) {
+            if (from.*(f.floatField) != to.*(f.floatField)) dst.*(f.floatField) = to.*(f.floatField);
+        } else if (!sameVec(from.*(f.vecField), to.*(f.vecField))) {
+            dst.*(f.vecField) = to.*(f.vecField);
+        }
+    }
+    if (from.view != to.view) dst.view = to.view;
+    if (from.normals != to.normals) dst.normals = to.normals;
+    if (from.march != to.march) dst.march = to.march;
+    const Stages &a = from.stages, &b = to.stages;
+    Stages& d = dst.stages;
+    if (a.diffuse != b.diffuse) d.diffuse = b.diffuse;
+    if (a.specular != b.specular) d.specular = b.specular;
+    if (a.shadows != b.shadows) d.shadows = b.shadows;
+    if (a.ao != b.ao) d.ao = b.ao;
+    if (a.fog != b.fog) d.fog = b.fog;
+    if (a.gamma != b.gamma) d.gamma = b.gamma;
+    if (a.materials != b.materials) d.materials = b.materials;
+}
+
 std::string renderCommandLine(const ViewState& s, const SceneSource& scene, const std::string& out) {
     const RenderSettings& r = s.settings;
     const RenderSettings d;
@@ -229,14 +254,16 @@ std::string renderCommandLine(const ViewState& s, const SceneSource& scene, cons
     opt("packets", packetModeName(s.options.packets));
     opt("threads", std::to_string(s.options.threads));
     opt("tile", std::to_string(s.options.tileSize));
+    // A scene file brings settings of its own: then every setting is spelt out.
+    const bool all = scene.isFile();
     for (const SettingField& f : settingFields()) {
         const std::string name = f.name;
         if (name == "width" || name == "height") continue;
         if (f.kind == SettingField::Int) {
-            if (r.*(f.intField) != d.*(f.intField)) opt(name, std::to_string(r.*(f.intField)));
+            if (all || r.*(f.intField) != d.*(f.intField)) opt(name, std::to_string(r.*(f.intField)));
         } else if (f.kind == SettingField::Float) {
-            if (r.*(f.floatField) != d.*(f.floatField)) opt(name, floatText(r.*(f.floatField)));
-        } else if (!sameVec(r.*(f.vecField), d.*(f.vecField))) {
+            if (all || r.*(f.floatField) != d.*(f.floatField)) opt(name, floatText(r.*(f.floatField)));
+        } else if (all || !sameVec(r.*(f.vecField), d.*(f.vecField))) {
             opt(name, vecText(r.*(f.vecField)));
         }
     }

@@ -70,6 +70,11 @@ std::vector<std::string> controlsText();
 // frame into `out` (byte-identical to what the viewer shows).
 std::string renderCommandLine(const ViewState& s, const SceneSource& scene, const std::string& out);
 
+// Copies from `to` into `dst` every setting where `from` and `to` differ (each
+// row of settingFields(), view, stages, normals, march): a reloaded scene
+// file's edits take effect, the keys pressed since stay for the rest.
+void applyChangedSettings(const RenderSettings& from, const RenderSettings& to, RenderSettings& dst);
+
 // Shortest decimal text that reads back as exactly `v` (through strtof and
 // through CLI11's strtold-then-cast).
 std::string floatText(float v);
