@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <ctime>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -68,6 +69,12 @@ int ViewCmd::run() {
 
 using Clock = std::chrono::steady_clock;
 double msSince(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
+// CPU time of the calling thread (what the window costs the event thread, whatever else runs on the machine).
+double threadCpuMs() {
+    timespec ts{};
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+    return double(ts.tv_sec) * 1e3 + double(ts.tv_nsec) * 1e-6;
+}
 
 std::string sdlError() {
     const char* e = SDL_GetError();
@@ -164,13 +171,14 @@ private:
     int postedScale_ = 1, movingScale_ = 1, dragButton_ = 0;
     double lastMove_ = -1e9, scriptClock_ = 0;
     Clock::time_point start_ = Clock::now();
-    Frame shown_;  // the frame on screen
+    Frame shown_;     // the frame on screen
+    Frame incoming_;  // the frame shown before it, whose buffer goes back to the worker at the next take
     bool haveFrame_ = false;
     std::string message_, error_, pendingShot_;
     int shotCounter_ = 0;
     std::vector<double> presentTimes_;  // for the frame rate: presents of the last second
     // benchmark figures of the last present
-    double lastUploadMs_ = 0, lastOverlayMs_ = 0, lastPresentMs_ = 0;
+    double lastUploadMs_ = 0, lastOverlayMs_ = 0, lastPresentMs_ = 0, lastWindowCpuMs_ = 0;
 };
 
 void Viewer::open() {
@@ -340,6 +348,7 @@ void Viewer::pumpEvents() {
 
 void Viewer::uploadFrame() {
     const auto t0 = Clock::now();
+    const double c0 = threadCpuMs();
     if (!frameTex_ || frameTexW_ != shown_.width || frameTexH_ != shown_.height) {
         if (frameTex_) SDL_DestroyTexture(frameTex_);
         frameTex_ = SDL_CreateTexture(renderer_, SDL_PIXELFORMAT_ABGR8888, SDL_TEXTUREACCESS_STREAMING, shown_.width,
@@ -352,6 +361,7 @@ void Viewer::uploadFrame() {
     if (SDL_UpdateTexture(frameTex_, nullptr, shown_.rgba.data(), shown_.width * 4) != 0)
         throw std::runtime_error("view: cannot upload the frame: " + sdlError());
     lastUploadMs_ = msSince(t0);
+    lastWindowCpuMs_ = threadCpuMs() - c0;
 }
 
 void Viewer::updateOverlay() {
@@ -380,6 +390,7 @@ void Viewer::updateOverlay() {
 
 void Viewer::drawScreen(bool present) {
     const auto t0 = Clock::now();
+    const double c0 = threadCpuMs();
     SDL_SetRenderDrawColor(renderer_, 0, 0, 0, 255);
     SDL_RenderClear(renderer_);
     if (frameTex_) SDL_RenderCopy(renderer_, frameTex_, nullptr, nullptr);  // stretched when moving
@@ -403,10 +414,11 @@ void Viewer::drawScreen(bool present) {
     }
     if (present) SDL_RenderPresent(renderer_);
     lastPresentMs_ = msSince(t0);
+    lastWindowCpuMs_ += threadCpuMs() - c0;
 }
 
 bool Viewer::presentNewest() {
-    Frame f;
+    Frame& f = incoming_;  // hands the buffer of the frame shown before back to the worker
     if (!worker_->take(f)) return false;
     if (!f.error.empty()) {
         error_ = "render failed: " + f.error;  // the last good frame stays on screen
@@ -618,10 +630,10 @@ int Viewer::runBench(int frames) {
         worker_->post(std::move(r));
     };
     request(0);
-    double renderMs = 0, uploadMs = 0, overlayMs = 0, presentMs = 0;
+    double renderMs = 0, uploadMs = 0, overlayMs = 0, presentMs = 0, windowCpuMs = 0;
     Clock::time_point t0 = Clock::now();
     for (int k = 0; k < total; ++k) {
-        Frame f;
+        Frame& f = incoming_;
         worker_->waitTake(f);
         if (k + 1 < total) request(k + 1);  // the next frame renders while this one is shown
         if (!f.error.empty()) throw std::runtime_error("view --bench: " + f.error);
@@ -637,6 +649,7 @@ int Viewer::runBench(int frames) {
             uploadMs += lastUploadMs_;
             overlayMs += lastOverlayMs_;
             presentMs += lastPresentMs_;
+            windowCpuMs += lastWindowCpuMs_;
         }
         if (!running_) break;
     }
@@ -649,11 +662,11 @@ int Viewer::runBench(int frames) {
     std::snprintf(buf, sizeof buf,
                   "view bench %s %dx%d %sx%d %d %s: %d frames in %.3f s = %.1f fps (after %d warm-up frames, overlay "
                   "%s); per frame: render %.2f ms, overlay %.3f ms, texture upload %.3f ms, present %.3f ms "
-                  "(window and upload %.3f ms); video driver %s, renderer %s",
+                  "(window and upload %.3f ms wall, %.3f ms CPU of the event thread); video driver %s, renderer %s",
                   scene_.name().c_str(), state_.settings.width, state_.settings.height, isaName(shown_.stats.isa),
                   shown_.stats.lanes, shown_.stats.threads, shown_.stats.threads == 1 ? "thread" : "threads", frames,
                   secs, n / secs, kWarmup, state_.overlay ? "on" : "off", renderMs / n, overlayMs / n, uploadMs / n,
-                  presentMs / n, (uploadMs + presentMs) / n, driver ? driver : "?", info.name ? info.name : "?");
+                  presentMs / n, (uploadMs + presentMs) / n, windowCpuMs / n, driver ? driver : "?", info.name ? info.name : "?");
     std::cout << buf << std::endl;
     return kExitOk;
 }
