@@ -420,3 +420,58 @@ TEST_F(Viewer, HelpListsTheControls) {
     EXPECT_NE(r.out.find("--script"), std::string::npos);
     EXPECT_NE(r.out.find("--shadow-k"), std::string::npos);  // the render settings apply
 }
+
+#if __has_include("sdfmarch/scene_file.hpp")
+// Scene files (issue 9): the viewer shows one, its screenshot's command line
+// renders it, and an edit on disk is picked up while a broken edit keeps the
+// last good frame and reports the error.
+namespace {
+std::string ballScene(float radius) {
+    return "{\"sdfmarch\": 1, \"name\": \"ball\",\n"
+           " \"camera\": {\"target\": [0, 0.8, 0], \"radius\": 5, \"yaw\": 20, \"pitch\": 15, \"fov\": 45},\n"
+           " \"settings\": {\"max-steps\": 200},\n"
+           " \"materials\": {\"ground\": {\"type\": \"checker\"}, \"red\": {\"type\": \"solid\", \"color\": [0.7, 0.1, 0.1]}},\n"
+           " \"scene\": {\"type\": \"union\", \"children\": [\n"
+           "   {\"type\": \"plane\", \"material\": \"ground\"},\n"
+           "   {\"type\": \"translate\", \"offset\": [0, 1, 0], \"material\": \"red\", \"child\": {\"type\": \"sphere\", \"radius\": " +
+           viewer::floatText(radius) + "}}]}}\n";
+}
+}  // namespace
+
+TEST_F(Viewer, SceneFileReloadsOnChangeAndKeepsTheLastGoodSceneOnError) {
+    std::ofstream(path("one.json")) << ballScene(1.0f);
+    std::ofstream(path("two.json")) << ballScene(0.6f);
+    std::ofstream(path("broken.json")) << ballScene(0.6f).substr(0, 80);
+    std::filesystem::copy_file(path("one.json"), path("scene.json"));
+    const RunResult r = script("0 key O\n"
+                               "0 screenshot " + path("a.png") + "\n"
+                               "10 copy " + path("two.json") + " " + path("scene.json") + "\n"
+                               "20 screenshot " + path("b.png") + "\n"
+                               "30 copy " + path("broken.json") + " " + path("scene.json") + "\n"
+                               "40 readback " + path("c.png") + "\n",
+                               64, 36, "--scene-file '" + path("scene.json") + "'");
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_NE(r.out.find("reloaded: " + path("scene.json")), std::string::npos) << r.out;
+    EXPECT_NE(r.err.find("error: reload: "), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("the last good scene stays on screen"), std::string::npos) << r.err;
+    const auto a = optionsOf(slurp(path("a.txt"))), b = optionsOf(slurp(path("b.txt")));
+    EXPECT_EQ(a.at("--scene-file"), path("scene.json"));
+    EXPECT_EQ(a.at("--max-steps"), "200");  // the file's setting
+    EXPECT_EQ(a.at("--yaw"), "20");         // the file's camera
+    // Each screenshot is its file's render (the command line with the file that was on disk then).
+    auto renderWith = [&](const std::string& txt, const std::string& file, const std::string& out) {
+        std::string line = slurp(txt);
+        line.replace(line.find(path("scene.json")), path("scene.json").size(), file);
+        return renderLine(line, out);
+    };
+    ASSERT_EQ(renderWith(path("a.txt"), path("one.json"), path("ra.png")).code, 0);
+    ASSERT_EQ(renderWith(path("b.txt"), path("two.json"), path("rb.png")).code, 0);
+    expectSamePixels(path("ra.png"), path("a.png"));
+    expectSamePixels(path("rb.png"), path("b.png"));
+    expectSamePixels(path("b.png"), path("c.png"));  // the broken file left the last good frame on screen
+    const LoadedImage x = readImage(path("a.png")), y = readImage(path("b.png"));
+    std::size_t diff = 0;
+    for (std::size_t i = 0; i < x.pixels.size(); ++i) diff += x.pixels[i] != y.pixels[i];
+    EXPECT_GT(diff, 0u) << "the edit did not show";
+}
+#endif

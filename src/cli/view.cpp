@@ -15,6 +15,8 @@
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
+#include <utility>
 
 #include "options.hpp"
 #include "sdfmarch/image.hpp"
@@ -32,6 +34,32 @@ namespace sdfmarch::cli {
 namespace {
 
 using namespace sdfmarch::viewer;
+
+// Whether this tree's RenderArgs carries --scene-file itself (issue 9's CLI)
+// and can resolve settings over a scene file's: then the viewer uses those,
+// else it adds the option and merges the settings on its own.
+template <class A, class = void>
+struct HasSceneFile : std::false_type {};
+template <class A>
+struct HasSceneFile<A, std::void_t<decltype(std::declval<A&>().sceneFile)>> : std::true_type {};
+template <class A, class = void>
+struct HasResolveOver : std::false_type {};
+template <class A>
+struct HasResolveOver<A, std::void_t<decltype(std::declval<const A&>().resolveSettings(RenderSettings{}))>>
+    : std::true_type {};
+
+template <class A>
+std::string* argsSceneFile(A& a) {
+    if constexpr (HasSceneFile<A>::value) return &a.sceneFile;
+    else return nullptr;
+}
+
+// args.resolveSettings(base) where RenderArgs has it, else `manual()`.
+template <class A, class F>
+RenderSettings settingsOver(const A& a, const RenderSettings& base, F manual) {
+    if constexpr (HasResolveOver<A>::value) return a.resolveSettings(base);
+    else return manual();
+}
 
 const char* kViewExitText =
     "Exit status: 0 the window was closed (or the script or benchmark finished); 2 bad arguments, invalid "
@@ -676,27 +704,28 @@ int ViewCmd::run() {
     ViewState st;
     st.settings = args.resolveSettings();
 #if SDFMARCH_VIEWER_SCENE_FILES
-    if (!sceneFile.empty()) {
-        scene = SceneSource::file(sceneFile);
+    const std::string file = argsSceneFile(args) ? *argsSceneFile(args) : sceneFile;
+    if (!file.empty()) {
+        scene = SceneSource::file(file);
         // The file's settings, then the ones given on the command line over them.
-        const RenderSettings cli = st.settings;
-        RenderSettings fromFile;
-        scene.applySettings(fromFile);
-        fromFile.width = cli.width;
-        fromFile.height = cli.height;
-        auto given = [&](const std::string& name) { return app->count("--" + name) > 0; };
-        for (const SettingField& f : settingFields()) {
-            if (!given(f.name)) continue;
-            if (f.kind == SettingField::Int) fromFile.*(f.intField) = cli.*(f.intField);
-            else if (f.kind == SettingField::Float) fromFile.*(f.floatField) = cli.*(f.floatField);
-            else fromFile.*(f.vecField) = cli.*(f.vecField);
-        }
-        if (given("view")) fromFile.view = cli.view;
-        if (given("stages") || given("shadows")) fromFile.stages = cli.stages;
-        if (given("normals")) fromFile.normals = cli.normals;
-        if (given("march")) fromFile.march = cli.march;
-        fromFile.validate();
-        st.settings = fromFile;
+        RenderSettings base = args.settings;
+        scene.applySettings(base);
+        st.settings = settingsOver(args, base, [&] {
+            const RenderSettings cli = st.settings;
+            auto given = [&](const std::string& name) { return app->count("--" + name) > 0; };
+            for (const SettingField& f : settingFields()) {
+                if (!given(f.name) && std::string(f.name) != "width" && std::string(f.name) != "height") continue;
+                if (f.kind == SettingField::Int) base.*(f.intField) = cli.*(f.intField);
+                else if (f.kind == SettingField::Float) base.*(f.floatField) = cli.*(f.floatField);
+                else base.*(f.vecField) = cli.*(f.vecField);
+            }
+            if (given("view")) base.view = cli.view;
+            if (given("stages") || given("shadows")) base.stages = cli.stages;
+            if (given("normals")) base.normals = cli.normals;
+            if (given("march")) base.march = cli.march;
+            base.validate();
+            return base;
+        });
     }
 #endif
     st.options = args.resolveOptions();
@@ -762,12 +791,14 @@ Command addView(CLI::App& root) {
     cmd->args.add(app, kSceneOpt | kLookOpt | kNormalsOpt | kCameraOpt | kIsaOpt | kRunOpt | kSettingsOpt,
                   builtinOrbits());
 #if SDFMARCH_VIEWER_SCENE_FILES
-    app->add_option("--scene-file", cmd->sceneFile,
-                    "a scene file (docs/scene-format.md) instead of a built-in scene; reloaded when it changes on "
-                    "disk (a broken file keeps the last good scene on screen and shows the error)")
-        ->check(CLI::ExistingFile)
-        ->excludes(app->get_option("--scene"))
-        ->group("Scene and look");
+    if (!argsSceneFile(cmd->args)) {  // else RenderArgs has added it
+        app->add_option("--scene-file", cmd->sceneFile,
+                        "a scene file (docs/scene-format.md) instead of a built-in scene; reloaded when it changes on "
+                        "disk (a broken file keeps the last good scene on screen and shows the error)")
+            ->check(CLI::ExistingFile)
+            ->excludes(app->get_option("--scene"))
+            ->group("Scene and look");
+    }
 #endif
     app->footer(controlsFooter());
     return {app, [cmd] { return cmd->run(); }};
