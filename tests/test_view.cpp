@@ -475,3 +475,18 @@ TEST_F(Viewer, SceneFileReloadsOnChangeAndKeepsTheLastGoodSceneOnError) {
     EXPECT_GT(diff, 0u) << "the edit did not show";
 }
 #endif
+
+// The README's Viewer section names every key of the controls.
+TEST(ViewerState, ReadmeListsEveryKey) {
+    const std::string readme = slurp(std::string(SDFMARCH_SOURCE_DIR) + "/README.md");
+    const std::size_t at = readme.find("## Viewer");
+    ASSERT_NE(at, std::string::npos);
+    const std::string section = readme.substr(at, readme.find("\n## ", at + 1) - at);
+    for (const viewer::KeyBinding& k : viewer::keyBindings()) {
+        const std::string key = k.key;
+        if (key.size() == 1 && key[0] >= '1' && key[0] <= '7') continue;  // "`1` .. `7`"
+        EXPECT_NE(section.find("`" + key + "`"), std::string::npos) << key;
+    }
+    EXPECT_NE(section.find("`1` .. `7`"), std::string::npos);
+    EXPECT_NE(section.find("0.25 deg per pixel"), std::string::npos);
+}

@@ -398,7 +398,7 @@ void Viewer::updateOverlay() {
     presentTimes_.push_back(t);
     presentTimes_.erase(presentTimes_.begin(),
                         std::find_if(presentTimes_.begin(), presentTimes_.end(), [&](double x) { return x > t - 1000; }));
-    double fps = 0;
+    double fps = -1;  // idle: fewer than two frames in the last second
     if (presentTimes_.size() >= 2)
         fps = 1000.0 * double(presentTimes_.size() - 1) / std::max(1e-3, presentTimes_.back() - presentTimes_.front());
     drawPanel(overlayLines(shown_, fps, message_, error_), shown_.state.settings.width >= 900 ? 2 : 1, overlay_);
@@ -526,6 +526,7 @@ int Viewer::runInteractive() {
         }
         while (presentNewest()) {
         }
+        maybeShoot();  // the screenshot key on a frame already on screen
     }
     return kExitOk;
 }

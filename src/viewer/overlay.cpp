@@ -35,7 +35,7 @@ std::vector<PanelLine> overlayLines(const Frame& f, double fps, const std::strin
     const RenderOptions& o = f.state.options;
     double total = 0;
     for (int k = 0; k < StageCount; ++k) total += st.samplesPerPixel(k);
-    v.push_back({fmt("%.1f fps", fps) + fmt("  %.1f ms/frame", f.ms) + "  " + std::to_string(f.width) + "x" +
+    v.push_back({(fps < 0 ? std::string("idle") : fmt("%.1f fps", fps)) + fmt("  %.1f ms/frame", f.ms) + "  " + std::to_string(f.width) + "x" +
                  std::to_string(f.height) + (f.scale > 1 ? " (moving: 1/" + std::to_string(f.scale) + ")" : "")});
     v.push_back({"steps/px " + fmt("%.2f", st.stepsPerPixel()) + "  samples/px " + fmt("%.2f", total)});
     std::string per = "  primary " + fmt("%.2f", st.samplesPerPixel(StagePrimary)) + " normal " +

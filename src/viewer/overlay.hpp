@@ -17,7 +17,7 @@ struct PanelLine {
 
 struct PanelImage {
     int width = 0, height = 0;
-    std::vector<uint8_t> rgba;  // premultiplied? no: straight alpha, for SDL_BLENDMODE_BLEND
+    std::vector<uint8_t> rgba;  // straight (not premultiplied) alpha, for SDL_BLENDMODE_BLEND
 };
 
 constexpr int kPanelPad = 4;
@@ -25,7 +25,7 @@ constexpr int kPanelPad = 4;
 // Draws the lines at `scale` (pixels per font pixel) into `out`, sized to fit.
 void drawPanel(const std::vector<PanelLine>& lines, int scale, PanelImage& out);
 
-// The overlay's lines: frame rate, ms per frame, steps and field samples per
+// The overlay's lines: frame rate (fps < 0: "idle"), ms per frame, steps and field samples per
 // pixel, ISA, lanes, threads, size and look; then `message` (the last key's
 // effect) and `error` (in red) when not empty.
 std::vector<PanelLine> overlayLines(const Frame& f, double fps, const std::string& message, const std::string& error);
