@@ -773,10 +773,12 @@ Command addView(CLI::App& root) {
                     "drive the window from a file of timed events (drag, wheel, key, resize, screenshot, readback, "
                     "state, copy, quit; see README), in script time, then exit")
         ->group("Viewer");
+    CLI::Option* scriptOpt = app->get_option("--script");
     app->add_option("--bench", cmd->bench,
                     "render N full frames along a fixed orbit (one turn of yaw) through the window and print the frame "
                     "rate and what the window and texture upload cost per frame")
         ->check(CLI::Range(1, 1000000))
+        ->excludes(scriptOpt)
         ->group("Viewer");
     app->add_flag("--no-lowres", cmd->noLowRes, "always render at full resolution, also while the camera moves")->group("Viewer");
     app->add_option("--lowres-scale", cmd->lowResScale,
