@@ -211,7 +211,6 @@ private:
 
 void Viewer::open() {
     SDL_SetHint(SDL_HINT_RENDER_SCALE_QUALITY, "0");  // nearest: the low-resolution frames stay crisp and exact
-    SDL_SetHint(SDL_HINT_NO_SIGNAL_HANDLERS, "1");
     if (SDL_Init(SDL_INIT_VIDEO) != 0)
         throw std::runtime_error(
             "view: cannot open a window: no display and no usable video driver (SDL: " + sdlError() +
