@@ -421,7 +421,6 @@ TEST_F(Viewer, HelpListsTheControls) {
     EXPECT_NE(r.out.find("--shadow-k"), std::string::npos);  // the render settings apply
 }
 
-#if __has_include("sdfmarch/scene_file.hpp")
 // Scene files (issue 9): the viewer shows one, its screenshot's command line
 // renders it, and an edit on disk is picked up while a broken edit keeps the
 // last good frame and reports the error.
@@ -474,7 +473,6 @@ TEST_F(Viewer, SceneFileReloadsOnChangeAndKeepsTheLastGoodSceneOnError) {
     for (std::size_t i = 0; i < x.pixels.size(); ++i) diff += x.pixels[i] != y.pixels[i];
     EXPECT_GT(diff, 0u) << "the edit did not show";
 }
-#endif
 
 // The README's Viewer section names every key of the controls.
 TEST(ViewerState, ReadmeListsEveryKey) {

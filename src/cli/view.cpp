@@ -281,7 +281,6 @@ void Viewer::resizeTo(int w, int h) {
 // last good scene on screen and shows the error until the file is fixed.
 void Viewer::checkReload() {
     if (!scene_.isFile() || !watch_.changed()) return;
-#if SDFMARCH_VIEWER_SCENE_FILES
     try {
         SceneSource fresh = SceneSource::file(scene_.path());
         RenderSettings before, after;
@@ -301,7 +300,6 @@ void Viewer::checkReload() {
             drawScreen();
         }
     }
-#endif
 }
 
 void Viewer::act(Action a) {
@@ -703,7 +701,6 @@ int ViewCmd::run() {
     SceneSource scene = SceneSource::builtin(args.sceneId());
     ViewState st;
     st.settings = args.resolveSettings();
-#if SDFMARCH_VIEWER_SCENE_FILES
     const std::string file = argsSceneFile(args) ? *argsSceneFile(args) : sceneFile;
     if (!file.empty()) {
         scene = SceneSource::file(file);
@@ -727,7 +724,6 @@ int ViewCmd::run() {
             return base;
         });
     }
-#endif
     st.options = args.resolveOptions();
     if (st.options.isaAuto) {  // explicit, so the screenshot's command line names it and the ISA key cycles from it
         st.options.isaAuto = false;
@@ -792,7 +788,6 @@ Command addView(CLI::App& root) {
     app->add_option("--shot-dir", cmd->shotDir, "directory for the screenshot key's files (default .)")->group("Viewer");
     cmd->args.add(app, kSceneOpt | kLookOpt | kNormalsOpt | kCameraOpt | kIsaOpt | kRunOpt | kSettingsOpt,
                   builtinOrbits());
-#if SDFMARCH_VIEWER_SCENE_FILES
     if (!argsSceneFile(cmd->args)) {  // else RenderArgs has added it
         app->add_option("--scene-file", cmd->sceneFile,
                         "a scene file (docs/scene-format.md) instead of a built-in scene; reloaded when it changes on "
@@ -801,7 +796,6 @@ Command addView(CLI::App& root) {
             ->excludes(app->get_option("--scene"))
             ->group("Scene and look");
     }
-#endif
     app->footer(controlsFooter());
     return {app, [cmd] { return cmd->run(); }};
 }

@@ -12,14 +12,12 @@ SceneSource SceneSource::builtin(SceneId id) {
     return s;
 }
 
-#if SDFMARCH_VIEWER_SCENE_FILES
 SceneSource SceneSource::file(const std::string& path) {
     SceneSource s;
     s.file_ = std::make_shared<const LoadedScene>(LoadedScene::fromFile(path));
     s.path_ = path;
     return s;
 }
-#endif
 
 namespace {
 std::string shellWord(const std::string& w) {
@@ -34,9 +32,7 @@ std::string shellWord(const std::string& w) {
 }  // namespace
 
 std::string SceneSource::name() const {
-#if SDFMARCH_VIEWER_SCENE_FILES
     if (file_) return file_->name();
-#endif
     return sceneName(id_);
 }
 
@@ -46,25 +42,17 @@ std::string SceneSource::commandArgs() const {
 }
 
 Camera SceneSource::defaultCamera() const {
-#if SDFMARCH_VIEWER_SCENE_FILES
     if (file_) return file_->camera();
-#endif
     return sdfmarch::defaultCamera(id_);
 }
 
 void SceneSource::applySettings(RenderSettings& s) const {
-#if SDFMARCH_VIEWER_SCENE_FILES
     if (file_) file_->applySettings(s);
-#else
-    (void)s;
-#endif
 }
 
 RenderStats SceneSource::render(const Camera& cam, const RenderSettings& s, const RenderTarget& t,
                                 const RenderOptions& o) const {
-#if SDFMARCH_VIEWER_SCENE_FILES
     if (file_) return sdfmarch::render(*file_, cam, s, t, o);
-#endif
     return renderBuiltin(id_, cam, s, t, o);
 }
 

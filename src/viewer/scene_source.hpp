@@ -6,25 +6,16 @@
 #include <string>
 
 #include "sdfmarch/builtin.hpp"
-
-// Scene files (issue 9, include/sdfmarch/scene_file.hpp) where this tree has them.
-#if __has_include("sdfmarch/scene_file.hpp")
-#define SDFMARCH_VIEWER_SCENE_FILES 1
 #include "sdfmarch/scene_file.hpp"
-#else
-#define SDFMARCH_VIEWER_SCENE_FILES 0
-#endif
 
 namespace sdfmarch::viewer {
 
 class SceneSource {
 public:
     static SceneSource builtin(SceneId id);
-#if SDFMARCH_VIEWER_SCENE_FILES
     // Loads a scene file; throws SceneError (file:line:column: what was expected).
     static SceneSource file(const std::string& path);
     const LoadedScene* loaded() const { return file_.get(); }
-#endif
     bool isFile() const { return !path_.empty(); }
     const std::string& path() const { return path_; }  // the scene file ("" for a built-in scene)
 
@@ -38,9 +29,7 @@ public:
 private:
     SceneId id_ = SceneId::Hero;
     std::string path_;
-#if SDFMARCH_VIEWER_SCENE_FILES
     std::shared_ptr<const LoadedScene> file_;
-#endif
 };
 
 // Watches a file for changes of its contents (scene files are small, so the
