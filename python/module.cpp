@@ -180,6 +180,9 @@ PyScene builtinScene(const std::string& name) {
 
 PyScene sceneArg(const py::handle& h) {
     if (py::isinstance<py::str>(h)) return builtinScene(h.cast<std::string>());
+    if (!py::isinstance<PyScene>(h))
+        throw py::type_error("scene: expected a sdfmarch.Scene or a built-in scene name, got " +
+                             py::str(py::type::handle_of(h).attr("__name__")).cast<std::string>());
     return h.cast<PyScene>();
 }
 
@@ -277,6 +280,7 @@ struct PyRender {
     PyStats stats;
     RenderSettings settings;
     Camera camera;
+    PyScene scene;
 };
 
 template <class T>
@@ -344,6 +348,7 @@ PyRender renderPy(const py::handle& sceneObj, const py::object& camera, const py
     r.stats.width = W, r.stats.height = H, r.stats.aa = j.s.aa;
     r.settings = j.s;
     r.camera = j.cam;
+    r.scene = j.scene;
     return r;
 }
 
@@ -590,6 +595,7 @@ PYBIND11_MODULE(_core, m) {
         .def_readonly("stats", &PyRender::stats)
         .def_readonly("settings", &PyRender::settings)
         .def_readonly("camera", &PyRender::camera)
+        .def_readonly("scene", &PyRender::scene)
         .def("__repr__", [](const PyRender& r) { return "<sdfmarch.Render " + r.stats.summary() + ">"; });
 
     // ------------------------------------------------------------ functions

@@ -1,0 +1,83 @@
+"""Every bad input is a Python exception with the CLI's text (its "error: ..." line minus the prefix)."""
+import pytest
+
+import sdfmarch
+from conftest import cli_error
+
+# (CLI options, the same through the module)
+SETTINGS = [
+    (["--shadow-k", "-1"], lambda: sdfmarch.Settings(shadow_k=-1)),
+    (["--shadow-k", "-1"], lambda: sdfmarch.render("hero", width=8, height=8, shadow_k=-1)),
+    (["--spec-power", "5000"], lambda: sdfmarch.Settings().set("spec-power", 5000)),
+    (["--light-dir", "1,2"], lambda: sdfmarch.Settings(light_dir="1,2")),
+    (["--light-dir", "0,0,0"], lambda: sdfmarch.render("hero", width=8, height=8, light_dir=(0, 0, 0))),
+    (["--tmax", "0.05"], lambda: sdfmarch.render("hero", width=8, height=8, tmax=0.05)),
+    (["--soft-step-min", "0.5", "--soft-step-max", "0.25"],
+     lambda: sdfmarch.Settings(soft_step_min=0.5, soft_step_max=0.25).validate()),
+    (["--view", "foo"], lambda: sdfmarch.Settings(view="foo")),
+    (["--stages", "diffuse,foo"], lambda: sdfmarch.Settings(stages=["diffuse", "foo"])),
+    (["--shadows", "foo"], lambda: sdfmarch.Settings(shadows="foo")),
+    (["--normals", "x"], lambda: sdfmarch.Settings(normals="x")),
+    (["--march", "x"], lambda: sdfmarch.Settings(march="x")),
+]
+CAMERAS = [
+    (["--pitch", "90"], lambda: sdfmarch.Scene.builtin("hero").orbit(pitch=90)),
+    (["--radius", "0"], lambda: sdfmarch.Camera.orbit((0, 0.8, 0), 0, 35, 18)),
+    (["--fov", "180"], lambda: sdfmarch.render("hero", sdfmarch.Camera.orbit((0, 0.8, 0), 7, 35, 18, fov=180))),
+    (["--look-from", "0,0.8,0", "--target", "0,0.8,0"], lambda: sdfmarch.Camera.look_at((0, 0.8, 0), (0, 0.8, 0))),
+    (["--look-from", "0,5,0", "--target", "0,0,0"], lambda: sdfmarch.Camera.look_at((0, 5, 0), (0, 0, 0))),
+]
+OTHERS = [
+    (["--scene", "nope"], lambda: sdfmarch.render("nope")),
+    (["--scene", "nope"], lambda: sdfmarch.Scene.builtin("nope")),
+    (["--isa", "foo"], lambda: sdfmarch.render("hero", width=8, height=8, isa="foo")),
+    (["--packets", "foo"], lambda: sdfmarch.render("hero", width=8, height=8, packets="foo")),
+]
+
+
+@pytest.mark.parametrize("args,py", SETTINGS + CAMERAS + OTHERS,
+                         ids=[" ".join(a) for a, _ in SETTINGS + CAMERAS + OTHERS])
+def test_value_error_with_the_cli_text(tmp, args, py):
+    expected = cli_error("render", "--width", 8, "--height", 8, *args, "--out", tmp / "x.png")
+    with pytest.raises(ValueError) as e:
+        py()
+    assert str(e.value) in expected
+
+
+def test_unknown_setting_names_the_choices():
+    with pytest.raises(ValueError) as e:
+        sdfmarch.Settings(shadow_kk=3)
+    msg = str(e.value)
+    assert msg.startswith("unknown setting 'shadow-kk': expected one of width, height, aa, ")
+    for n in sdfmarch.Settings.names():
+        assert n in msg
+    with pytest.raises(ValueError, match="unknown setting 'foo'"):
+        sdfmarch.Settings()["foo"]
+    with pytest.raises(ValueError, match="unknown setting 'foo'"):
+        sdfmarch.render("hero", width=8, height=8, foo=1)
+
+
+def test_bad_types_and_options():
+    with pytest.raises(TypeError, match="bool"):
+        sdfmarch.Settings(width=True)
+    with pytest.raises(ValueError, match="invalid setting width = 64.5: allowed integer"):
+        sdfmarch.Settings(width=64.5)
+    with pytest.raises(ValueError, match="invalid option tileSize = 6: allowed a multiple of 4"):
+        sdfmarch.render("hero", width=8, height=8, tile=6)
+    with pytest.raises(ValueError, match=r"invalid option threads = 2000: allowed \[0, 1024\]"):
+        sdfmarch.render("hero", width=8, height=8, threads=2000)
+    with pytest.raises(ValueError, match="target: expected three numbers"):
+        sdfmarch.Camera.orbit((0, 1), 5, 0, 0)
+    with pytest.raises(ValueError, match="target: expected three comma-separated numbers x,y,z, got '1,2'"):
+        sdfmarch.Scene.builtin("hero").orbit(target="1,2")
+    with pytest.raises(TypeError):
+        sdfmarch.render(42)
+    with pytest.raises(TypeError, match="scene: expected a sdfmarch.Scene or a built-in scene name, got int"):
+        sdfmarch.compare(42)
+
+
+def test_a_failed_set_leaves_the_settings_unchanged():
+    s = sdfmarch.Settings(shadow_k=4)
+    with pytest.raises(ValueError):
+        s.update(shadow_k=16, width=0)
+    assert s.shadow_k == 4 and s.width == 1280
