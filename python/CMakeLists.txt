@@ -20,18 +20,12 @@ message(STATUS "sdfmarch Python module: on (${Python3_EXECUTABLE}, Python ${Pyth
 set(SDFMARCH_PY_DIR ${CMAKE_CURRENT_BINARY_DIR}/sdfmarch)
 file(GLOB SDFMARCH_PY_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/sdfmarch/*.py)
 
-# Settings by name: the library's applySetting when this tree has it.
-file(STRINGS ${PROJECT_SOURCE_DIR}/include/sdfmarch/settings.hpp SDFMARCH_PY_APPLY REGEX "void applySetting\\(")
-
 pybind11_add_module(sdfmarch_python_core MODULE NO_EXTRAS module.cpp)  # NO_EXTRAS: no LTO (slow links, same speed here)
 pybind11_add_module(sdfmarch_python_image MODULE NO_EXTRAS image_module.cpp)
 set_target_properties(sdfmarch_python_core PROPERTIES OUTPUT_NAME _core)
 set_target_properties(sdfmarch_python_image PROPERTIES OUTPUT_NAME _image)
 target_link_libraries(sdfmarch_python_core PRIVATE sdfmarch)
 target_link_libraries(sdfmarch_python_image PRIVATE sdfmarch sdfmarch_image)
-if(SDFMARCH_PY_APPLY)
-  target_compile_definitions(sdfmarch_python_core PRIVATE SDFMARCH_PY_HAVE_APPLY_SETTING)
-endif()
 foreach(t sdfmarch_python_core sdfmarch_python_image)
   target_include_directories(${t} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_options(${t} PRIVATE ${SDFMARCH_WARNINGS})
@@ -60,3 +54,8 @@ install(FILES ${SDFMARCH_PY_SOURCES} DESTINATION ${SDFMARCH_PYTHON_INSTALL_DIR}/
 if(SDFMARCH_BUILD_TESTS)
   include(tests/tests.cmake)
 endif()
+
+# python/tools/overhead.py's C++ side (not built by default).
+add_executable(sdfmarch_python_overhead EXCLUDE_FROM_ALL tools/overhead.cpp)
+set_target_properties(sdfmarch_python_overhead PROPERTIES OUTPUT_NAME overhead)
+target_link_libraries(sdfmarch_python_overhead PRIVATE sdfmarch)

@@ -25,13 +25,16 @@
 #include "sdfmarch/builtin.hpp"
 #include "sdfmarch/compare.hpp"
 #include "sdfmarch/render.hpp"
-#include "settings_compat.hpp"
+#include "sdfmarch/settings.hpp"
 
 namespace py = pybind11;
 using namespace sdfmarch;
 
 namespace sdfpy {
 namespace {
+
+// Settings by name are the library's (settings.hpp), so every message is the CLI's.
+void setSetting(RenderSettings& s, const std::string& name, const std::string& value) { applySetting(s, name, value); }
 
 constexpr double kPi = 3.14159265358979323846;
 
@@ -80,8 +83,7 @@ const SettingField* findField(const std::string& name) {
 const std::vector<std::string>& allNames() {
     static const std::vector<std::string> names = [] {
         std::vector<std::string> v;
-        for (const SettingField& f : settingFields()) v.push_back(f.name);
-        for (const std::string& e : enumNames()) v.push_back(e);
+        for (const SettingName& n : settingNames()) v.push_back(n.name);
         return v;
     }();
     return names;
@@ -105,11 +107,7 @@ py::object settingValue(const RenderSettings& s, const std::string& name) {
         const Float3 v = s.*(f->vecField);
         return py::make_tuple(shortFloat(v.x), shortFloat(v.y), shortFloat(v.z));
     }
-    for (const std::string& e : enumNames())
-        if (e == name) return py::str(enumText(s, name));
-    RenderSettings tmp = s;
-    setSetting(tmp, name, "");  // throws the library's "unknown setting" message
-    return py::none();
+    return py::str(settingText(s, name));  // an enumeration, or the library's "unknown setting" message
 }
 
 // Applies a dict of settings in the canonical order (so the result does not
@@ -189,7 +187,7 @@ PyScene sceneArg(const py::handle& h) {
 // ---------------------------------------------------------------- cameras
 
 Float3 vec3Arg(const py::handle& v, const std::string& what) {
-    if (py::isinstance<py::str>(v)) return parseFloat3Text(v.cast<std::string>(), what);
+    if (py::isinstance<py::str>(v)) return parseFloat3(v.cast<std::string>(), what);
     std::vector<float> c;
     try {
         for (const py::handle& x : v) c.push_back(x.cast<float>());
