@@ -9,7 +9,7 @@ SETTINGS = [
     (["--shadow-k", "-1"], lambda: sdfmarch.Settings(shadow_k=-1)),
     (["--shadow-k", "-1"], lambda: sdfmarch.render("hero", width=8, height=8, shadow_k=-1)),
     (["--shadow-k", "abc"], lambda: sdfmarch.Settings(shadow_k="abc")),
-    (["--width", "64.5"], lambda: sdfmarch.Settings(width=64.5)),
+    (["--ao-samples", "2.5"], lambda: sdfmarch.Settings(ao_samples=2.5)),
     (["--aa", "17"], lambda: sdfmarch.Settings(aa=17)),
     (["--spec-power", "5000"], lambda: sdfmarch.Settings().set("spec-power", 5000)),
     (["--light-dir", "1,2"], lambda: sdfmarch.Settings(light_dir="1,2")),
