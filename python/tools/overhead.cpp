@@ -1,7 +1,8 @@
 // The C++ side of python/tools/overhead.py: the median wall time of one
 // renderBuiltin call (hero, buffers allocated once, rgba8 + float rgb like the
-// module) for each size and thread count given on the command line.
-//   overhead <reps> <width>x<height>:<threads> ...   ->  "<w>x<h>:<threads> <median seconds>"
+// module) for each size and thread count given on the command line, and the
+// median of the call's time outside RenderStats::seconds (the render's own timer).
+//   overhead <reps> <width>x<height>:<threads> ...   ->  "<w>x<h>:<threads> <median s> <median outside s>"
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -27,15 +28,18 @@ int main(int argc, char** argv) {
         t.rgba8 = rgba.data();
         t.rgb = rgb.data();
         const Camera cam = defaultCamera(SceneId::Hero);
-        std::vector<double> times;
+        std::vector<double> times, outside;
         for (int i = 0; i < reps + 1; ++i) {
             const auto t0 = std::chrono::steady_clock::now();
-            renderBuiltin(SceneId::Hero, cam, s, t, o);
+            const RenderStats st = renderBuiltin(SceneId::Hero, cam, s, t, o);
             const double dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-            if (i > 0) times.push_back(dt);  // the first call warms caches and the thread pool
+            if (i == 0) continue;  // the first call warms caches and the thread pool
+            times.push_back(dt);
+            outside.push_back(dt - st.seconds);  // the call's time outside the library's own timer
         }
         std::sort(times.begin(), times.end());
-        std::printf("%s %.9f\n", argv[a], times[times.size() / 2]);
+        std::sort(outside.begin(), outside.end());
+        std::printf("%s %.9f %.9f\n", argv[a], times[times.size() / 2], outside[outside.size() / 2]);
     }
     return 0;
 }
