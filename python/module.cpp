@@ -47,13 +47,9 @@ std::string valueText(const py::handle& v, const std::string& name) {
     if (py::isinstance<py::bool_>(v))
         throw py::type_error("setting " + name + ": expected a number, a string or a sequence, got a bool");
     if (py::isinstance<py::str>(v)) return v.cast<std::string>();
-    if (py::isinstance<py::int_>(v) || py::isinstance<py::float_>(v) || py::hasattr(v, "__index__") ||
-        py::hasattr(v, "__float__")) {
-        if (py::isinstance<py::int_>(v) || (py::hasattr(v, "__index__") && !py::isinstance<py::float_>(v)))
-            return py::str(py::int_(py::reinterpret_borrow<py::object>(v))).cast<std::string>();
-        return py::repr(py::float_(py::reinterpret_borrow<py::object>(v))).cast<std::string>();
-    }
-    if (py::isinstance<py::sequence>(v) || py::hasattr(v, "__iter__")) {
+    const py::object o = py::reinterpret_borrow<py::object>(v);
+    const bool isFloat = py::isinstance<py::float_>(v), isInt = py::isinstance<py::int_>(v);
+    if (!isFloat && !isInt && py::hasattr(v, "__iter__") && py::len_hint(v) != 0) {  // "x,y,z", a stage list, an array
         std::string out;
         for (const py::handle& item : v) {
             if (!py::isinstance<py::str>(item) && py::isinstance<py::sequence>(item))
@@ -62,6 +58,10 @@ std::string valueText(const py::handle& v, const std::string& name) {
         }
         return out;
     }
+    if (isInt || (!isFloat && py::hasattr(v, "__index__")))
+        return py::str(py::int_(o)).cast<std::string>();     // ints, numpy integers
+    if (isFloat || py::hasattr(v, "__float__"))
+        return py::repr(py::float_(o)).cast<std::string>();  // floats, numpy floats
     throw py::type_error("setting " + name + ": expected a number, a string or a sequence, got " +
                          py::str(py::type::handle_of(v).attr("__name__")).cast<std::string>());
 }
