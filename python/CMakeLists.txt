@@ -1,6 +1,12 @@
 # The Python module `sdfmarch` (pybind11 + NumPy), built when both are found.
 # Debian's own python3 is used (its numpy and pybind11 are Debian packages),
 # not whatever `python3` comes first on PATH (a pyenv build lacks them).
+# Sanitizer builds (scripts/sanitizers.sh): an instrumented extension cannot be
+# loaded into the uninstrumented python3 (the ASan runtime must come first).
+if(CMAKE_CXX_FLAGS MATCHES "-fsanitize")
+  message(STATUS "sdfmarch Python module: off (sanitizer build: python3 itself is not instrumented)")
+  return()
+endif()
 if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
   set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Python used for the sdfmarch module")
 endif()
