@@ -29,9 +29,9 @@ for f in "$LIBDIR/libsdfmarch.so" "$LIBDIR/libsdfmarch.so.0" "$LIBDIR/libsdfmarc
     [ -e "$PREFIX/$f" ] || missing+=("$f")
 done
 [ ${#missing[@]} -eq 0 ] || fail "missing from the install: ${missing[*]}"
-# Nothing but the library, its headers, its CMake package and the CLI: no test binaries or fixtures.
+# Nothing but the library, its headers, its CMake package, the CLI and the Python package: no test binaries or fixtures.
 extra=$(cd "$PREFIX" && find . -type f | grep -v -e '^./include/sdfmarch/' -e "^./$LIBDIR/libsdfmarch\.so" -e "^./$LIBDIR/libsdfmarch_image\.so" \
-        -e "^./$LIBDIR/cmake/sdfmarch/" -e '^./bin/sdfmarch$' || true)
+        -e "^./$LIBDIR/cmake/sdfmarch/" -e '^./bin/sdfmarch$' -e '^./lib/python3\.[0-9]*/[a-z]*-packages/sdfmarch/[^/]*$' || true)
 [ -z "$extra" ] || fail "unexpected files installed: $extra"
 echo "   $(cd "$PREFIX" && find . -type f | wc -l) files, all expected ones present"
 
