@@ -1,4 +1,6 @@
 """Every bad input is a Python exception with the CLI's text (its "error: ..." line minus the prefix)."""
+import concurrent.futures
+
 import pytest
 
 import sdfmarch
@@ -38,13 +40,24 @@ OTHERS = [
 ]
 
 
-@pytest.mark.parametrize("args,py", SETTINGS + CAMERAS + OTHERS,
-                         ids=[" ".join(a) for a, _ in SETTINGS + CAMERAS + OTHERS])
-def test_value_error_with_the_cli_text(tmp, args, py):
-    expected = cli_error("render", "--width", 8, "--height", 8, *args, "--out", tmp / "x.png")
+CASES = SETTINGS + CAMERAS + OTHERS
+
+
+@pytest.fixture(scope="module")
+def cli_messages(tmp_path_factory):
+    """The CLI's message for every case, the CLI runs side by side (each mostly waits for its start-up)."""
+    out = tmp_path_factory.mktemp("cli")
+    with concurrent.futures.ThreadPoolExecutor(8) as pool:
+        runs = [pool.submit(cli_error, "render", "--width", 8, "--height", 8, *args, "--out", out / ("%d.png" % i))
+                for i, (args, _) in enumerate(CASES)]
+        return [r.result() for r in runs]
+
+
+@pytest.mark.parametrize("case", range(len(CASES)), ids=[" ".join(a) for a, _ in CASES])
+def test_value_error_with_the_cli_text(cli_messages, case):
     with pytest.raises(ValueError) as e:
-        py()
-    assert str(e.value) in expected
+        CASES[case][1]()
+    assert str(e.value) in cli_messages[case]
 
 
 def test_unknown_setting_names_the_choices():
