@@ -16,12 +16,7 @@
 #include <string>
 #include <vector>
 
-#if __has_include("sdfmarch/scene_file.hpp")
 #include "sdfmarch/scene_file.hpp"
-#define SDFMARCH_PY_SCENE_FILES 1
-#else
-#define SDFMARCH_PY_SCENE_FILES 0
-#endif
 #include "sdfmarch/builtin.hpp"
 #include "sdfmarch/compare.hpp"
 #include "sdfmarch/render.hpp"
@@ -130,33 +125,23 @@ void applyAll(RenderSettings& s, const py::dict& kw) {
 struct PyScene {
     bool builtin = true;
     SceneId id = SceneId::Hero;
-#if SDFMARCH_PY_SCENE_FILES
     std::shared_ptr<LoadedScene> loaded;
-#endif
     std::string name() const {
-#if SDFMARCH_PY_SCENE_FILES
         if (!builtin) return loaded->name();
-#endif
         return sceneName(id);
     }
     Camera camera() const {
-#if SDFMARCH_PY_SCENE_FILES
         if (!builtin) return loaded->camera();
-#endif
         return defaultCamera(id);
     }
     RenderSettings settings() const {
         RenderSettings s;
-#if SDFMARCH_PY_SCENE_FILES
         if (!builtin) loaded->applySettings(s);
-#endif
         return s;
     }
     template <class F>
     auto visit(F&& f) const {
-#if SDFMARCH_PY_SCENE_FILES
         if (!builtin) return f(*loaded);
-#endif
         switch (id) {
             case SceneId::Grid: return f(SphereGridScene{});
             case SceneId::Rings: return f(RingsScene{});
@@ -387,7 +372,7 @@ py::dict infoPy() {
     d["best"] = isaName(best);
     d["lanes"] = isaLanes(best);
     d["report"] = cpuIsaReport();
-    d["scene_files"] = bool(SDFMARCH_PY_SCENE_FILES);
+    d["scene_files"] = true;
     return d;
 }
 
@@ -495,7 +480,6 @@ PYBIND11_MODULE(_core, m) {
     // ------------------------------------------------------------ Scene
     py::class_<PyScene>(m, "Scene", "A scene to render: a built-in one or a scene file (JSON).")
         .def_static("builtin", &builtinScene, py::arg("name"), "One of sdfmarch.scenes(): hero, grid, rings.")
-#if SDFMARCH_PY_SCENE_FILES
         .def_static(
             "from_file",
             [](const std::string& path) {
@@ -524,7 +508,6 @@ PYBIND11_MODULE(_core, m) {
                 return s;
             },
             py::arg("scene"), py::arg("name") = "<dict>", "A dict of the scene-file format (json.dumps'd and loaded).")
-#endif
         .def_property_readonly("name", &PyScene::name)
         .def_property_readonly("is_builtin", [](const PyScene& s) { return s.builtin; })
         .def_property_readonly("camera", &PyScene::camera, "The scene's default camera.")

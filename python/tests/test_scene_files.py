@@ -11,8 +11,6 @@ from conftest import cli_error, run_cli
 
 ROOT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..")
 SCENES = os.path.join(ROOT, "scenes")
-HAVE = os.path.exists(os.path.join(ROOT, "include", "sdfmarch", "scene_file.hpp"))
-pytestmark = pytest.mark.skipif(not HAVE, reason="this tree has no scene files (include/sdfmarch/scene_file.hpp)")
 
 SMALL = dict(width=48, height=27)
 
