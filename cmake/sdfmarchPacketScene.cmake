@@ -25,6 +25,17 @@ set(SDFMARCH_ISA_FLAGS_sse4 -msse4.2 ${SDFMARCH_ISA_COMMON})
 set(SDFMARCH_ISA_FLAGS_avx2 -mavx2 -mfma -mbmi -mbmi2 ${SDFMARCH_ISA_COMMON})
 # (GCC 12 warns falsely inside its own avx512fintrin.h: _mm512_undefined_ps.)
 set(SDFMARCH_ISA_FLAGS_avx512 -mavx512f -mavx512bw -mavx512dq -mavx512vl -mavx2 -mfma -mbmi -mbmi2 ${SDFMARCH_ISA_COMMON} -Wno-uninitialized)
+# Sanitizer builds (scripts/sanitizers.sh) leave the per-ISA kernel units
+# uninstrumented: under ASan one such unit takes over four times as long to
+# compile as in Release (minutes each: every map is inlined into four packets
+# in flight), which would put CI far past its budget. Everything else (loader,
+# tape compiler, tree walk, scalar oracle, frame set-up, CLI, image files) is
+# instrumented.
+if(SDFMARCH_UNINSTRUMENTED_ISA_UNITS)
+  foreach(isa sse4 avx2 avx512)
+    list(APPEND SDFMARCH_ISA_FLAGS_${isa} -fno-sanitize=all)
+  endforeach()
+endif()
 
 function(sdfmarch_add_packet_scene target)
   cmake_parse_arguments(ARG "" "HEADER;TYPE" "" ${ARGN})

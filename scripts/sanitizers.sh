@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # The tests again under sanitizers (scripts/test.sh runs this after the
 # Release suite; CI fails on any report):
+#  Both leave the per-ISA kernel units uninstrumented (see
+#  cmake/sdfmarchPacketScene.cmake: they would take minutes each to build).
 #  - AddressSanitizer + UndefinedBehaviorSanitizer: every GoogleTest case,
 #    built -O1 -g in build-asan (no benchmarks), the CLI tests included (the
 #    CLI is built with them). Left out: the installed-package and ISA-leak
@@ -30,7 +32,7 @@ export TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1"
 if [ "$WHICH" = all ] || [ "$WHICH" = asan ]; then
     echo "== AddressSanitizer + UndefinedBehaviorSanitizer (build-asan)"
     SAN="-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer"
-    cmake -S "$ROOT" -B "$ROOT/build-asan" -DCMAKE_BUILD_TYPE=Debug "${LAUNCHER[@]}" -DSDFMARCH_BUILD_BENCH=OFF \
+    cmake -S "$ROOT" -B "$ROOT/build-asan" -DCMAKE_BUILD_TYPE=Debug "${LAUNCHER[@]}" -DSDFMARCH_BUILD_BENCH=OFF -DSDFMARCH_UNINSTRUMENTED_ISA_UNITS=ON \
         -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g" -DCMAKE_CXX_FLAGS="$SAN" \
         -DCMAKE_EXE_LINKER_FLAGS="$SAN" -DCMAKE_SHARED_LINKER_FLAGS="$SAN" >/dev/null
     cmake --build "$ROOT/build-asan" -j "$JOBS"
@@ -40,7 +42,7 @@ fi
 if [ "$WHICH" = all ] || [ "$WHICH" = tsan ]; then
     echo "== ThreadSanitizer (build-tsan): test_concurrency"
     SAN="-fsanitize=thread"
-    cmake -S "$ROOT" -B "$ROOT/build-tsan" -DCMAKE_BUILD_TYPE=Debug "${LAUNCHER[@]}" -DSDFMARCH_BUILD_BENCH=OFF \
+    cmake -S "$ROOT" -B "$ROOT/build-tsan" -DCMAKE_BUILD_TYPE=Debug "${LAUNCHER[@]}" -DSDFMARCH_BUILD_BENCH=OFF -DSDFMARCH_UNINSTRUMENTED_ISA_UNITS=ON \
         -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g" -DCMAKE_CXX_FLAGS="$SAN" \
         -DCMAKE_EXE_LINKER_FLAGS="$SAN" -DCMAKE_SHARED_LINKER_FLAGS="$SAN" >/dev/null
     cmake --build "$ROOT/build-tsan" -j "$JOBS" --target test_concurrency
