@@ -168,26 +168,42 @@ struct PacketKernel {
         return Vec3<B>();
     }
 
-    // Lane l of the packet as a sample record.
+    // A packet's results as rows of W lanes, read back lane by lane as sample
+    // records. The rows are named: store() writes each once, fill() reads it.
     struct LaneRecords {
-        alignas(64) float v[16][W];
+        enum Row { ColR, ColG, ColB, T, Nx, Ny, Nz, Ar, Ag, Ab, Shadow, AO, Id, Steps, ShadowSamples, Rows };
+        alignas(64) float v[Rows][W];
+        void put(Row row, const B& b) { b.store_aligned(v[row]); }
+        void store(const Vec3<B>& col, const B& t, const Vec3<B>& n, const Vec3<B>& alb, const B& sha, const B& ao,
+                   const B& id, const B& steps, const B& shadowSamples) {
+            put(ColR, col.x); put(ColG, col.y); put(ColB, col.z);
+            put(T, t);
+            put(Nx, n.x); put(Ny, n.y); put(Nz, n.z);
+            put(Ar, alb.x); put(Ag, alb.y); put(Ab, alb.z);
+            put(Shadow, sha);
+            put(AO, ao);
+            put(Id, id);
+            put(Steps, steps);
+            put(ShadowSamples, shadowSamples);
+        }
+        // Lane l as a sample record.
         void fill(int l, bool hit, SampleRecord& r, unsigned ns, unsigned nao) const {
             r = SampleRecord();
-            r.color[0] = v[0][l]; r.color[1] = v[1][l]; r.color[2] = v[2][l];
-            r.steps = unsigned(v[13][l]);
+            r.color[0] = v[ColR][l]; r.color[1] = v[ColG][l]; r.color[2] = v[ColB][l];
+            r.steps = unsigned(v[Steps][l]);
             r.samples[StagePrimary] = r.steps;
             if (!hit) {
                 r.t = std::numeric_limits<float>::infinity();
                 return;
             }
-            r.t = v[3][l];
-            r.normal[0] = v[4][l]; r.normal[1] = v[5][l]; r.normal[2] = v[6][l];
-            r.albedo[0] = v[7][l]; r.albedo[1] = v[8][l]; r.albedo[2] = v[9][l];
-            r.shadow = v[10][l];
-            r.ao = v[11][l];
-            r.id = materialIdInt(v[12][l]);
+            r.t = v[T][l];
+            r.normal[0] = v[Nx][l]; r.normal[1] = v[Ny][l]; r.normal[2] = v[Nz][l];
+            r.albedo[0] = v[Ar][l]; r.albedo[1] = v[Ag][l]; r.albedo[2] = v[Ab][l];
+            r.shadow = v[Shadow][l];
+            r.ao = v[AO][l];
+            r.id = materialIdInt(v[Id][l]);
             r.samples[StageNormal] = ns;
-            r.samples[StageShadow] = unsigned(v[14][l]);
+            r.samples[StageShadow] = unsigned(v[ShadowSamples][l]);
             r.samples[StageAO] = nao;
         }
     };

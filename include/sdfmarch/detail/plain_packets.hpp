@@ -66,8 +66,7 @@ struct PlainPackets : PacketKernel<Scene, Arch> {
         }
 
         typename K::LaneRecords rec;
-        const B batches[15] = {col.x, col.y, col.z, m.t, n.x, n.y, n.z, alb.x, alb.y, alb.z, sha, ao, hitId, m.steps, sl.samples};
-        for (int k = 0; k < 15; ++k) batches[k].store_aligned(rec.v[k]);
+        rec.store(col, m.t, n, alb, sha, ao, hitId, m.steps, sl.samples);
         const unsigned hitBits = laneBits<Arch>(hit), ns = this->normalCount(), nao = this->aoCount();
         for (int l = 0; l < W; ++l) rec.fill(l, (hitBits >> l) & 1u, out[l], ns, nao);
     }

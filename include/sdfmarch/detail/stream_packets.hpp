@@ -115,19 +115,12 @@ struct StreamPackets : PacketKernel<Scene, Arch> {
         };
         auto retire = [&](auto pc, unsigned bits) SDFMARCH_LAMBDA_INLINE {
             constexpr int p = decltype(pc)::value;
-            L::append({r.logItem, r.logT, r.logId, r.logSteps, r.logHit}, logged, bits,
-                      {item[p], m[p].t, hitId[p], m[p].steps, select(hitMask[p], B(1.0f), B(0.0f))});
+            Q::logMarch(r, logged, bits, item[p], m[p].t, hitId[p], m[p].steps, select(hitMask[p], B(1.0f), B(0.0f)));
             logged += __builtin_popcount(bits);
         };
         F::runStream(r.n, refill, step, retire);
         stats.stage[StagePrimary].laneSlots += slots;
-        for (int i = 0; i < logged; ++i) {  // every ray finishes once: back to stream order
-            const int q = int(r.logItem[i]);
-            r.t[q] = r.logT[i];
-            r.id[q] = r.logId[i];
-            r.steps[q] = r.logSteps[i];
-            r.hit[q] = r.logHit[i];
-        }
+        Q::unlogMarch(r, logged);
     }
 
     // Normals, albedo, AO and shadow origins on full packets of hits.
@@ -183,16 +176,12 @@ struct StreamPackets : PacketKernel<Scene, Arch> {
         };
         auto retire = [&](auto pc, unsigned bits) SDFMARCH_LAMBDA_INLINE {
             constexpr int p = decltype(pc)::value;
-            L::append({h.logItem, h.logSha, h.logShs}, logged, bits, {item[p], this->shadowValue(s[p]), s[p].samples});
+            Q::logShadow(h, logged, bits, item[p], this->shadowValue(s[p]), s[p].samples);
             logged += __builtin_popcount(bits);
         };
         F::runStream(h.n, refill, step, retire);
         stats.stage[StageShadow].laneSlots += slots;
-        for (int i = 0; i < logged; ++i) {  // back to queue order
-            const int q = int(h.logItem[i]);
-            h.sha[q] = h.logSha[i];
-            h.shs[q] = h.logShs[i];
-        }
+        Q::unlogShadow(h, logged);
     }
 
     // Colours: every ray's miss colour, then the hits' colours from the queue.

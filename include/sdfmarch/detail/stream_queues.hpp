@@ -23,54 +23,105 @@ struct StreamQueues {
         return B::load_aligned(v);
     }
 
+    // The queues' float arrays, each listed once: the structs, allocate() and
+    // the scratch size all walk these lists.
+#define SDFMARCH_RAY_ARRAYS(X)                                                                                   \
+    X(rdx) X(rdy) X(rdz) X(t0) X(item) /* camera ray; item[i] = i */                                              \
+    X(t) X(id) X(steps)                /* primary march result: id as the scene gave it */                         \
+    X(hit)                             /* 1 for a hit, 0 for a miss (any id is a hit's id) */                     \
+    X(cr) X(cg) X(cb)                  /* final colour */                                                         \
+    X(logItem) X(logT) X(logId) X(logSteps) X(logHit) /* march results in the order rays finished */
+#define SDFMARCH_HIT_ARRAYS(X)                                                                                   \
+    X(item) X(rdx) X(rdy) X(rdz) X(t) X(id) X(steps) /* copied from the ray */                                    \
+    X(ox) X(oy) X(oz) X(nx) X(ny) X(nz) X(ar) X(ag) X(ab) X(ao) /* surface: shadow origin, normal, albedo, AO */   \
+    X(sha) X(shs)                                    /* shadow value and samples */                               \
+    X(logItem) X(logSha) X(logShs)                   /* shadow results in the order shadow rays finished */
+#define SDFMARCH_QUEUE_FIELD(name) float* name;
+#define SDFMARCH_QUEUE_COUNT(name) +1
+
     // The tile's rays in stream order (pixel blocks, then samples, then lanes,
     // skipping lanes outside the tile), structure of arrays.
     struct Rays {
         int n = 0;
-        float *rdx, *rdy, *rdz, *t0, *item;   // camera ray; item[i] = i
-        float *t, *id, *steps;                 // primary march result: id as the scene gave it
-        float* hit;                            // 1 for a hit, 0 for a miss (any id is a hit's id)
-        float *cr, *cg, *cb;                   // final colour
-        float *logItem, *logT, *logId, *logSteps, *logHit;  // march results in the order rays finished
-        int* hitOf;                            // index in the hit queue, -1 for a miss
+        SDFMARCH_RAY_ARRAYS(SDFMARCH_QUEUE_FIELD)
+        int* hitOf;  // index in the hit queue, -1 for a miss
     };
     // Dense queue of hits: what shading needs, copied out of the rays once.
     struct Hits {
         int n = 0;
         int* ray;
-        float *item, *rdx, *rdy, *rdz, *t, *id, *steps, *ox, *oy, *oz, *nx, *ny, *nz, *ar, *ag, *ab, *ao, *sha, *shs;
-        float *logItem, *logSha, *logShs;  // shadow results in the order shadow rays finished
+        SDFMARCH_HIT_ARRAYS(SDFMARCH_QUEUE_FIELD)
     };
 
     static std::size_t roundUp(std::size_t v) { return (v + std::size_t(W) - 1) / std::size_t(W) * std::size_t(W); }
 
     static void allocate(int nRays, Rays& r, Hits& h) {
         const std::size_t n = roundUp(std::size_t(nRays)) + std::size_t(W);  // padded for full loads
-        float** rayPtrs[] = {&r.rdx, &r.rdy, &r.rdz, &r.t0, &r.item, &r.t, &r.id, &r.steps, &r.hit, &r.cr, &r.cg, &r.cb,
-                             &r.logItem, &r.logT, &r.logId, &r.logSteps, &r.logHit};
-        float** hitPtrs[] = {&h.item, &h.rdx, &h.rdy, &h.rdz, &h.t, &h.id, &h.steps, &h.ox, &h.oy, &h.oz,
-                             &h.nx, &h.ny, &h.nz, &h.ar, &h.ag, &h.ab, &h.ao, &h.sha, &h.shs,
-                             &h.logItem, &h.logSha, &h.logShs};
-        const std::size_t arrays = sizeof(rayPtrs) / sizeof(rayPtrs[0]) + sizeof(hitPtrs) / sizeof(hitPtrs[0]) + 2;
+        constexpr std::size_t arrays = 0 SDFMARCH_RAY_ARRAYS(SDFMARCH_QUEUE_COUNT) SDFMARCH_HIT_ARRAYS(SDFMARCH_QUEUE_COUNT) + 2;
         float* mem = threadScratch(n * arrays);
         std::size_t k = 0;
-        for (float** p : rayPtrs) *p = mem + n * k++;
-        for (float** p : hitPtrs) *p = mem + n * k++;
+#define SDFMARCH_QUEUE_PLACE(name) q.name = mem + n * k++;
+        {
+            Rays& q = r;
+            SDFMARCH_RAY_ARRAYS(SDFMARCH_QUEUE_PLACE)
+        }
+        {
+            Hits& q = h;
+            SDFMARCH_HIT_ARRAYS(SDFMARCH_QUEUE_PLACE)
+        }
+#undef SDFMARCH_QUEUE_PLACE
         r.hitOf = reinterpret_cast<int*>(mem + n * k++);
         h.ray = reinterpret_cast<int*>(mem + n * k++);
     }
+    // Results logged in the order rays finish, as (log array, array in queue order).
+#define SDFMARCH_MARCH_LOG(X) X(logT, t) X(logId, id) X(logSteps, steps) X(logHit, hit)
+#define SDFMARCH_SHADOW_LOG(X) X(logSha, sha) X(logShs, shs)
+#define SDFMARCH_LOG_ARRAY(log, name) , q.log
+#define SDFMARCH_LOG_VALUE(log, name) , name
+#define SDFMARCH_LOG_BACK(log, name) q.name[at] = q.log[i];
 
+    // Appends the lanes of `bits` to the march's log; unlogMarch() puts every
+    // logged ray back in stream order (every ray finishes once).
+    static SDFMARCH_INLINE void logMarch(Rays& q, int at, unsigned bits, const B& item, const B& t, const B& id,
+                                         const B& steps, const B& hit) {
+        L::append({q.logItem SDFMARCH_MARCH_LOG(SDFMARCH_LOG_ARRAY)}, at, bits, {item SDFMARCH_MARCH_LOG(SDFMARCH_LOG_VALUE)});
+    }
+    static void unlogMarch(Rays& q, int logged) {
+        for (int i = 0; i < logged; ++i) {
+            const int at = int(q.logItem[i]);
+            SDFMARCH_MARCH_LOG(SDFMARCH_LOG_BACK)
+        }
+    }
+    // The same for the shadow march over the hit queue (back to queue order).
+    static SDFMARCH_INLINE void logShadow(Hits& q, int at, unsigned bits, const B& item, const B& sha, const B& shs) {
+        L::append({q.logItem SDFMARCH_SHADOW_LOG(SDFMARCH_LOG_ARRAY)}, at, bits, {item SDFMARCH_SHADOW_LOG(SDFMARCH_LOG_VALUE)});
+    }
+    static void unlogShadow(Hits& q, int logged) {
+        for (int i = 0; i < logged; ++i) {
+            const int at = int(q.logItem[i]);
+            SDFMARCH_SHADOW_LOG(SDFMARCH_LOG_BACK)
+        }
+    }
+#undef SDFMARCH_LOG_ARRAY
+#undef SDFMARCH_LOG_VALUE
+#undef SDFMARCH_LOG_BACK
+#undef SDFMARCH_MARCH_LOG
+#undef SDFMARCH_SHADOW_LOG
+
+    // What a hit copies from its ray (besides its index, item).
+#define SDFMARCH_HIT_FROM_RAY(X) X(rdx) X(rdy) X(rdz) X(t) X(id) X(steps)
+#define SDFMARCH_HIT_ARRAY(name) , h.name
+#define SDFMARCH_RAY_LOAD(name) , B::load_aligned(r.name + k)
+#define SDFMARCH_HIT_PAD(name) h.name[k] = h.name[0];
     // Compacts the hits into a dense queue, with their rays.
     static void gatherHits(Rays& r, Hits& h) {
         // A packet of rays at a time, its hits compressed onto the queue's end (in ray order).
         int n = 0;
         const B lanes = laneIndex();
         for (int k = 0; k < r.n; k += W) {
-            const B id = B::load_aligned(r.id + k);
             const unsigned bits = laneBits<Arch>((B::load_aligned(r.hit + k) > B(0.0f)) && (lanes < B(float(r.n - k))));
-            L::append({h.item, h.rdx, h.rdy, h.rdz, h.t, h.id, h.steps}, n, bits,
-                      {B::load_aligned(r.item + k), B::load_aligned(r.rdx + k), B::load_aligned(r.rdy + k),
-                       B::load_aligned(r.rdz + k), B::load_aligned(r.t + k), id, B::load_aligned(r.steps + k)});
+            L::append({h.item SDFMARCH_HIT_FROM_RAY(SDFMARCH_HIT_ARRAY)}, n, bits,
+                      {B::load_aligned(r.item + k) SDFMARCH_HIT_FROM_RAY(SDFMARCH_RAY_LOAD)});
             n += __builtin_popcount(bits);
         }
         h.n = n;
@@ -83,10 +134,17 @@ struct StreamQueues {
         // Pad the last packet with copies of the first hit so full loads stay finite.
         for (int k = n; n && k < int(roundUp(std::size_t(n))); ++k) {
             h.ray[k] = h.ray[0];
-            h.rdx[k] = h.rdx[0]; h.rdy[k] = h.rdy[0]; h.rdz[k] = h.rdz[0];
-            h.t[k] = h.t[0]; h.id[k] = h.id[0]; h.steps[k] = h.steps[0];
+            SDFMARCH_HIT_FROM_RAY(SDFMARCH_HIT_PAD)
         }
     }
+#undef SDFMARCH_HIT_FROM_RAY
+#undef SDFMARCH_HIT_ARRAY
+#undef SDFMARCH_RAY_LOAD
+#undef SDFMARCH_HIT_PAD
+#undef SDFMARCH_QUEUE_FIELD
+#undef SDFMARCH_QUEUE_COUNT
+#undef SDFMARCH_RAY_ARRAYS
+#undef SDFMARCH_HIT_ARRAYS
 };
 
 }  // namespace packet
