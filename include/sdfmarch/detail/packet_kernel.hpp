@@ -210,6 +210,16 @@ struct PacketKernel {
     unsigned normalCount() const { return ctx.needNormal ? unsigned(normalSamples(ctx)) : 0u; }
     unsigned aoCount() const { return ctx.needAO ? unsigned(ctx.s.aoSamples) : 0u; }
 
+    // The tile's BW x BH pixel blocks in row order, the one walk every packet
+    // feed makes: f(bx, by, cols, rows) with the block's corner and how many of
+    // its columns and rows lie inside the tile.
+    template <class F>
+    static SDFMARCH_INLINE void forBlocks(const Tile& tile, F&& f) {
+        for (int by = tile.y0; by < tile.y1; by += BH)
+            for (int bx = tile.x0; bx < tile.x1; bx += BW)
+                f(bx, by, tile.x1 - bx < BW ? tile.x1 - bx : BW, tile.y1 - by < BH ? tile.y1 - by : BH);
+    }
+
     // Per-lane constants: f(l) on lane l.
     template <class F>
     static B lanesOf(F&& f) {

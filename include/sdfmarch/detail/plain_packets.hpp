@@ -77,28 +77,27 @@ struct PlainPackets : PacketKernel<Scene, Arch> {
         const B x1 = B(float(tile.x1)), y1 = B(float(tile.y1));
         SampleRecord lanes[W];
         PixelAccum acc[W];
-        for (int by = tile.y0; by < tile.y1; by += BH)
-            for (int bx = tile.x0; bx < tile.x1; bx += BW) {
-                const B x = B(float(bx)) + offX, y = B(float(by)) + offY;
-                const M valid = (x < x1) && (y < y1);
-                for (int l = 0; l < W; ++l) acc[l] = PixelAccum();
-                for (int j = 0; j < n; ++j)
-                    for (int i = 0; i < n; ++i) {
-                        renderSamples(x, y, valid, (float(i) + 0.5f) / float(n), (float(j) + 0.5f) / float(n), lanes);
-                        for (int l = 0; l < W; ++l) {
-                            const int px = bx + l % BW, py = by + l / BW;
-                            if (px >= tile.x1 || py >= tile.y1) continue;
-                            accumulate(acc[l], lanes[l]);
-                            storeSampleRecord(ctx, target, px, py, j * n + i, lanes[l]);
-                        }
+        K::forBlocks(tile, [&](int bx, int by, int, int) SDFMARCH_LAMBDA_INLINE {
+            const B x = B(float(bx)) + offX, y = B(float(by)) + offY;
+            const M valid = (x < x1) && (y < y1);
+            for (int l = 0; l < W; ++l) acc[l] = PixelAccum();
+            for (int j = 0; j < n; ++j)
+                for (int i = 0; i < n; ++i) {
+                    renderSamples(x, y, valid, (float(i) + 0.5f) / float(n), (float(j) + 0.5f) / float(n), lanes);
+                    for (int l = 0; l < W; ++l) {
+                        const int px = bx + l % BW, py = by + l / BW;
+                        if (px >= tile.x1 || py >= tile.y1) continue;
+                        accumulate(acc[l], lanes[l]);
+                        storeSampleRecord(ctx, target, px, py, j * n + i, lanes[l]);
                     }
-                for (int l = 0; l < W; ++l) {
-                    const int px = bx + l % BW, py = by + l / BW;
-                    if (px >= tile.x1 || py >= tile.y1) continue;
-                    finishPixel(ctx, target, px, py, acc[l]);
-                    countPixel(stats, acc[l]);
                 }
+            for (int l = 0; l < W; ++l) {
+                const int px = bx + l % BW, py = by + l / BW;
+                if (px >= tile.x1 || py >= tile.y1) continue;
+                finishPixel(ctx, target, px, py, acc[l]);
+                countPixel(stats, acc[l]);
             }
+        });
     }
 };
 

@@ -36,36 +36,35 @@ struct StreamPackets : PacketKernel<Scene, Arch> {
         const B offX = K::laneOffsetX(), offY = K::laneOffsetY();
         const B x1 = B(float(tile.x1)), y1 = B(float(tile.y1));
         int n = 0;
-        for (int by = tile.y0; by < tile.y1; by += BH)
-            for (int bx = tile.x0; bx < tile.x1; bx += BW) {
-                const B x = B(float(bx)) + offX, y = B(float(by)) + offY;
-                const unsigned valid = laneBits<Arch>((x < x1) && (y < y1));
-                B dither(0.0f);
-                if (ctx.s.dither > 0) dither = B(ctx.s.dither) * ign(x, y);
-                const B t0 = B(ctx.s.tmin) + dither;
-                for (int s = 0; s < spp; ++s) {
-                    const int i = s % ctx.s.aa, j = s / ctx.s.aa;
-                    B u, v;
-                    screenUV(x, y, (float(i) + 0.5f) / float(ctx.s.aa), (float(j) + 0.5f) / float(ctx.s.aa),
-                             ctx.s.width, ctx.s.height, u, v);
-                    const Vec3<B> rd = camRay(ctx.cam, u, v);
-                    if (valid == (1u << W) - 1u) {  // a whole block: lanes go to the stream as they are
-                        rd.x.store_unaligned(r.rdx + n); rd.y.store_unaligned(r.rdy + n); rd.z.store_unaligned(r.rdz + n);
-                        t0.store_unaligned(r.t0 + n);
-                        (B(float(n)) + lanes).store_unaligned(r.item + n);
-                        n += W;
-                        continue;
-                    }
-                    alignas(64) float a[4][W];
-                    rd.x.store_aligned(a[0]); rd.y.store_aligned(a[1]); rd.z.store_aligned(a[2]); t0.store_aligned(a[3]);
-                    for (unsigned bits = valid; bits; bits &= bits - 1) {
-                        const int l = __builtin_ctz(bits);
-                        r.rdx[n] = a[0][l]; r.rdy[n] = a[1][l]; r.rdz[n] = a[2][l]; r.t0[n] = a[3][l];
-                        r.item[n] = float(n);
-                        ++n;
-                    }
+        K::forBlocks(tile, [&](int bx, int by, int, int) SDFMARCH_LAMBDA_INLINE {
+            const B x = B(float(bx)) + offX, y = B(float(by)) + offY;
+            const unsigned valid = laneBits<Arch>((x < x1) && (y < y1));
+            B dither(0.0f);
+            if (ctx.s.dither > 0) dither = B(ctx.s.dither) * ign(x, y);
+            const B t0 = B(ctx.s.tmin) + dither;
+            for (int s = 0; s < spp; ++s) {
+                const int i = s % ctx.s.aa, j = s / ctx.s.aa;
+                B u, v;
+                screenUV(x, y, (float(i) + 0.5f) / float(ctx.s.aa), (float(j) + 0.5f) / float(ctx.s.aa),
+                         ctx.s.width, ctx.s.height, u, v);
+                const Vec3<B> rd = camRay(ctx.cam, u, v);
+                if (valid == (1u << W) - 1u) {  // a whole block: lanes go to the stream as they are
+                    rd.x.store_unaligned(r.rdx + n); rd.y.store_unaligned(r.rdy + n); rd.z.store_unaligned(r.rdz + n);
+                    t0.store_unaligned(r.t0 + n);
+                    (B(float(n)) + lanes).store_unaligned(r.item + n);
+                    n += W;
+                    continue;
+                }
+                alignas(64) float a[4][W];
+                rd.x.store_aligned(a[0]); rd.y.store_aligned(a[1]); rd.z.store_aligned(a[2]); t0.store_aligned(a[3]);
+                for (unsigned bits = valid; bits; bits &= bits - 1) {
+                    const int l = __builtin_ctz(bits);
+                    r.rdx[n] = a[0][l]; r.rdy[n] = a[1][l]; r.rdz[n] = a[2][l]; r.t0[n] = a[3][l];
+                    r.item[n] = float(n);
+                    ++n;
                 }
             }
+        });
         r.n = n;
     }
 
@@ -218,30 +217,28 @@ struct StreamPackets : PacketKernel<Scene, Arch> {
     void writeColours(const Tile& tile, const Rays& r, const Hits& h, const RenderTarget& target) const {
         const int spp = ctx.s.aa * ctx.s.aa;
         int base = 0;  // stream index of the block's first ray
-        for (int by = tile.y0; by < tile.y1; by += BH)
-            for (int bx = tile.x0; bx < tile.x1; bx += BW) {
-                const int cols = tile.x1 - bx < BW ? tile.x1 - bx : BW, rows = tile.y1 - by < BH ? tile.y1 - by : BH;
-                const int lanes = cols * rows;
-                if (lanes == W) {
-                    Vec3<B> sum(B(0.0f), B(0.0f), B(0.0f));  // in sample order from 0, as the lane-by-lane sum
-                    for (int s = 0; s < spp; ++s) {
-                        const int q = base + s * W;
-                        sum = sum + Vec3<B>(B::load_unaligned(r.cr + q), B::load_unaligned(r.cg + q), B::load_unaligned(r.cb + q));
-                    }
-                    if (spp > 1) sum = Vec3<B>(sum.x / B(float(spp)), sum.y / B(float(spp)), sum.z / B(float(spp)));
-                    BlockStore<Arch, BW, BH>::storeBlock(ctx, bx, by, sum, target);
-                } else {
-                    for (int rank = 0; rank < lanes; ++rank) {
-                        float sum[3] = {0.0f, 0.0f, 0.0f};
-                        for (int s = 0; s < spp; ++s) {
-                            const int q = base + s * lanes + rank;
-                            sum[0] += r.cr[q]; sum[1] += r.cg[q]; sum[2] += r.cb[q];
-                        }
-                        writeColour(ctx, target, bx + rank % cols, by + rank / cols, sum, spp);
-                    }
+        K::forBlocks(tile, [&](int bx, int by, int cols, int rows) SDFMARCH_LAMBDA_INLINE {
+            const int lanes = cols * rows;
+            if (lanes == W) {
+                Vec3<B> sum(B(0.0f), B(0.0f), B(0.0f));  // in sample order from 0, as the lane-by-lane sum
+                for (int s = 0; s < spp; ++s) {
+                    const int q = base + s * W;
+                    sum = sum + Vec3<B>(B::load_unaligned(r.cr + q), B::load_unaligned(r.cg + q), B::load_unaligned(r.cb + q));
                 }
-                base += lanes * spp;
+                if (spp > 1) sum = Vec3<B>(sum.x / B(float(spp)), sum.y / B(float(spp)), sum.z / B(float(spp)));
+                BlockStore<Arch, BW, BH>::storeBlock(ctx, bx, by, sum, target);
+            } else {
+                for (int rank = 0; rank < lanes; ++rank) {
+                    float sum[3] = {0.0f, 0.0f, 0.0f};
+                    for (int s = 0; s < spp; ++s) {
+                        const int q = base + s * lanes + rank;
+                        sum[0] += r.cr[q]; sum[1] += r.cg[q]; sum[2] += r.cb[q];
+                    }
+                    writeColour(ctx, target, bx + rank % cols, by + rank / cols, sum, spp);
+                }
             }
+            base += lanes * spp;
+        });
         uint64_t steps = 0, shadowSamples = 0;
         for (int i = 0; i < r.n; ++i) steps += uint64_t(r.steps[i]);
         for (int e = 0; e < h.n; ++e) shadowSamples += uint64_t(h.shs[e]);
@@ -261,44 +258,42 @@ struct StreamPackets : PacketKernel<Scene, Arch> {
         const int spp = ctx.s.aa * ctx.s.aa;
         const unsigned ns = this->normalCount(), nao = this->aoCount();
         int base = 0;  // stream index of the block's first ray
-        for (int by = tile.y0; by < tile.y1; by += BH)
-            for (int bx = tile.x0; bx < tile.x1; bx += BW) {
-                const int cols = tile.x1 - bx < BW ? tile.x1 - bx : BW, rows = tile.y1 - by < BH ? tile.y1 - by : BH;
-                const int lanes = cols * rows;  // valid lanes of this block, in lane order
-                int rank = 0;
-                for (int l = 0; l < W; ++l) {
-                    const int px = bx + l % BW, py = by + l / BW;
-                    if (px >= tile.x1 || py >= tile.y1) continue;
-                    PixelAccum acc;
-                    for (int s = 0; s < spp; ++s) {
-                        const int q = base + s * lanes + rank;
-                        SampleRecord rec;
-                        rec.color[0] = r.cr[q]; rec.color[1] = r.cg[q]; rec.color[2] = r.cb[q];
-                        rec.steps = unsigned(r.steps[q]);
-                        rec.samples[StagePrimary] = rec.steps;
-                        const int e = r.hitOf[q];
-                        if (e >= 0) {
-                            rec.t = h.t[e];
-                            rec.id = materialIdInt(h.id[e]);
-                            rec.normal[0] = h.nx[e]; rec.normal[1] = h.ny[e]; rec.normal[2] = h.nz[e];
-                            rec.albedo[0] = h.ar[e]; rec.albedo[1] = h.ag[e]; rec.albedo[2] = h.ab[e];
-                            rec.shadow = h.sha[e];
-                            rec.ao = h.ao[e];
-                            rec.samples[StageNormal] = ns;
-                            rec.samples[StageShadow] = unsigned(h.shs[e]);
-                            rec.samples[StageAO] = nao;
-                        } else {
-                            rec.t = std::numeric_limits<float>::infinity();
-                        }
-                        accumulate(acc, rec);
-                        storeSampleRecord(ctx, target, px, py, s, rec);
+        K::forBlocks(tile, [&](int bx, int by, int cols, int rows) SDFMARCH_LAMBDA_INLINE {
+            const int lanes = cols * rows;  // valid lanes of this block, in lane order
+            int rank = 0;
+            for (int l = 0; l < W; ++l) {
+                const int px = bx + l % BW, py = by + l / BW;
+                if (px >= tile.x1 || py >= tile.y1) continue;
+                PixelAccum acc;
+                for (int s = 0; s < spp; ++s) {
+                    const int q = base + s * lanes + rank;
+                    SampleRecord rec;
+                    rec.color[0] = r.cr[q]; rec.color[1] = r.cg[q]; rec.color[2] = r.cb[q];
+                    rec.steps = unsigned(r.steps[q]);
+                    rec.samples[StagePrimary] = rec.steps;
+                    const int e = r.hitOf[q];
+                    if (e >= 0) {
+                        rec.t = h.t[e];
+                        rec.id = materialIdInt(h.id[e]);
+                        rec.normal[0] = h.nx[e]; rec.normal[1] = h.ny[e]; rec.normal[2] = h.nz[e];
+                        rec.albedo[0] = h.ar[e]; rec.albedo[1] = h.ag[e]; rec.albedo[2] = h.ab[e];
+                        rec.shadow = h.sha[e];
+                        rec.ao = h.ao[e];
+                        rec.samples[StageNormal] = ns;
+                        rec.samples[StageShadow] = unsigned(h.shs[e]);
+                        rec.samples[StageAO] = nao;
+                    } else {
+                        rec.t = std::numeric_limits<float>::infinity();
                     }
-                    finishPixel(ctx, target, px, py, acc);
-                    countPixel(stats, acc);
-                    ++rank;
+                    accumulate(acc, rec);
+                    storeSampleRecord(ctx, target, px, py, s, rec);
                 }
-                base += lanes * spp;
+                finishPixel(ctx, target, px, py, acc);
+                countPixel(stats, acc);
+                ++rank;
             }
+            base += lanes * spp;
+        });
     }
 
     // One stream covers at most 64x64 pixels at aa 1..4 (fewer at higher aa),
