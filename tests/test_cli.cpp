@@ -507,6 +507,47 @@ TEST_F(Cli, MaterialsSheetShowsTheThreeMaterials) {
         }
 }
 
+// The one sheet routine both sheet commands use: rows from the cell count,
+// float colour in the sheet and its cells only when the format holds floats.
+TEST_F(Cli, SheetCellsHoldFloatColourOnlyForFloatFormats) {
+    const Camera cam = defaultCamera(SceneId::Hero);
+    for (const std::string ext : {".png", ".exr"}) {
+        SCOPED_TRACE(ext);
+        const bool floatFormat = ext == ".exr";
+        sdfmarch::cli::SheetLayout L;
+        std::vector<bool> cellFloats;
+        std::vector<std::vector<float>> cellRgb;
+        auto cell = [&](int i, Framebuffer& fb) {
+            cellFloats.push_back(!fb.rgb.empty());
+            RenderSettings s = small(16, 8);
+            s.view = i == 1 ? View::Normals : View::Beauty;
+            const RenderStats st = renderBuiltin(SceneId::Hero, cam, s, fb.target());
+            cellRgb.push_back(fb.rgb);
+            return st;
+        };
+        const sdfmarch::cli::SheetFigures fig =
+            sdfmarch::cli::renderSheet(path("sheet" + ext), L, 2, 16, 8, 1, {"a", "b", "c"}, cell);
+        EXPECT_EQ(L.cols, 2);
+        EXPECT_EQ(L.rows, 2);
+        EXPECT_EQ(cellFloats, std::vector<bool>(3, floatFormat));
+        EXPECT_EQ(fig.total.pixels, 3u * 16u * 8u);
+        const LoadedImage img = readImage(path("sheet" + ext));
+        ASSERT_EQ(img.width, L.width());
+        ASSERT_EQ(img.height, L.height());
+        if (!floatFormat) continue;
+        // The float sheet holds each cell's linear float colour.
+        for (int i = 0; i < 3; ++i)
+            for (int y = 0; y < 8; ++y)
+                for (int x = 0; x < 16; ++x)
+                    for (int c = 0; c < 3; ++c) {
+                        const float want = cellRgb[std::size_t(i)][(std::size_t(y) * 16 + std::size_t(x)) * 3 + std::size_t(c)];
+                        const float got = img.pixels[(std::size_t(L.imageY(i) + y) * std::size_t(img.width) +
+                                                      std::size_t(L.cellX(i) + x)) * std::size_t(img.channels) + std::size_t(c)];
+                        ASSERT_NEAR(got, want, 1e-3f * (1.0f + want)) << "cell " << i << " (" << x << "," << y << ")";
+                    }
+    }
+}
+
 // ------------------------------------------------------------------ info, compare, scenes, help
 
 TEST_F(Cli, InfoPrintsTheChosenIsaAndItsLanes) {

@@ -29,15 +29,6 @@ namespace sdfmarch::cli {
 
 namespace {
 
-// A sheet's figures: the cells' work summed, the backend of the last cell.
-void addSheetCell(RenderStats& total, double& seconds, const RenderStats& cell) {
-    total.add(cell);
-    total.isa = cell.isa;
-    total.lanes = cell.lanes;
-    total.threads = cell.threads;
-    seconds += cell.seconds;
-}
-
 
 // ---------------------------------------------------------------- progress
 
@@ -235,27 +226,17 @@ struct StagesCmd {
         const RenderOptions opt = args.resolveOptions();
         checkOutputPath(out, "--out");
         const std::vector<Cell> list = cells();
+        std::vector<std::string> labels;
+        for (const Cell& c : list) labels.push_back(c.label);
         SheetLayout L;
-        L.cols = 3;
-        L.rows = int((list.size() + 2) / 3);
-        L.cellW = base.width;
-        L.cellH = base.height;
-        L.check();
-
-        Framebuffer sheet(L.width(), L.height());
-        fillSheet(sheet);
-        RenderStats total;
-        double seconds = 0;
-        for (std::size_t i = 0; i < list.size(); ++i) {
+        const SheetFigures fig = renderSheet(out, L, 3, base.width, base.height, base.aa, labels, [&](int i, Framebuffer& cell) {
             RenderSettings s = base;
-            s.view = list[i].view;
-            s.stages = list[i].stages;
-            Framebuffer cell(s.width, s.height, false, false, s.aa);
-            const RenderStats st = scene.render(cam, s, cell.target(), opt);
-            addSheetCell(total, seconds, st);
-            placeCell(sheet, L, int(i), cell, list[i].label);
-        }
-        writeImage(out, sheet);
+            s.view = list[std::size_t(i)].view;
+            s.stages = list[std::size_t(i)].stages;
+            return scene.render(cam, s, cell.target(), opt);
+        });
+        const RenderStats& total = fig.total;
+        const double seconds = fig.seconds;
         std::cout << "stages " << scene.name() << " " << list.size() << " cells " << base.width << "x" << base.height
                   << " aa" << base.aa << " " << backendText(total) << ": " << fmt("%.3f", seconds) << " s, sheet "
                   << L.width() << "x" << L.height() << " -> " << out << std::endl;
@@ -325,25 +306,14 @@ struct MaterialsCmd {
             MaterialKind kind;
         } panels[] = {{"checker", MaterialKind::Checker}, {"stripes", MaterialKind::Stripes}, {"palette", MaterialKind::Palette}};
         SheetLayout L;
-        L.cols = 3;
-        L.rows = 1;
-        L.cellW = s.width;
-        L.cellH = s.height;
-        L.check();
-
-        Framebuffer sheet(L.width(), L.height());
-        fillSheet(sheet);
-        RenderStats total;
-        double seconds = 0;
-        for (int i = 0; i < 3; ++i) {
-            MaterialBallScene scene;
-            scene.kind = panels[i].kind;
-            Framebuffer cell(s.width, s.height, false, false, s.aa);
-            const RenderStats st = render(scene, cam, s, cell.target(), opt);
-            addSheetCell(total, seconds, st);
-            placeCell(sheet, L, i, cell, panels[i].label);
-        }
-        writeImage(out, sheet);
+        const SheetFigures fig = renderSheet(out, L, 3, s.width, s.height, s.aa, {panels[0].label, panels[1].label, panels[2].label},
+                                             [&](int i, Framebuffer& cell) {
+                                                 MaterialBallScene scene;
+                                                 scene.kind = panels[i].kind;
+                                                 return render(scene, cam, s, cell.target(), opt);
+                                             });
+        const RenderStats& total = fig.total;
+        const double seconds = fig.seconds;
         std::cout << "materials 3 panels " << s.width << "x" << s.height << " aa" << s.aa << " " << backendText(total)
                   << ": " << fmt("%.3f", seconds) << " s, sheet " << L.width() << "x" << L.height() << " -> " << out
                   << std::endl;
