@@ -89,21 +89,11 @@ float march(const Scene& scene, const MarchParams& m, const float* dx, const flo
 
 float BENCH_MARCH_FN(sdfmarch::SceneId id, const MarchParams& m, const float* dx, const float* dy, const float* dz,
                      std::size_t n, int steps) {
-    switch (id) {
-        case sdfmarch::SceneId::Hero: return march(sdfmarch::HeroScene{}, m, dx, dy, dz, n, steps);
-        case sdfmarch::SceneId::Grid: return march(sdfmarch::SphereGridScene{}, m, dx, dy, dz, n, steps);
-        case sdfmarch::SceneId::Rings: return march(sdfmarch::RingsScene{}, m, dx, dy, dz, n, steps);
-    }
-    return 0.0f;
+    return sdfmarch::withBuiltinScene(id, [&](const auto& scene) { return march(scene, m, dx, dy, dz, n, steps); });
 }
 
 float BENCH_BARE_FN(sdfmarch::SceneId id, const float* x, const float* y, const float* z, std::size_t n, int passes) {
-    switch (id) {
-        case sdfmarch::SceneId::Hero: return run(sdfmarch::HeroScene{}, x, y, z, n, passes);
-        case sdfmarch::SceneId::Grid: return run(sdfmarch::SphereGridScene{}, x, y, z, n, passes);
-        case sdfmarch::SceneId::Rings: return run(sdfmarch::RingsScene{}, x, y, z, n, passes);
-    }
-    return 0.0f;
+    return sdfmarch::withBuiltinScene(id, [&](const auto& scene) { return run(scene, x, y, z, n, passes); });
 }
 
 }  // namespace sdfmarch_bench

@@ -411,11 +411,7 @@ const PointSet& pointsFor(SceneId id) {
     auto it = cache.find(id);
     if (it != cache.end()) return it->second;
     PointSet p;
-    switch (id) {
-        case SceneId::Hero: p = collectPoints(HeroScene{}, id); break;
-        case SceneId::Grid: p = collectPoints(SphereGridScene{}, id); break;
-        case SceneId::Rings: p = collectPoints(RingsScene{}, id); break;
-    }
+    p = withBuiltinScene(id, [&](const auto& scene) { return collectPoints(scene, id); });
     return cache.emplace(id, std::move(p)).first->second;
 }
 
@@ -553,7 +549,8 @@ void BM_BareMarch(benchmark::State& st, SceneId scene, Isa isa) {
 // packet backends, so speedups use the scalar time measured as a benchmark.
 void registerAll() {
     const std::vector<Isa> isas = availableIsas();
-    const std::vector<SceneId> scenes = {SceneId::Hero, SceneId::Grid, SceneId::Rings};
+    std::vector<SceneId> scenes;
+    for (const SceneInfo& s : builtinScenes()) scenes.push_back(s.id);
     const Size size = defaultSize();
 
     auto addRender = [](const RenderCase& rc) {

@@ -3,6 +3,6 @@
 #include "sdfmarch/builtin.hpp"
 #include "sdfmarch/detail/packet_scene_units.hpp"
 
-SDFMARCH_PACKET_SCENE_UNITS(sdfmarch::HeroScene)
-SDFMARCH_PACKET_SCENE_UNITS(sdfmarch::SphereGridScene)
-SDFMARCH_PACKET_SCENE_UNITS(sdfmarch::RingsScene)
+#define SDFMARCH_BUILTIN_UNITS_(Id, Type, description) SDFMARCH_PACKET_SCENE_UNITS(Type)
+SDFMARCH_BUILTIN_SCENES(SDFMARCH_BUILTIN_UNITS_)
+#undef SDFMARCH_BUILTIN_UNITS_

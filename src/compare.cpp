@@ -66,12 +66,7 @@ CompareReport compareFramebuffers(const Framebuffer& a, const Framebuffer& b) {
 
 CompareReport compareBuiltin(SceneId id, const Camera& cam, const RenderSettings& settings, const RenderOptions& a,
                              const RenderOptions& b) {
-    switch (id) {
-        case SceneId::Hero: return compareBackends(HeroScene{}, cam, settings, a, b);
-        case SceneId::Grid: return compareBackends(SphereGridScene{}, cam, settings, a, b);
-        case SceneId::Rings: return compareBackends(RingsScene{}, cam, settings, a, b);
-    }
-    throw std::invalid_argument("compare: unknown scene");
+    return withBuiltinScene(id, [&](const auto& scene) { return compareBackends(scene, cam, settings, a, b); });
 }
 
 }  // namespace sdfmarch

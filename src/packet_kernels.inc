@@ -3,6 +3,6 @@
 #include "sdfmarch/builtin.hpp"
 #include "sdfmarch/detail/packet_renderer.hpp"
 
-SDFMARCH_INSTANTIATE_PACKET(sdfmarch::HeroScene)
-SDFMARCH_INSTANTIATE_PACKET(sdfmarch::SphereGridScene)
-SDFMARCH_INSTANTIATE_PACKET(sdfmarch::RingsScene)
+#define SDFMARCH_BUILTIN_INSTANTIATE_(Id, Type, description) SDFMARCH_INSTANTIATE_PACKET(Type)
+SDFMARCH_BUILTIN_SCENES(SDFMARCH_BUILTIN_INSTANTIATE_)
+#undef SDFMARCH_BUILTIN_INSTANTIATE_

@@ -3,6 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <random>
+#include <stdexcept>
+#include <type_traits>
+#include <vector>
 
 #include "sdfmarch/builtin.hpp"
 
@@ -48,4 +51,27 @@ TEST(SceneDist, FallsBackToMap) {
     const MapOnly s;
     EXPECT_FLOAT_EQ(fieldDistance(s, Vec3<float>(3.0f, 0.0f, 0.0f)), 2.0f);
     EXPECT_FLOAT_EQ(fieldDistance(s, Vec3<float>(0.0f, 0.5f, 0.0f)), -0.5f);
+}
+
+// The one list of built-in scenes (SDFMARCH_BUILTIN_SCENES) drives the ids,
+// builtinScenes() and withBuiltinScene(): each id reaches its own type, in order.
+TEST(BuiltinScenes, OneListDrivesIdsInfoAndDispatch) {
+    const std::vector<SceneInfo>& list = builtinScenes();
+    ASSERT_EQ(list.size(), 3u);
+    const char* names[] = {"hero", "grid", "rings"};
+    for (std::size_t i = 0; i < list.size(); ++i) {
+        SCOPED_TRACE(names[i]);
+        EXPECT_EQ(int(list[i].id), int(i));
+        EXPECT_STREQ(list[i].name, names[i]);
+        EXPECT_STREQ(withBuiltinScene(list[i].id, [](const auto& s) { return std::decay_t<decltype(s)>::name; }), names[i]);
+        SceneId parsed;
+        ASSERT_TRUE(parseScene(names[i], parsed));
+        EXPECT_EQ(parsed, list[i].id);
+        const Camera a = defaultCamera(list[i].id);
+        const Camera b = withBuiltinScene(list[i].id, [](const auto& s) { return std::decay_t<decltype(s)>::defaultCamera(); });
+        EXPECT_EQ(a.ro.x, b.ro.x);
+        EXPECT_EQ(a.ro.y, b.ro.y);
+        EXPECT_EQ(a.ro.z, b.ro.z);
+    }
+    EXPECT_THROW(withBuiltinScene(SceneId(3), [](const auto&) { return 0; }), std::invalid_argument);
 }
