@@ -2,14 +2,14 @@
 # The tests again under sanitizers (scripts/test.sh runs this after the
 # Release suite; CI fails on any report):
 #  Both leave the per-ISA kernel units uninstrumented (see
-#  cmake/sdfmarchPacketScene.cmake: they would take minutes each to build).
-#  - AddressSanitizer + UndefinedBehaviorSanitizer: every GoogleTest case,
-#    built -O1 -g in build-asan (no benchmarks), the CLI tests included (the
-#    CLI is built with them). Left out: the installed-package and ISA-leak
-#    tests (they build and inspect other binaries; the leak checker reads
-#    instrumented code as leaks). ASAN_EXCLUDE overrides the list, e.g.
-#    ASAN_EXCLUDE='isa_leak|consumer_install|Equivalence' to drop the
-#    equivalence matrix (the slowest cases) when time is short.
+#  cmake/sdfmarchPacketScene.cmake: under ASan they take minutes each to build).
+#  - AddressSanitizer + UndefinedBehaviorSanitizer: the GoogleTest suites of
+#    $ASAN_TESTS (scene files and their fuzz test, output files, settings,
+#    CLI, cameras, the SDF vocabulary, frames), built -O1 -g in build-asan with
+#    the CLI they drive; LeakSanitizer on (scripts/lsan.supp: what OpenImageIO
+#    and TBB keep until exit). The suites that spend their time in the
+#    uninstrumented kernels (equivalence, images, threads) stay in the Release
+#    run. ASAN_TESTS overrides the list.
 #  - ThreadSanitizer: test_concurrency (render() from plain std::threads,
 #    threads=1 each, bytes compared) in build-tsan. TBB's own scheduler is not
 #    instrumented and would drown the report in false positives, so only
@@ -17,8 +17,8 @@
 # Usage: scripts/sanitizers.sh [asan|tsan|all]   (default all)
 source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
 WHICH="${1:-all}"
-# Not run under ASan (see above); a regular expression for ctest -E.
-ASAN_EXCLUDE="${ASAN_EXCLUDE:-isa_leak|consumer_install}"
+# The GoogleTest executables run under ASan + UBSan (see below).
+ASAN_TESTS="${ASAN_TESTS:-test_scene_file test_failsafe test_image_io test_settings test_setting_names test_validation test_memory test_cli test_camera test_sdf test_sdf_vocab test_lanes test_scenes test_public_api test_frames}"
 JOBS="$(nproc 2>/dev/null || echo 2)"
 LAUNCHER=()
 command -v ccache >/dev/null && LAUNCHER=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
@@ -35,8 +35,17 @@ if [ "$WHICH" = all ] || [ "$WHICH" = asan ]; then
     cmake -S "$ROOT" -B "$ROOT/build-asan" -DCMAKE_BUILD_TYPE=Debug "${LAUNCHER[@]}" -DSDFMARCH_BUILD_BENCH=OFF -DSDFMARCH_UNINSTRUMENTED_ISA_UNITS=ON \
         -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g" -DCMAKE_CXX_FLAGS="$SAN" \
         -DCMAKE_EXE_LINKER_FLAGS="$SAN" -DCMAKE_SHARED_LINKER_FLAGS="$SAN" >/dev/null
-    cmake --build "$ROOT/build-asan" -j "$JOBS"
-    (cd "$ROOT/build-asan" && ctest --output-on-failure -j "$JOBS" -LE install -E "$ASAN_EXCLUDE")
+    # The suites of the code ASan can judge here (the per-ISA kernels are not
+    # instrumented, so the equivalence, image and thread matrices, which spend
+    # their time there, stay in the Release run): scene files with the fuzz
+    # test, output files, settings, CLI, cameras, vocabulary, frames.
+    cmake --build "$ROOT/build-asan" -j "$JOBS" --target sdfmarch_cli $ASAN_TESTS
+    failed=""
+    for t in $ASAN_TESTS; do
+        echo "-- $t"
+        "$ROOT/build-asan/tests/$t" --gtest_brief=1 || failed+=" $t"
+    done
+    if [ -n "$failed" ]; then echo "ASan/UBSan: failed:$failed"; exit 1; fi
 fi
 
 if [ "$WHICH" = all ] || [ "$WHICH" = tsan ]; then
