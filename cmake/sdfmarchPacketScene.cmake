@@ -31,9 +31,10 @@ set(SDFMARCH_ISA_FLAGS_avx512 -mavx512f -mavx512bw -mavx512dq -mavx512vl -mavx2 
 # in flight), which would put CI far past its budget. Everything else (loader,
 # tape compiler, tree walk, scalar oracle, frame set-up, CLI, image files) is
 # instrumented.
+# (No debug information either: nothing will be symbolised in them.)
 if(SDFMARCH_UNINSTRUMENTED_ISA_UNITS)
   foreach(isa sse4 avx2 avx512)
-    list(APPEND SDFMARCH_ISA_FLAGS_${isa} -fno-sanitize=all)
+    list(APPEND SDFMARCH_ISA_FLAGS_${isa} -fno-sanitize=all -g0)
   endforeach()
 endif()
 

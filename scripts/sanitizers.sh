@@ -5,7 +5,7 @@
 #  cmake/sdfmarchPacketScene.cmake: under ASan they take minutes each to build).
 #  - AddressSanitizer + UndefinedBehaviorSanitizer: the GoogleTest suites of
 #    $ASAN_TESTS (scene files and their fuzz test, output files, settings,
-#    CLI, cameras, the SDF vocabulary, frames), built -O1 -g in build-asan with
+#    CLI, cameras, the SDF vocabulary, frames), built -O1 -g1 (line tables: enough for reports) in build-asan with
 #    the CLI they drive; LeakSanitizer on (scripts/lsan.supp: what OpenImageIO
 #    and TBB keep until exit). The suites that spend their time in the
 #    uninstrumented kernels (equivalence, images, threads) stay in the Release
@@ -18,41 +18,54 @@
 source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
 WHICH="${1:-all}"
 # The GoogleTest executables run under ASan + UBSan (see below).
-ASAN_TESTS="${ASAN_TESTS:-test_scene_file test_failsafe test_image_io test_settings test_setting_names test_validation test_memory test_cli test_camera test_sdf test_sdf_vocab test_lanes test_scenes test_public_api test_frames}"
+# (Longest first: two at a time, they then end close together.)
+ASAN_TESTS="${ASAN_TESTS:-test_cli test_failsafe test_scene_file test_frames test_validation test_sdf_vocab test_image_io test_setting_names test_memory test_settings test_camera test_sdf test_lanes test_scenes test_public_api}"
 JOBS="$(nproc 2>/dev/null || echo 2)"
 LAUNCHER=()
 command -v ccache >/dev/null && LAUNCHER=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
+# Ninja builds all the named targets in one parallel graph (make, given
+# several targets, builds them one after another).
+GEN=()
+command -v ninja >/dev/null && GEN=(-G Ninja)
 
 # Reports are fatal: UBSan stops at the first, LeakSanitizer is on.
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
-export ASAN_OPTIONS="detect_leaks=1:abort_on_error=0:strict_string_checks=1"
+# fast_unwind_on_malloc=0: full allocation stacks, so that the suppressions
+# (which name a library anywhere in the stack) see past frames without frame
+# pointers (libstdc++'s string assignment inside OpenImageIO's PNG reader).
+export ASAN_OPTIONS="detect_leaks=1:abort_on_error=0:strict_string_checks=1:fast_unwind_on_malloc=0"
 export LSAN_OPTIONS="suppressions=$ROOT/scripts/lsan.supp:print_suppressions=0"
 export TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1"
 
 if [ "$WHICH" = all ] || [ "$WHICH" = asan ]; then
     echo "== AddressSanitizer + UndefinedBehaviorSanitizer (build-asan)"
     SAN="-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer"
-    cmake -S "$ROOT" -B "$ROOT/build-asan" -DCMAKE_BUILD_TYPE=Debug "${LAUNCHER[@]}" -DSDFMARCH_BUILD_BENCH=OFF -DSDFMARCH_UNINSTRUMENTED_ISA_UNITS=ON \
-        -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g" -DCMAKE_CXX_FLAGS="$SAN" \
+    cmake "${GEN[@]}" -S "$ROOT" -B "$ROOT/build-asan" -DCMAKE_BUILD_TYPE=Debug "${LAUNCHER[@]}" -DSDFMARCH_BUILD_BENCH=OFF -DSDFMARCH_UNINSTRUMENTED_ISA_UNITS=ON \
+        -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g1" -DCMAKE_CXX_FLAGS="$SAN" \
         -DCMAKE_EXE_LINKER_FLAGS="$SAN" -DCMAKE_SHARED_LINKER_FLAGS="$SAN" >/dev/null
     # The suites of the code ASan can judge here (the per-ISA kernels are not
     # instrumented, so the equivalence, image and thread matrices, which spend
     # their time there, stay in the Release run): scene files with the fuzz
     # test, output files, settings, CLI, cameras, vocabulary, frames.
     cmake --build "$ROOT/build-asan" -j "$JOBS" --target sdfmarch_cli $ASAN_TESTS
-    failed=""
-    for t in $ASAN_TESTS; do
-        echo "-- $t"
-        "$ROOT/build-asan/tests/$t" --gtest_brief=1 || failed+=" $t"
-    done
-    if [ -n "$failed" ]; then echo "ASan/UBSan: failed:$failed"; exit 1; fi
+    # $JOBS suites at a time (they are parallel-safe: ctest -j runs them so
+    # too), each to its own log, shown whole when the suite fails.
+    logs="$ROOT/build-asan/suite-logs"
+    mkdir -p "$logs"
+    start=$(date +%s)
+    printf '%s\n' $ASAN_TESTS | xargs -P "$JOBS" -I{} bash -c '
+        t={}; s0=$(date +%s)
+        if "$0/tests/$t" --gtest_brief=1 >"$1/$t.log" 2>&1; then echo "-- $t: passed ($(( $(date +%s) - s0 )) s)"
+        else echo "-- $t: FAILED"; cat "$1/$t.log"; echo "FAILED $t" >>"$1/failed"; fi' "$ROOT/build-asan" "$logs"
+    echo "-- ASan/UBSan suites: $(( $(date +%s) - start )) s"
+    if [ -s "$logs/failed" ]; then echo "ASan/UBSan: $(tr '\n' ' ' <"$logs/failed")"; rm -f "$logs/failed"; exit 1; fi
 fi
 
 if [ "$WHICH" = all ] || [ "$WHICH" = tsan ]; then
     echo "== ThreadSanitizer (build-tsan): test_concurrency"
     SAN="-fsanitize=thread"
-    cmake -S "$ROOT" -B "$ROOT/build-tsan" -DCMAKE_BUILD_TYPE=Debug "${LAUNCHER[@]}" -DSDFMARCH_BUILD_BENCH=OFF -DSDFMARCH_UNINSTRUMENTED_ISA_UNITS=ON \
-        -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g" -DCMAKE_CXX_FLAGS="$SAN" \
+    cmake "${GEN[@]}" -S "$ROOT" -B "$ROOT/build-tsan" -DCMAKE_BUILD_TYPE=Debug "${LAUNCHER[@]}" -DSDFMARCH_BUILD_BENCH=OFF -DSDFMARCH_UNINSTRUMENTED_ISA_UNITS=ON \
+        -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g1" -DCMAKE_CXX_FLAGS="$SAN" \
         -DCMAKE_EXE_LINKER_FLAGS="$SAN" -DCMAKE_SHARED_LINKER_FLAGS="$SAN" >/dev/null
     cmake --build "$ROOT/build-tsan" -j "$JOBS" --target test_concurrency
     "$ROOT/build-tsan/tests/test_concurrency"
