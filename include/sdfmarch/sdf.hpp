@@ -1,6 +1,7 @@
 #pragma once
 // Signed distance vocabulary (docs/renderer.md section 2; the whole list: docs/sdf-vocabulary.md),
 // one template for every lane type.
+#include "sdfmarch/interval.hpp"
 #include "sdfmarch/transform.hpp"
 #include "sdfmarch/vec3.hpp"
 
@@ -112,6 +113,8 @@ SDFMARCH_SDF_INLINE T sdCapsule(const Vec3<T>& p, const Float3& a, const Float3&
 template <class T>
 SDFMARCH_SDF_INLINE T smin(const T& a, const T& b, float k) {
     T h = clamp01(T(0.5f) + T(0.5f) * (b - a) / T(k));
+    if constexpr (std::is_same<T, Interval>::value)  // bounds (interval.hpp): also what the formula forgets
+        return intersect(mix(b, a, h) - T(k) * h * (T(1.0f) - h), sminBound(a, b, k));
     return mix(b, a, h) - T(k) * h * (T(1.0f) - h);
 }
 
