@@ -364,6 +364,16 @@ const std::vector<EnumSetting>& enumSettings() {
              if (!parseMarchMode(v, s.march)) unknownEnum("march", v, kMarchValues);
          },
          [](const RS& s) { return std::string(marchModeName(s.march)); }},
+        {"shadow-early-exit",
+         "stop a shadow ray once bounds of the field prove the rest of its segment cannot change it (stream "
+         "packets; the image is bit-identical): on or off",
+         "on or off",
+         [](RS& s, const std::string& v) {
+             if (v == "on") s.shadowEarlyExit = true;
+             else if (v == "off") s.shadowEarlyExit = false;
+             else unknownEnum("shadow-early-exit", v, "on or off");
+         },
+         [](const RS& s) { return std::string(s.shadowEarlyExit ? "on" : "off"); }},
     };
     return rows;
 }

@@ -63,6 +63,12 @@ struct RenderSettings {
     float shadowHitEps = 0.001f;      // hard shadow: blocked when h < this
     float softStop = 0.001f;          // soft shadow: stop when res < this
     float softStepMin = 0.01f, softStepMax = 0.5f;
+    // Shadow early exit (stream packets only; the scalar oracle and plain
+    // packets always march to the end): a shadow ray stops once bounds of the
+    // field over the rest of its segment prove no later sample can change its
+    // result. The shadow factor, and so the image, is bit-identical either way
+    // (docs/bounds.md); only the shadow sample counts drop.
+    bool shadowEarlyExit = true;
 
     // ambient occlusion (docs/renderer.md section 7)
     int aoSamples = 5;
@@ -140,6 +146,7 @@ struct EnumSetting {
 //            when it is off); off: turns the stage off
 //   normals  tetra | central
 //   march    plain | relaxed
+//   shadow-early-exit  on | off (RenderSettings::shadowEarlyExit)
 const std::vector<EnumSetting>& enumSettings();
 
 // A setting's name and help (with its allowed values), every kind alike.

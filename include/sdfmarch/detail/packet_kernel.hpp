@@ -7,6 +7,7 @@
 #include "sdfmarch/detail/lane_ops.hpp"  // xsimd first, as the kernels expect batches
 #include "sdfmarch/detail/kernels.hpp"
 #include "sdfmarch/detail/pixel_out.hpp"  // materialIdInt
+#include "sdfmarch/detail/shadow_exit.hpp"
 
 SDFMARCH_KERNEL_BEGIN
 namespace packet {
@@ -129,6 +130,17 @@ struct PacketKernel {
             stop = active && ((s.res < c.stop) || (s.t > c.tmax));
         }
         return stop || (active && (s.samples >= c.maxSteps));
+    }
+    // The lanes whose shadow result the exit table proves final (shadow_exit.hpp):
+    // every later sample of their march leaves it as it is. `item` is the hit's
+    // index in the queue (its group is item >> kGroupShift).
+    SDFMARCH_INLINE M shadowProven(const ShadowExitTable& x, const ShadowConsts& c, const ShadowLanes& s, const B& item) const {
+        using I = xsimd::batch<int32_t, Arch>;
+        I key = xsimd::bitwise_cast<I>(s.t) >> ShadowExitTable::kKeyShift;
+        key = min(max(key, I(x.base)), I(x.top)) - I(x.base);
+        const I group = xsimd::batch_cast<int32_t>(item) >> ShadowExitTable::kGroupShift;
+        const B bound = B::gather(x.entries, group * I(x.pieces) + key);
+        return bound >= (c.hard ? c.hitEps : s.res);
     }
     SDFMARCH_INLINE B shadowValue(const ShadowLanes& s) const {
         if (ctx.s.stages.shadows == ShadowMode::Hard) return select(s.blocked, B(0.0f), B(1.0f));

@@ -3,6 +3,7 @@
 // hits are compacted into dense queues for shading, and the shadow march
 // refills its lanes the same way.
 #include <limits>
+#include <vector>
 
 #include "sdfmarch/detail/packet_kernel.hpp"
 #include "sdfmarch/detail/packet_pixels.hpp"
@@ -143,8 +144,16 @@ struct StreamPackets : PacketKernel<Scene, Arch> {
         }
     }
 
-    // The shadow march as a stream over the hit queue.
+    // The shadow march as a stream over the hit queue; with Exit, a lane also
+    // stops when the exit table proves its result final (shadow_exit.hpp).
     void shadowStream(Hits& h) const {
+        static thread_local std::vector<float> store;
+        ShadowExitTable x;
+        if (buildShadowExit(scene, ctx, h.ox, h.oy, h.oz, h.n, store, x)) shadowStream<true>(h, x);
+        else shadowStream<false>(h, x);
+    }
+    template <bool Exit>
+    void shadowStream(Hits& h, const ShadowExitTable& x) const {
         const Vec3<B> lig(ctx.lig);
         const B mint(ctx.s.shadowMint);
         typename K::ShadowLanes s[P];
@@ -171,7 +180,13 @@ struct StreamPackets : PacketKernel<Scene, Arch> {
         uint64_t slots = 0;
         int logged = 0;
         auto step = [&](auto pc, const M& active) SDFMARCH_LAMBDA_INLINE {
-            return this->shadowStep(sc, s[decltype(pc)::value], o[decltype(pc)::value], lig, active, slots);
+            constexpr int p = decltype(pc)::value;
+            if constexpr (Exit) {
+                const M proven = active && this->shadowProven(x, sc, s[p], item[p]);
+                return proven || this->shadowStep(sc, s[p], o[p], lig, active && !proven, slots);
+            } else {
+                return this->shadowStep(sc, s[p], o[p], lig, active, slots);
+            }
         };
         auto retire = [&](auto pc, unsigned bits) SDFMARCH_LAMBDA_INLINE {
             constexpr int p = decltype(pc)::value;

@@ -1,0 +1,107 @@
+// Shadow early exit (shadow_exit.hpp, RenderSettings::shadowEarlyExit): with
+// the exit on and off, the 8-bit and float images and the shadow AOV are byte
+// for byte the same on every ISA the CPU runs and both packet feeds, for the
+// built-in scenes, hard and soft shadows and several light directions; only the
+// shadow sample counts drop (a real drop on the hero); the setting is a named
+// setting the CLI takes.
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "sdfmarch/sdfmarch.hpp"
+
+using namespace sdfmarch;
+
+namespace {
+
+template <class T>
+bool sameBytes(const std::vector<T>& a, const std::vector<T>& b) {
+    return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0);
+}
+
+struct Result {
+    Framebuffer fb;
+    RenderStats st;
+};
+Result render(SceneId id, Isa isa, PacketMode feed, ShadowMode mode, Float3 light, bool exit, int w = 96, int h = 56) {
+    RenderSettings s;
+    s.width = w;
+    s.height = h;
+    s.stages.shadows = mode;
+    s.lightDir = light;
+    s.shadowEarlyExit = exit;
+    RenderOptions o;
+    o.isaAuto = false;
+    o.isa = isa;
+    o.threads = 1;
+    o.packets = feed;
+    Result r{Framebuffer(w, h, true), {}};
+    r.st = renderBuiltin(id, defaultCamera(id), s, r.fb.target(), o);
+    return r;
+}
+
+}  // namespace
+
+TEST(ShadowEarlyExit, BitIdenticalOnEveryIsaFeedSceneModeAndLight) {
+    const Float3 lights[] = {RenderSettings().lightDir, {0.3f, 0.9f, -0.2f}, {-0.8f, 0.35f, 0.5f}, {0.1f, 0.2f, 0.97f}};
+    int compared = 0;
+    for (Isa isa : {Isa::SSE4, Isa::AVX2, Isa::AVX512}) {
+        if (!cpuHasIsa(isa)) continue;
+        for (SceneId id : {SceneId::Hero, SceneId::Grid, SceneId::Rings})
+            for (ShadowMode mode : {ShadowMode::Soft, ShadowMode::Hard})
+                for (const Float3& light : lights)
+                    for (PacketMode feed : {PacketMode::Stream, PacketMode::Plain}) {
+                        const Result off = render(id, isa, feed, mode, light, false), on = render(id, isa, feed, mode, light, true);
+                        const std::string what = std::string(isaName(isa)) + " " + sceneName(id) + " " + shadowModeName(mode) +
+                                                 " light " + std::to_string(light.x) + "," + std::to_string(light.y) + "," +
+                                                 std::to_string(light.z) + (feed == PacketMode::Stream ? " stream" : " plain");
+                        ASSERT_TRUE(sameBytes(on.fb.rgba8, off.fb.rgba8)) << what << ": rgba8";
+                        ASSERT_TRUE(sameBytes(on.fb.rgb, off.fb.rgb)) << what << ": rgb";
+                        ASSERT_TRUE(sameBytes(on.fb.shadow, off.fb.shadow)) << what << ": shadow";
+                        ASSERT_LE(on.st.stage[StageShadow].samples, off.st.stage[StageShadow].samples) << what;
+                        ASSERT_EQ(on.st.stage[StagePrimary].samples, off.st.stage[StagePrimary].samples) << what;
+                        ++compared;
+                    }
+    }
+    std::cout << "[ figures  ] " << compared << " renders compared with the exit on and off\n";
+    EXPECT_GT(compared, 0);
+}
+
+TEST(ShadowEarlyExit, HeroShadowSamplesDrop) {
+    for (Isa isa : {Isa::SSE4, Isa::AVX2, Isa::AVX512}) {
+        if (!cpuHasIsa(isa)) continue;
+        for (ShadowMode mode : {ShadowMode::Soft, ShadowMode::Hard}) {
+            const Float3 light = RenderSettings().lightDir;
+            const Result off = render(SceneId::Hero, isa, PacketMode::Stream, mode, light, false, 160, 90);
+            const Result on = render(SceneId::Hero, isa, PacketMode::Stream, mode, light, true, 160, 90);
+            const double a = off.st.samplesPerPixel(StageShadow), b = on.st.samplesPerPixel(StageShadow);
+            std::cout << "[ figures  ] hero " << isaName(isa) << " " << shadowModeName(mode) << ": shadow samples/px " << a
+                      << " -> " << b << "\n";
+            EXPECT_LT(b, 0.75 * a) << isaName(isa) << " " << shadowModeName(mode);
+            // the per-pixel sample counts drop too, never rise
+            for (std::size_t i = 0; i < on.fb.samples[StageShadow].size(); ++i)
+                ASSERT_LE(on.fb.samples[StageShadow][i], off.fb.samples[StageShadow][i]);
+        }
+    }
+}
+
+TEST(ShadowEarlyExit, IsANamedSetting) {
+    RenderSettings s;
+    EXPECT_TRUE(s.shadowEarlyExit);
+    EXPECT_EQ(settingText(s, "shadow-early-exit"), "on");
+    applySetting(s, "shadow-early-exit", "off");
+    EXPECT_FALSE(s.shadowEarlyExit);
+    EXPECT_EQ(settingText(s, "shadow-early-exit"), "off");
+    applySetting(s, "shadow-early-exit", "on");
+    EXPECT_TRUE(s.shadowEarlyExit);
+    try {
+        applySetting(s, "shadow-early-exit", "maybe");
+        FAIL() << "no error";
+    } catch (const std::invalid_argument& e) {
+        EXPECT_NE(std::string(e.what()).find("shadow-early-exit"), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("on or off"), std::string::npos) << e.what();
+    }
+}
