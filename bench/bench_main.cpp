@@ -182,12 +182,14 @@ struct RenderCase {
     int threads;
     PacketMode packets = kDefaultPackets;  // meaningless for scalar, which keeps the default
     MarchMode march = kDefaultMarch;
+    bool shadowExit = true;  // RenderSettings::shadowEarlyExit (the default); off: the A/B row
 
     std::string name() const {
         std::string n = std::string("render/") + sceneName(scene) + "/" + config + "/" + isaName(isa) + "/" +
                         std::to_string(size.w) + "x" + std::to_string(size.h) + "/threads:" + std::to_string(threads);
         if (packets != kDefaultPackets) n += std::string("/packets:") + packetModeName(packets);
         if (march != kDefaultMarch) n += std::string("/march:") + marchModeName(march);
+        if (!shadowExit) n += "/shadow-exit:off";
         return n;
     }
     RenderSettings settings() const {
@@ -197,6 +199,7 @@ struct RenderCase {
         s.view = View::Beauty;
         s.stages = configByName(config).stages;
         s.march = march;
+        s.shadowEarlyExit = shadowExit;
         return s;
     }
     RenderOptions options() const {
@@ -584,6 +587,17 @@ void registerAll() {
     if (cores > 2) counts.push_back(cores);
     for (SceneId s : scenes)
         for (int n : counts) addRender({s, "everything", bestIsa(), size, n});
+
+    // The shadow early exit off (A/B against the default rows above, which
+    // have it on): the same image, more shadow samples.
+    for (SceneId s : scenes)
+        for (const char* config : {"shadows", "everything"})
+            for (Isa i : isas) {
+                if (i == Isa::Scalar) continue;
+                RenderCase rc{s, config, i, size, 1};
+                rc.shadowExit = false;
+                addRender(rc);
+            }
 
     // The other ways of feeding packets and of marching, side by side with
     // the defaults above (every stage on, one thread). Scalar comes first

@@ -93,6 +93,9 @@ inline float downD(double v, double absMargin = 0x1p-40) {
     return double(f) <= v ? f : down(f);
 }
 inline float upD(double v, double absMargin = 0x1p-40) { return -downD(-v, absMargin); }
+// min and max of non-NaN floats (std::fmin is a library call where NaN rules apply).
+inline float fmin2(float a, float b) { return b < a ? b : a; }
+inline float fmax2(float a, float b) { return a < b ? b : a; }
 // a * b with 0 * inf = 0 (an endpoint product; the interval's values are finite or its ends).
 inline float mulEnd(float a, float b) { return (a == 0.0f || b == 0.0f) ? 0.0f : a * b; }
 }  // namespace interval_detail
@@ -123,53 +126,71 @@ struct Interval {
     Interval& operator*=(const Interval& o) { return *this = *this * o; }
     Interval& operator/=(const Interval& o) { return *this = *this / o; }
 
-    friend Interval operator+(const Interval& a, const Interval& b) {
+    SDFMARCH_INLINE friend Interval operator+(const Interval& a, const Interval& b) {
         using namespace interval_detail;
         const float l = a.lo + b.lo, h = a.hi + b.hi;  // NaN only from inf + -inf
         return {l == l ? down(l) : -kInf, h == h ? up(h) : kInf};
     }
     friend Interval operator-(const Interval& a, const Interval& b) { return a + (-b); }
-    friend Interval operator*(const Interval& a, const Interval& b) {
+    SDFMARCH_INLINE friend Interval operator*(const Interval& a, const Interval& b) {
         using namespace interval_detail;
         if (&a == &b) return sqr(a);  // x * x of one value: never negative
+        if (a.lo == a.hi && b.lo == b.hi) {  // two points (constants): one product
+            const float p = mulEnd(a.lo, b.lo);
+            return {down(p), up(p)};
+        }
+        if (a.lo == a.hi || b.lo == b.hi) {  // a point times an interval: two products
+            const float c = a.lo == a.hi ? a.lo : b.lo;
+            const Interval& v = a.lo == a.hi ? b : a;
+            const float p0 = mulEnd(c, v.lo), p1 = mulEnd(c, v.hi);
+            return {down(fmin2(p0, p1)), up(fmax2(p0, p1))};
+        }
         const float p0 = mulEnd(a.lo, b.lo), p1 = mulEnd(a.lo, b.hi), p2 = mulEnd(a.hi, b.lo), p3 = mulEnd(a.hi, b.hi);
-        const float l = std::fmin(std::fmin(p0, p1), std::fmin(p2, p3)), h = std::fmax(std::fmax(p0, p1), std::fmax(p2, p3));
+        const float l = fmin2(fmin2(p0, p1), fmin2(p2, p3)), h = fmax2(fmax2(p0, p1), fmax2(p2, p3));
         return {down(l), up(h)};
     }
-    friend Interval operator/(const Interval& a, const Interval& b) {
+    SDFMARCH_INLINE friend Interval operator/(const Interval& a, const Interval& b) {
         using namespace interval_detail;
         if (!(b.lo > 0.0f || b.hi < 0.0f)) return entire();  // the divisor may be 0
         const float q0 = a.lo / b.lo, q1 = a.lo / b.hi, q2 = a.hi / b.lo, q3 = a.hi / b.hi;
         if (!(q0 == q0 && q1 == q1 && q2 == q2 && q3 == q3)) return entire();
-        return {down(std::fmin(std::fmin(q0, q1), std::fmin(q2, q3))), up(std::fmax(std::fmax(q0, q1), std::fmax(q2, q3)))};
+        return {down(fmin2(fmin2(q0, q1), fmin2(q2, q3))), up(fmax2(fmax2(q0, q1), fmax2(q2, q3)))};
     }
-    friend Interval sqr(const Interval& a) {
+    SDFMARCH_INLINE friend Interval sqr(const Interval& a) {
         using namespace interval_detail;
         const float l2 = a.lo * a.lo, h2 = a.hi * a.hi;
-        if (a.lo >= 0.0f) return {std::fmax(down(l2), 0.0f), up(h2)};
-        if (a.hi <= 0.0f) return {std::fmax(down(h2), 0.0f), up(l2)};
-        return {0.0f, up(std::fmax(l2, h2))};
+        if (a.lo >= 0.0f) return {fmax2(down(l2), 0.0f), up(h2)};
+        if (a.hi <= 0.0f) return {fmax2(down(h2), 0.0f), up(l2)};
+        return {0.0f, up(fmax2(l2, h2))};
     }
     // Where both hold (two bounds of one value: never empty).
-    friend Interval intersect(const Interval& a, const Interval& b) { return {std::fmax(a.lo, b.lo), std::fmin(a.hi, b.hi)}; }
-    friend Interval hull(const Interval& a, const Interval& b) { return {std::fmin(a.lo, b.lo), std::fmax(a.hi, b.hi)}; }
+    friend Interval intersect(const Interval& a, const Interval& b) {
+        return {interval_detail::fmax2(a.lo, b.lo), interval_detail::fmin2(a.hi, b.hi)};
+    }
+    friend Interval hull(const Interval& a, const Interval& b) {
+        return {interval_detail::fmin2(a.lo, b.lo), interval_detail::fmax2(a.hi, b.hi)};
+    }
 
     // The lane vocabulary (scalar_lane.hpp's list), found by argument-dependent lookup.
-    friend Interval abs(const Interval& a) {
+    SDFMARCH_INLINE friend Interval abs(const Interval& a) {
         if (a.lo >= 0.0f) return a;
         if (a.hi <= 0.0f) return -a;
-        return {0.0f, std::fmax(-a.lo, a.hi)};
+        return {0.0f, interval_detail::fmax2(-a.lo, a.hi)};
     }
     friend Interval fabs(const Interval& a) { return abs(a); }
     // GLSL min and max are monotone in each argument: the ends are the ends' min / max.
-    friend Interval min(const Interval& a, const Interval& b) { return {std::fmin(a.lo, b.lo), std::fmin(a.hi, b.hi)}; }
-    friend Interval max(const Interval& a, const Interval& b) { return {std::fmax(a.lo, b.lo), std::fmax(a.hi, b.hi)}; }
+    SDFMARCH_INLINE friend Interval min(const Interval& a, const Interval& b) {
+        return {interval_detail::fmin2(a.lo, b.lo), interval_detail::fmin2(a.hi, b.hi)};
+    }
+    SDFMARCH_INLINE friend Interval max(const Interval& a, const Interval& b) {
+        return {interval_detail::fmax2(a.lo, b.lo), interval_detail::fmax2(a.hi, b.hi)};
+    }
     friend Interval fmin(const Interval& a, const Interval& b) { return min(a, b); }
     friend Interval fmax(const Interval& a, const Interval& b) { return max(a, b); }
-    friend Interval sqrt(const Interval& a) {
+    SDFMARCH_INLINE friend Interval sqrt(const Interval& a) {
         using namespace interval_detail;
-        const float l = std::sqrt(std::fmax(a.lo, 0.0f)), h = std::sqrt(std::fmax(a.hi, 0.0f));
-        return {l == 0.0f ? 0.0f : std::fmax(down(l), 0.0f), up(h)};
+        const float l = std::sqrt(fmax2(a.lo, 0.0f)), h = std::sqrt(fmax2(a.hi, 0.0f));
+        return {l == 0.0f ? 0.0f : fmax2(down(l), 0.0f), up(h)};
     }
     // Monotone and exact: the ends' values.
     friend Interval floor(const Interval& a) { return {std::floor(a.lo), std::floor(a.hi)}; }
