@@ -182,14 +182,14 @@ struct RenderCase {
     int threads;
     PacketMode packets = kDefaultPackets;  // meaningless for scalar, which keeps the default
     MarchMode march = kDefaultMarch;
-    bool shadowExit = true;  // RenderSettings::shadowEarlyExit (the default); off: the A/B row
+    bool shadowExit = false;  // RenderSettings::shadowEarlyExit (the default, off); on: the A/B row
 
     std::string name() const {
         std::string n = std::string("render/") + sceneName(scene) + "/" + config + "/" + isaName(isa) + "/" +
                         std::to_string(size.w) + "x" + std::to_string(size.h) + "/threads:" + std::to_string(threads);
         if (packets != kDefaultPackets) n += std::string("/packets:") + packetModeName(packets);
         if (march != kDefaultMarch) n += std::string("/march:") + marchModeName(march);
-        if (!shadowExit) n += "/shadow-exit:off";
+        if (shadowExit) n += "/shadow-exit:on";
         return n;
     }
     RenderSettings settings() const {
@@ -588,14 +588,14 @@ void registerAll() {
     for (SceneId s : scenes)
         for (int n : counts) addRender({s, "everything", bestIsa(), size, n});
 
-    // The shadow early exit off (A/B against the default rows above, which
-    // have it on): the same image, more shadow samples.
+    // The shadow early exit on (A/B against the default rows above, which
+    // have it off): the same image, fewer shadow samples.
     for (SceneId s : scenes)
         for (const char* config : {"shadows", "everything"})
             for (Isa i : isas) {
                 if (i == Isa::Scalar) continue;
                 RenderCase rc{s, config, i, size, 1};
-                rc.shadowExit = false;
+                rc.shadowExit = true;
                 addRender(rc);
             }
 

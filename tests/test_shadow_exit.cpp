@@ -90,13 +90,13 @@ TEST(ShadowEarlyExit, HeroShadowSamplesDrop) {
 
 TEST(ShadowEarlyExit, IsANamedSetting) {
     RenderSettings s;
+    EXPECT_FALSE(s.shadowEarlyExit);  // off by default until the sample counts are tile-independent
+    EXPECT_EQ(settingText(s, "shadow-early-exit"), "off");
+    applySetting(s, "shadow-early-exit", "on");
     EXPECT_TRUE(s.shadowEarlyExit);
     EXPECT_EQ(settingText(s, "shadow-early-exit"), "on");
     applySetting(s, "shadow-early-exit", "off");
     EXPECT_FALSE(s.shadowEarlyExit);
-    EXPECT_EQ(settingText(s, "shadow-early-exit"), "off");
-    applySetting(s, "shadow-early-exit", "on");
-    EXPECT_TRUE(s.shadowEarlyExit);
     try {
         applySetting(s, "shadow-early-exit", "maybe");
         FAIL() << "no error";

@@ -27,6 +27,8 @@
 #include "sdfmarch/detail/frame.hpp"
 
 SDFMARCH_KERNEL_BEGIN
+namespace packet {
+using detail::FrameContext;
 
 struct ShadowExitTable {
     static constexpr int kGroupShift = 7;   // G = 128 hits a group
@@ -123,4 +125,5 @@ bool buildShadowExit(const Scene& scene, const FrameContext& ctx, const float* o
     return true;
 }
 
+}  // namespace packet
 SDFMARCH_KERNEL_END
