@@ -182,14 +182,14 @@ struct RenderCase {
     int threads;
     PacketMode packets = kDefaultPackets;  // meaningless for scalar, which keeps the default
     MarchMode march = kDefaultMarch;
-    bool shadowExit = false;  // RenderSettings::shadowEarlyExit (the default, off); on: the A/B row
+    bool shadowExit = true;  // RenderSettings::shadowEarlyExit (the default, on); off: the A/B row
 
     std::string name() const {
         std::string n = std::string("render/") + sceneName(scene) + "/" + config + "/" + isaName(isa) + "/" +
                         std::to_string(size.w) + "x" + std::to_string(size.h) + "/threads:" + std::to_string(threads);
         if (packets != kDefaultPackets) n += std::string("/packets:") + packetModeName(packets);
         if (march != kDefaultMarch) n += std::string("/march:") + marchModeName(march);
-        if (shadowExit) n += "/shadow-exit:on";
+        if (!shadowExit) n += "/shadow-exit:off";
         return n;
     }
     RenderSettings settings() const {
@@ -545,6 +545,29 @@ void BM_BareMarch(benchmark::State& st, SceneId scene, Isa isa) {
     st.counters["of_field"] = rate / fieldRate;
 }
 
+// The first frame of the process, alone (run first, one iteration, one
+// repetition): thread pool start, scratch and framebuffer first touch, the
+// per-thread exit tables and queues allocated. The steady state is the
+// render/.../1280x720/threads:N rows: frames back to back in one process.
+void BM_ColdFrame(benchmark::State& st, RenderCase rc) {
+    double dt = 0;
+    RenderStats last;
+    for (auto _ : st) {
+        try {
+            Frame f(rc);
+            const Clock::time_point a = Clock::now();
+            last = f.render();
+            dt = seconds(a, Clock::now());
+        } catch (const std::exception& e) {
+            fail(st, std::string("cold_frame: ") + e.what());
+            return;
+        }
+        st.SetIterationTime(dt);
+    }
+    st.counters["frame_ms"] = dt * 1e3;
+    st.counters["samples_px"] = last.totalSamples() / double(last.pixels);
+}
+
 // ---------------------------------------------------------------- registration
 
 // Registration order is run order: bare fields first (the efficiency
@@ -561,6 +584,20 @@ void registerAll() {
             ->UseManualTime()
             ->Unit(benchmark::kMillisecond);
     };
+
+    // Steady state at 1280x720, every stage, the default backend: 1 and 2
+    // threads, the shadow early exit on (default) and off; and the cold frame.
+    const Size big = g_smoke ? Size{128, 72} : Size{1280, 720};
+    {
+        RenderCase cold{SceneId::Hero, "everything", bestIsa(), big, allCores() >= 2 ? 2 : 1};
+        const std::string name = "cold_frame/hero/everything/" + std::string(isaName(cold.isa)) + "/" + std::to_string(big.w) +
+                                 "x" + std::to_string(big.h) + "/threads:" + std::to_string(cold.threads);
+        benchmark::RegisterBenchmark(name.c_str(), BM_ColdFrame, cold)
+            ->Iterations(1)
+            ->Repetitions(1)
+            ->UseManualTime()
+            ->Unit(benchmark::kMillisecond);
+    }
 
     for (SceneId s : scenes)
         for (Isa i : isas)
@@ -588,14 +625,24 @@ void registerAll() {
     for (SceneId s : scenes)
         for (int n : counts) addRender({s, "everything", bestIsa(), size, n});
 
-    // The shadow early exit on (A/B against the default rows above, which
-    // have it off): the same image, fewer shadow samples.
+    for (int n : {1, 2}) {
+        if (n > cores) continue;
+        for (bool exitOn : {true, false}) {
+            RenderCase rc{SceneId::Hero, "everything", bestIsa(), big, n};
+            rc.shadowExit = exitOn;
+            if (n == 1 && exitOn) continue;  // in the scaling rows above
+            addRender(rc);
+        }
+    }
+
+    // The shadow early exit off (A/B against the default rows above, which
+    // have it on): the same image, more shadow samples.
     for (SceneId s : scenes)
         for (const char* config : {"shadows", "everything"})
             for (Isa i : isas) {
                 if (i == Isa::Scalar) continue;
                 RenderCase rc{s, config, i, size, 1};
-                rc.shadowExit = true;
+                rc.shadowExit = false;
                 addRender(rc);
             }
 

@@ -59,13 +59,14 @@ FrameContext makeFrameContext(const Camera& cam, const RenderSettings& s) {
     return c;
 }
 
-float* threadScratch(std::size_t floats) {
+float* threadScratch(std::size_t floats, int slot) {
     struct Block {
         std::vector<float> mem;
         float* aligned = nullptr;
         std::size_t size = 0;
     };
-    thread_local Block b;
+    thread_local Block blocks[2];
+    Block& b = blocks[slot];
     if (b.size < floats) {
         b.mem.assign(floats + 16, 0.0f);
         auto addr = reinterpret_cast<std::uintptr_t>(b.mem.data());

@@ -366,7 +366,7 @@ const std::vector<EnumSetting>& enumSettings() {
          [](const RS& s) { return std::string(marchModeName(s.march)); }},
         {"shadow-early-exit",
          "stop a shadow ray once bounds of the field prove the rest of its segment cannot change it (stream "
-         "packets; the image is bit-identical, the shadow sample counts depend on the tile size): on or off (default off)",
+         "packets; the image is bit-identical, only shadow sample counts drop): on or off (default on)",
          "on or off",
          [](RS& s, const std::string& v) {
              if (v == "on") s.shadowEarlyExit = true;

@@ -347,6 +347,14 @@ TEST_P(AovAgreement, ChannelsAgree) {
         Framebuffer fa(s.width, s.height, true, true, 1), fb(s.width, s.height, true, true, 1);
         const RenderStats sa = renderBuiltin(id, cam, s, fa.target(), scalarOpts());
         const RenderStats sb = renderBuiltin(id, cam, s, fb.target(), isaOpts(isa));
+        // The oracle marches every shadow ray to its end; the packets' shadow
+        // early exit (on by default) takes fewer samples. The per-stage sample
+        // counts are compared with the packets' own without the exit (fc), and
+        // the exit only ever lowers the shadow stage's.
+        RenderSettings noExit = s;
+        noExit.shadowEarlyExit = false;
+        Framebuffer fc(s.width, s.height, true, true, 1);
+        renderBuiltin(id, cam, noExit, fc.target(), isaOpts(isa));
         const CompareReport rep = compareFramebuffers(fa, fb);
         const std::size_t n = fa.id.size();
         std::size_t agreeing = 0, tOff = 0, normalOff = 0, albedoOff = 0, stripeFlips = 0, shadowOff = 0, aoOff = 0,
@@ -354,8 +362,11 @@ TEST_P(AovAgreement, ChannelsAgree) {
         double tMaxRel = 0, nMax = 0, shMax = 0, aoMax = 0;
         for (std::size_t i = 0; i < n; ++i) {
             if (fa.steps[i] != fb.steps[i]) ++stepsOff;
-            for (int k = 0; k < StageCount; ++k)
-                if (fa.samples[k][i] != fb.samples[k][i]) ++samplesOff[k];
+            for (int k = 0; k < StageCount; ++k) {
+                if (fa.samples[k][i] != fc.samples[k][i]) ++samplesOff[k];
+                if (k == StageShadow) ASSERT_LE(fb.samples[k][i], fc.samples[k][i]) << "pixel " << i;
+                else ASSERT_EQ(fb.samples[k][i], fc.samples[k][i]) << stageName(k) << " pixel " << i;
+            }
             if (fa.id[i] != fb.id[i] || fa.id[i] < 0) continue;
             ++agreeing;
             const double rel = std::fabs(double(fa.t[i]) - double(fb.t[i])) / std::fabs(double(fa.t[i]));

@@ -14,6 +14,7 @@
 #include "sdfmarch/types.hpp"
 #include "sdfmarch/materials.hpp"
 #include "sdfmarch/scenes.hpp"
+#include "sdfmarch/scene_file.hpp"
 #include "vocab_lanes.hpp"
 
 namespace {
@@ -240,4 +241,48 @@ TEST(Bounds, SkyAboveTheHeroIsProvenEmpty) {
     EXPECT_LT(b.hi, 6.5f);
     const Interval g = fieldBounds(HeroScene{}, Float3{-1, -0.1f, -1}, Float3{1, 0.1f, 1});
     EXPECT_LT(g.lo, 0.0f);  // the box crosses the ground
+}
+
+// Scene files: the tape run on intervals (fieldBounds(LoadedScene, ...)) bounds
+// what every backend computes, the tree walk of the scalar oracle and the
+// packets' tapes (map and distance-only), for each scene of scenes/.
+TEST(Bounds, SceneFilesOnEveryBackend) {
+    const std::string dir = std::string(SDFMARCH_SOURCE_DIR) + "/scenes/";
+    std::vector<Isa> isas{Isa::Scalar};
+    for (Isa i : {Isa::SSE4, Isa::AVX2, Isa::AVX512})
+        if (cpuHasIsa(i)) isas.push_back(i);
+    std::size_t checked = 0;
+    for (const char* file : {"hero.json", "grid.json", "rings.json", "snowman.json", "field.json"}) {
+        const LoadedScene scene = LoadedScene::fromFile(dir + file);
+        std::mt19937 rng(7);
+        int proven = 0;
+        for (int bi = 0; bi < 200; ++bi) {
+            const Box b = randomBox(rng);
+            const FieldRange r = fieldBounds(scene, b.lo, b.hi);
+            ASSERT_LE(r.lower, r.upper);
+            const std::vector<Float3> pts = pointsIn(b, rng, 24);
+            std::vector<float> x, y, z;
+            for (const Float3& p : pts) x.push_back(p.x), y.push_back(p.y), z.push_back(p.z);
+            std::vector<float> d(pts.size()), id(pts.size()), dist(pts.size());
+            for (Isa isa : isas) {
+                sampleField(scene, isa, x.data(), y.data(), z.data(), pts.size(), d.data(), id.data(), dist.data());
+                for (std::size_t k = 0; k < pts.size(); ++k) {
+                    ASSERT_TRUE(d[k] >= r.lower && d[k] <= r.upper)
+                        << file << " " << isaName(isa) << " map at (" << x[k] << "," << y[k] << "," << z[k] << ") = " << d[k]
+                        << " outside [" << r.lower << ", " << r.upper << "]";
+                    ASSERT_TRUE(dist[k] >= r.lower && dist[k] <= r.upper) << file << " " << isaName(isa) << " dist";
+                    checked += 2;
+                }
+            }
+            proven += r.lower > 0.0f;
+        }
+        EXPECT_GT(proven, 10) << file << ": boxes the bound proves empty of surface";
+        // a point is its own bound, to a float or two
+        const FieldRange pt = fieldBounds(scene, {0.3f, 0.7f, -0.2f}, {0.3f, 0.7f, -0.2f});
+        float px = 0.3f, py = 0.7f, pz = -0.2f, pd, pid, pdist;
+        sampleField(scene, Isa::Scalar, &px, &py, &pz, 1, &pd, &pid, &pdist);
+        EXPECT_LE(pt.upper - pt.lower, 1e-5f + 1e-5f * std::fabs(pd)) << file;
+    }
+    EXPECT_THROW(fieldBounds(LoadedScene::fromFile(dir + "hero.json"), {1, 0, 0}, {0, 1, 1}), std::invalid_argument);
+    std::cout << "[ figures  ] scene files: " << checked << " values inside their bound (" << isas.size() << " backends)\n";
 }

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "sdfmarch/sdfmarch.hpp"
+#include "sdfmarch/scene_file.hpp"
 
 using namespace sdfmarch;
 
@@ -90,8 +91,10 @@ TEST(ShadowEarlyExit, HeroShadowSamplesDrop) {
 
 TEST(ShadowEarlyExit, IsANamedSetting) {
     RenderSettings s;
-    EXPECT_FALSE(s.shadowEarlyExit);  // off by default until the sample counts are tile-independent
-    EXPECT_EQ(settingText(s, "shadow-early-exit"), "off");
+    EXPECT_TRUE(s.shadowEarlyExit);  // on by default: the image is bit-identical
+    EXPECT_EQ(settingText(s, "shadow-early-exit"), "on");
+    applySetting(s, "shadow-early-exit", "off");
+    EXPECT_FALSE(s.shadowEarlyExit);
     applySetting(s, "shadow-early-exit", "on");
     EXPECT_TRUE(s.shadowEarlyExit);
     EXPECT_EQ(settingText(s, "shadow-early-exit"), "on");
@@ -103,5 +106,38 @@ TEST(ShadowEarlyExit, IsANamedSetting) {
     } catch (const std::invalid_argument& e) {
         EXPECT_NE(std::string(e.what()).find("shadow-early-exit"), std::string::npos) << e.what();
         EXPECT_NE(std::string(e.what()).find("on or off"), std::string::npos) << e.what();
+    }
+}
+
+// Scene files (the tape on packets): the same bytes with the exit on and off,
+// fewer shadow samples, on every ISA the CPU runs.
+TEST(ShadowEarlyExit, SceneFilesBitIdentical) {
+    const std::string dir = std::string(SDFMARCH_SOURCE_DIR) + "/scenes/";
+    for (const char* file : {"hero.json", "snowman.json", "field.json"}) {
+        const LoadedScene scene = LoadedScene::fromFile(dir + file);
+        for (Isa isa : {Isa::SSE4, Isa::AVX2, Isa::AVX512}) {
+            if (!cpuHasIsa(isa)) continue;
+            RenderOptions o;
+            o.isaAuto = false;
+            o.isa = isa;
+            o.threads = 1;
+            RenderStats st[2];
+            Framebuffer fb[2] = {Framebuffer(80, 48, true), Framebuffer(80, 48, true)};
+            for (int on = 0; on < 2; ++on) {
+                RenderSettings s;
+                scene.applySettings(s);
+                s.width = 80;
+                s.height = 48;
+                s.shadowEarlyExit = on != 0;
+                st[on] = render(scene, scene.camera(), s, fb[on].target(), o);
+            }
+            const std::string what = std::string(file) + " " + isaName(isa);
+            ASSERT_TRUE(sameBytes(fb[0].rgba8, fb[1].rgba8)) << what;
+            ASSERT_TRUE(sameBytes(fb[0].rgb, fb[1].rgb)) << what;
+            ASSERT_TRUE(sameBytes(fb[0].shadow, fb[1].shadow)) << what;
+            EXPECT_LT(st[1].stage[StageShadow].samples, st[0].stage[StageShadow].samples) << what;
+            std::cout << "[ figures  ] " << what << ": shadow samples/px " << st[0].samplesPerPixel(StageShadow) << " -> "
+                      << st[1].samplesPerPixel(StageShadow) << "\n";
+        }
     }
 }

@@ -1,6 +1,6 @@
 // Determinism and the tile interface (docs/renderer.md section 10, rule 4): one
-// backend gives the same bytes for every thread count, tile size and tile
-// order; a tile render writes only its own rectangle; bad tiles and options
+// backend gives the same bytes (sample counts too, with the shadow early exit
+// on, as by default) for every thread count, tile size and tile order; a tile render writes only its own rectangle; bad tiles and options
 // are errors; the statistics say which ISA, lanes and threads ran.
 #include <gtest/gtest.h>
 
@@ -465,13 +465,23 @@ TEST(RenderStatsReport, LaneUtilisationAndPerStageSamples) {
             // from live samples.
             EXPECT_LT(sp.laneUtilisation(StagePrimary), 1.0);
             // Per-stage samples: per-sample records that differ stay within the step budget, and
-            // the frame counters are the sums of those records.
+            // the frame counters are the sums of those records. The shadow early exit (on by
+            // default; the scalar oracle marches every shadow ray to its end) only ever takes
+            // fewer shadow samples: its records are compared with the packets' own without it.
+            RenderSettings noExit = s;
+            noExit.shadowEarlyExit = false;
+            Framebuffer fq(s.width, s.height, false, true, 1);
+            renderBuiltin(id, cam, noExit, fq.target(), opts(isa, 2, 32));
             for (int k = 0; k < StageCount; ++k) {
                 uint64_t off = 0, sumS = 0, sumP = 0;
                 for (std::size_t i = 0; i < fs.records.size(); ++i) {
-                    off += fs.records[i].samples[k] != fp.records[i].samples[k];
+                    off += fs.records[i].samples[k] != fq.records[i].samples[k];
                     sumS += fs.records[i].samples[k];
                     sumP += fp.records[i].samples[k];
+                    if (k == StageShadow)
+                        ASSERT_LE(fp.records[i].samples[k], fq.records[i].samples[k]) << "record " << i;
+                    else
+                        ASSERT_EQ(fp.records[i].samples[k], fq.records[i].samples[k]) << stageName(k) << " record " << i;
                 }
                 EXPECT_LE(off, rep.allowedStepMismatch()) << stageName(k);
                 EXPECT_EQ(ss.stage[k].samples, sumS) << stageName(k);

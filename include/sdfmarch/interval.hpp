@@ -102,7 +102,7 @@ inline float mulEnd(float a, float b) { return (a == 0.0f || b == 0.0f) ? 0.0f :
 
 struct Interval {
     float lo, hi;  // lo <= hi; -inf / +inf for unbounded ends; never NaN
-    Interval() : lo(0.0f), hi(0.0f) {}
+    Interval() = default;  // uninitialised, like a batch (the tape keeps stacks of lanes it never clears)
     Interval(float x) : lo(x), hi(x) {}  // implicit, as batch(float): a point
     Interval(float l, float h) : lo(l), hi(h) {}
     static Interval entire() { return {-interval_detail::kInf, interval_detail::kInf}; }

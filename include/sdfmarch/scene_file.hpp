@@ -83,6 +83,13 @@ RenderStats renderTile(const LoadedScene& scene, const Camera& camera, const Ren
 // receives the distance-only tape's (or walk's) value. For tests and benchmarks.
 void sampleField(const LoadedScene& scene, Isa isa, const float* x, const float* y, const float* z, std::size_t n,
                  float* d, float* id, float* dist = nullptr);
+// Lower and upper bound of the scene's distance over the box [lo, hi] (per
+// axis lo <= hi): the tape run with interval arithmetic (docs/bounds.md). Every
+// distance any backend computes at a point of the box lies inside.
+struct FieldRange {
+    float lower, upper;
+};
+FieldRange fieldBounds(const LoadedScene& scene, const Float3& lo, const Float3& hi);
 // Albedo at n points with material ids id[i] (rgb: 3 floats a point).
 void sampleAlbedo(const LoadedScene& scene, Isa isa, const float* x, const float* y, const float* z, const float* id,
                   std::size_t n, float* rgb);

@@ -67,10 +67,9 @@ struct RenderSettings {
     // packets always march to the end): a shadow ray stops once bounds of the
     // field over the rest of its segment prove no later sample can change its
     // result. The shadow factor, and so the image, is bit-identical either way
-    // (docs/bounds.md); only the shadow sample counts drop. Off by default:
-    // the per-pixel shadow sample counts (the samples.shadow AOV and the
-    // stats) still depend on the tile size, as the exit's hit groups do.
-    bool shadowEarlyExit = false;
+    // (docs/bounds.md); only the shadow sample counts drop, and they too are
+    // the same for every tile size, tile order and thread count.
+    bool shadowEarlyExit = true;
 
     // ambient occlusion (docs/renderer.md section 7)
     int aoSamples = 5;

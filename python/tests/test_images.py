@@ -57,7 +57,7 @@ def test_exr_and_aovs_equal_cli(tmp, args, py):
     assert names == ["R", "G", "B"]
     a, anames = image.read_image(aov)
     ch = {n: a[..., i] for i, n in enumerate(anames)}
-    r = _with_aovs(py)
+    r = _with_aovs(py, args)
     assert np.array_equal(r.rgb, rgb)  # float32 both ways: value for value
     v = r.aovs
     assert np.array_equal(np.stack([ch["R"], ch["G"], ch["B"]], -1), r.rgb)
@@ -74,10 +74,13 @@ def test_exr_and_aovs_equal_cli(tmp, args, py):
     assert np.isinf(v["t"][v["id"] == -1]).all() and np.isfinite(v["t"][v["id"] >= 0]).all()
 
 
-def _with_aovs(py):
-    """Re-runs a case's render with aovs=True (the lambdas do not take it)."""
+def _with_aovs(py, args):
+    """Re-runs a case's render with aovs=True (the lambdas do not take it), on
+    the same backend and packet feed (the feeds differ in shadow sample counts:
+    only the stream has the shadow early exit)."""
     r = py()
-    again = sdfmarch.render(r.scene, r.camera, r.settings, aovs=True, isa=r.stats.isa)
+    feed = {"packets": args[args.index("--packets") + 1]} if "--packets" in args else {}
+    again = sdfmarch.render(r.scene, r.camera, r.settings, aovs=True, isa=r.stats.isa, **feed)
     assert np.array_equal(again.rgba, r.rgba) and np.array_equal(again.rgb, r.rgb)
     return again
 

@@ -32,9 +32,10 @@ struct PixelAccum {
 };
 
 // Per-thread scratch memory for kernels (64-byte aligned, at least `floats`
-// floats, reused across calls on the same thread). Kernel units use no std
+// floats, reused across calls on the same thread; slot 0: the stream queues,
+// slot 1: the shadow exit table). Kernel units use no std
 // containers of their own, so no ISA-specific copy of library code can exist.
-float* threadScratch(std::size_t floats);
+float* threadScratch(std::size_t floats, int slot = 0);
 
 // 8-bit storage rule: round(255 * clamp(c, 0, 1)).
 uint8_t toByte(float c);

@@ -132,14 +132,13 @@ struct PacketKernel {
         return stop || (active && (s.samples >= c.maxSteps));
     }
     // The lanes whose shadow result the exit table proves final (shadow_exit.hpp):
-    // every later sample of their march leaves it as it is. `item` is the hit's
-    // index in the queue (its group is item >> kGroupShift).
-    SDFMARCH_INLINE M shadowProven(const ShadowExitTable& x, const ShadowConsts& c, const ShadowLanes& s, const B& item) const {
+    // every later sample of their march leaves it as it is. `row` holds each
+    // lane's row offset into the table (int32 bits, from ShadowExitTable::rowOf).
+    SDFMARCH_INLINE M shadowProven(const ShadowExitTable& x, const ShadowConsts& c, const ShadowLanes& s, const B& row) const {
         using I = xsimd::batch<int32_t, Arch>;
         I key = xsimd::bitwise_cast<I>(s.t) >> ShadowExitTable::kKeyShift;
         key = min(max(key, I(x.base)), I(x.top)) - I(x.base);
-        const I group = xsimd::batch_cast<int32_t>(item) >> ShadowExitTable::kGroupShift;
-        const B bound = B::gather(x.entries, group * I(x.pieces) + key);
+        const B bound = B::gather(x.entries, xsimd::bitwise_cast<I>(row) + key);
         return bound >= (c.hard ? c.hitEps : s.res);
     }
     SDFMARCH_INLINE B shadowValue(const ShadowLanes& s) const {

@@ -3,7 +3,6 @@
 // hits are compacted into dense queues for shading, and the shadow march
 // refills its lanes the same way.
 #include <limits>
-#include <vector>
 
 #include "sdfmarch/detail/packet_kernel.hpp"
 #include "sdfmarch/detail/packet_pixels.hpp"
@@ -147,9 +146,8 @@ struct StreamPackets : PacketKernel<Scene, Arch> {
     // The shadow march as a stream over the hit queue; with Exit, a lane also
     // stops when the exit table proves its result final (shadow_exit.hpp).
     void shadowStream(Hits& h) const {
-        static thread_local std::vector<float> store;
         ShadowExitTable x;
-        if (buildShadowExit(scene, ctx, h.ox, h.oy, h.oz, h.n, store, x)) shadowStream<true>(h, x);
+        if (buildShadowExit(scene, ctx, h.ox, h.oy, h.oz, h.t, h.n, x)) shadowStream<true>(h, x);
         else shadowStream<false>(h, x);
     }
     template <bool Exit>
@@ -158,12 +156,13 @@ struct StreamPackets : PacketKernel<Scene, Arch> {
         const B mint(ctx.s.shadowMint);
         typename K::ShadowLanes s[P];
         Vec3<B> o[P];
-        B item[P];
+        B item[P], row[P];  // row: the exit table's row offset (int32 bits), with Exit
         F::forPackets([&](auto pc) SDFMARCH_LAMBDA_INLINE {
             constexpr int p = decltype(pc)::value;
             this->startShadow(s[p]);
             o[p] = Vec3<B>();
             item[p] = B(0.0f);
+            row[p] = B(0.0f);  // int32 0: the row of -inf
         });
         auto refill = [&](auto pc, unsigned take, const M& fresh, int first) SDFMARCH_LAMBDA_INLINE {
             constexpr int p = decltype(pc)::value;
@@ -171,6 +170,7 @@ struct StreamPackets : PacketKernel<Scene, Arch> {
             o[p].y = L::expand(o[p].y, take, h.oy + first);
             o[p].z = L::expand(o[p].z, take, h.oz + first);
             item[p] = L::expand(item[p], take, h.item + first);
+            if constexpr (Exit) row[p] = L::expand(row[p], take, x.rowOf + first);
             s[p].t = select(fresh, mint, s[p].t);
             s[p].res = select(fresh, B(1.0f), s[p].res);
             s[p].samples = select(fresh, B(0.0f), s[p].samples);
@@ -182,7 +182,7 @@ struct StreamPackets : PacketKernel<Scene, Arch> {
         auto step = [&](auto pc, const M& active) SDFMARCH_LAMBDA_INLINE {
             constexpr int p = decltype(pc)::value;
             if constexpr (Exit) {
-                const M proven = active && this->shadowProven(x, sc, s[p], item[p]);
+                const M proven = active && this->shadowProven(x, sc, s[p], row[p]);
                 return proven || this->shadowStep(sc, s[p], o[p], lig, active && !proven, slots);
             } else {
                 return this->shadowStep(sc, s[p], o[p], lig, active, slots);
