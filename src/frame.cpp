@@ -46,6 +46,8 @@ namespace detail {
 FrameContext makeFrameContext(const Camera& cam, const RenderSettings& s) {
     s.validate();
     FrameContext c;
+    static std::atomic<uint64_t> frames{0};
+    c.frameId = ++frames;
     c.s = s;
     c.cam = cameraBasis(cam);
     const Float3 l = s.lightDir;
@@ -65,7 +67,7 @@ float* threadScratch(std::size_t floats, int slot) {
         float* aligned = nullptr;
         std::size_t size = 0;
     };
-    thread_local Block blocks[2];
+    thread_local Block blocks[3];
     Block& b = blocks[slot];
     if (b.size < floats) {
         b.mem.assign(floats + 16, 0.0f);

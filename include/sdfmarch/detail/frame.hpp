@@ -15,6 +15,9 @@ struct FrameContext {
     // never from the outputs asked for, so every backend does the same work.
     bool needNormal = false, needShadow = false, needAO = false;
     PacketMode packets = PacketMode::Stream;  // copied from the render options
+    // Unique per context made (never 0): per-thread caches of one frame's
+    // derived data (the shadow exit's cells) key on it.
+    uint64_t frameId = 0;
 };
 
 // Validates the settings and the camera (throws std::invalid_argument).
@@ -33,7 +36,7 @@ struct PixelAccum {
 
 // Per-thread scratch memory for kernels (64-byte aligned, at least `floats`
 // floats, reused across calls on the same thread; slot 0: the stream queues,
-// slot 1: the shadow exit table). Kernel units use no std
+// slot 1: the shadow exit's cells of the frame, slot 2: its per-stream rows). Kernel units use no std
 // containers of their own, so no ISA-specific copy of library code can exist.
 float* threadScratch(std::size_t floats, int slot = 0);
 

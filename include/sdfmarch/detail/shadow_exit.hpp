@@ -46,8 +46,13 @@ using detail::FrameContext;
 
 struct ShadowExitTable {
     static constexpr int kMaxPieces = 64;
-    static constexpr float kCellPixels = 8.0f;  // a cell is about this many pixels wide at its distance (4 to 8)
-    static constexpr int kParentShift = 3;      // the parent cell is 8 cells wide
+    // A cell is 32 to 64 pixels wide at its distance, its parent 4 cells. Measured
+    // (hero 1280x720, avx512, 2 threads; frame ms / shadow samples a pixel):
+    // cells of 4-8 px 74 ms / 3.95, 8-16 px 49 / 4.04, 16-32 px 34 / 4.20,
+    // 32-64 px 31.0 / 4.52, 64-128 px 31.0 / 5.10; the exit off 38.4 / 31.68.
+    // Small cells prove more but cost more interval evaluations than they save.
+    static constexpr float kCellPixels = 64.0f;
+    static constexpr int kParentShift = 2;
     int base = 0, top = 0, pieces = 0;          // piece i: t's exponent bits == base + i (clamped to [base, top])
     const float* entries = nullptr;             // [row + piece]
     const float* rowOf = nullptr;               // per hit (queue order): its cell's row offset into entries, as int32 bits
@@ -70,49 +75,85 @@ namespace exit_detail {
 // A grid cell: its size is 2^level, its corner (ix, iy, iz) * 2^level.
 struct Cell {
     int level, ix, iy, iz;
-    bool operator==(const Cell& o) const { return level == o.level && ix == o.ix && iy == o.iy && iz == o.iz; }
+    int parent;  // 1: a parent cell (its row holds the far pieces only)
+    bool operator==(const Cell& o) const {
+        return level == o.level && ix == o.ix && iy == o.iy && iz == o.iz && parent == o.parent;
+    }
 };
 inline uint32_t hashCell(const Cell& c) {
-    uint32_t h = uint32_t(c.level) * 0x9E3779B1u;
+    uint32_t h = (uint32_t(c.level) * 2u + uint32_t(c.parent)) * 0x9E3779B1u;
     h = (h ^ uint32_t(c.ix)) * 0x85EBCA77u;
     h = (h ^ uint32_t(c.iy)) * 0xC2B2AE3Du;
     h = (h ^ uint32_t(c.iz)) * 0x27D4EB2Fu;
     return h ^ (h >> 15);
 }
-// The cell of size 2^level holding v, or false if its index leaves int range.
-inline bool cellIndex(float v, int level, int& i) {
-    const float q = std::floor(std::ldexp(v, -level));  // exact: scaling by a power of two
-    if (!(q >= -16777216.0f && q <= 16777216.0f)) return false;  // |index| <= 2^24: corners stay exact
+// 2^k as a float, for k in [-126, 127] (exact, from the exponent bits).
+inline float pow2(int k) {
+    const uint32_t b = uint32_t(k + 127) << 23;
+    float f;
+    std::memcpy(&f, &b, 4);
+    return f;
+}
+// The index of the cell of side `side` (= 1 / inv, a power of two) holding v,
+// or false if it leaves 24 bits or the cell's float corners would not hold v
+// (v * inv underflowing, say): such a hit simply gets no exit.
+inline bool cellIndex(float v, float side, float inv, int& i) {
+    const float q = std::floor(v * inv);  // exact: scaling by a power of two
+    if (!(q >= -16777216.0f && q <= 16777215.0f)) return false;  // corners q * side and (q + 1) * side stay exact
+    if (!(q * side <= v && v <= (q + 1.0f) * side)) return false;
     i = int(q);
     return true;
 }
 inline Vec3<Interval> cellBox(const Cell& c) {
-    const float s = std::ldexp(1.0f, c.level);
+    const float s = pow2(c.level);
     return {Interval(float(c.ix) * s, float(c.ix + 1) * s), Interval(float(c.iy) * s, float(c.iy + 1) * s),
             Interval(float(c.iz) * s, float(c.iz + 1) * s)};
 }
-// Open addressing over `cap` (a power of two) slots; `slotRow` -1 is empty.
-struct CellMap {
+// The table of one frame on one thread, kept across the streams (tiles) the
+// thread renders: a cell's row is a function of the cell alone, so a cell seen
+// by several tiles is evaluated once. Lives in threadScratch slot 1:
+// header, open-addressing slots (-1: empty), cells, parents' shared counts,
+// rows (row 0: all -inf, for hits that get no exit).
+struct FrameCells {
+    struct Header {
+        uint64_t frameId;
+        int count, maxCells, slotsCap, pieces;
+    };
+    Header* h;
+    int* slots;
     Cell* cells;
-    int* slotRow;
-    int cap;
-    int count = 0;
-    // The cell's row number, inserting it (row = count) when new; `fresh` says which.
+    int* shared;
+    float* rows;
+
+    static std::size_t floatsFor(int maxCells, int slotsCap, int pieces) {
+        return 16 + std::size_t(slotsCap) + std::size_t(maxCells) * (sizeof(Cell) / 4 + 1) +
+               (std::size_t(maxCells) + 1) * std::size_t(pieces) + 64;
+    }
+    void place(float* mem, int maxCells, int slotsCap, int pieces) {
+        h = reinterpret_cast<Header*>(mem);
+        slots = reinterpret_cast<int*>(mem + 16);
+        cells = reinterpret_cast<Cell*>(mem + 16 + slotsCap);
+        shared = reinterpret_cast<int*>(mem + 16 + slotsCap + std::size_t(maxCells) * (sizeof(Cell) / 4));
+        rows = mem + 16 + slotsCap + std::size_t(maxCells) * (sizeof(Cell) / 4 + 1);
+        (void)pieces;
+    }
+    // The cell's row number (rows[(row + 1) * pieces ...]), inserting it when new.
     int find(const Cell& c, bool& fresh) {
-        uint32_t k = hashCell(c) & uint32_t(cap - 1);
+        const uint32_t mask = uint32_t(h->slotsCap - 1);
+        uint32_t k = hashCell(c) & mask;
         for (;;) {
-            const int r = slotRow[k];
+            const int r = slots[k];
             if (r < 0) {
-                slotRow[k] = count;
-                cells[count] = c;
+                slots[k] = h->count;
+                cells[h->count] = c;
                 fresh = true;
-                return count++;
+                return h->count++;
             }
             if (cells[r] == c) {
                 fresh = false;
                 return r;
             }
-            k = (k + 1) & uint32_t(cap - 1);
+            k = (k + 1) & mask;
         }
     }
 };
@@ -134,28 +175,26 @@ bool buildShadowExit(const Scene& scene, const FrameContext& ctx, const float* o
     if (x.pieces > ShadowExitTable::kMaxPieces) return false;
     const int P = x.pieces;
 
-    // Scratch: rowOf[n], then the fine and parent cell maps, then the entries
-    // (row 0: the row of -inf for hits outside the grid).
-    int cap = 16;
-    while (cap < 2 * n) cap *= 2;
-    // (in floats: rowOf, 2 x (cells + slots), entries, parentShared, parentEntry, alignment)
-    const std::size_t need = std::size_t(n) + 2 * (std::size_t(n) * 4 + std::size_t(cap)) + (std::size_t(n) + 1) * std::size_t(P) +
-                             std::size_t(n) + std::size_t(n) * std::size_t(P) + 256;
-    float* mem = detail::threadScratch(need, 1);
-    float* rowOf = mem;
-    char* cur = reinterpret_cast<char*>(mem + n);
-    auto take = [&](std::size_t bytes) {
-        char* p = cur;
-        cur += (bytes + 63) / 64 * 64;
-        return p;
-    };
-    CellMap fine{reinterpret_cast<Cell*>(take(sizeof(Cell) * std::size_t(n))), reinterpret_cast<int*>(take(sizeof(int) * std::size_t(cap))), cap};
-    CellMap parent{reinterpret_cast<Cell*>(take(sizeof(Cell) * std::size_t(n))), reinterpret_cast<int*>(take(sizeof(int) * std::size_t(cap))), cap};
-    for (int k = 0; k < cap; ++k) fine.slotRow[k] = parent.slotRow[k] = -1;
-    float* entries = reinterpret_cast<float*>(take(sizeof(float) * (std::size_t(n) + 1) * std::size_t(P)));
-    // Per parent: how many top pieces reach `full`, and their suffix entries.
-    int* parentShared = reinterpret_cast<int*>(take(sizeof(int) * std::size_t(n)));
-    float* parentEntry = reinterpret_cast<float*>(take(sizeof(float) * std::size_t(n) * std::size_t(P)));
+    // rowOf: per stream (slot 2); the cells and their rows: per frame and
+    // thread (slot 1), reset when a new frame starts or when this stream's
+    // cells (at most 2 a hit: its cell and its parent) might not fit.
+    float* rowOf = detail::threadScratch(std::size_t(n) + 16, 2);
+    const int wantCells = n * 2 + 16 > 8192 ? n * 2 + 16 : 8192;
+    int slotsCap = 16;
+    while (slotsCap < 2 * wantCells) slotsCap *= 2;
+    float* mem = detail::threadScratch(FrameCells::floatsFor(wantCells, slotsCap, P), 1);
+    FrameCells fc;
+    fc.h = reinterpret_cast<FrameCells::Header*>(mem);
+    const bool reuse = fc.h->frameId == ctx.frameId && fc.h->pieces == P && fc.h->count + 2 * n <= fc.h->maxCells;
+    if (reuse) {
+        fc.place(mem, fc.h->maxCells, fc.h->slotsCap, P);
+    } else {
+        fc.place(mem, wantCells, slotsCap, P);
+        *fc.h = {ctx.frameId, 0, wantCells, slotsCap, P};
+        for (int k = 0; k < slotsCap; ++k) fc.slots[k] = -1;
+        for (int i = 0; i < P; ++i) fc.rows[i] = -std::numeric_limits<float>::infinity();
+    }
+    float* const entries = fc.rows;
 
     const float minusInf = -std::numeric_limits<float>::infinity();
     const float floor_ = hard ? s.shadowHitEps : s.softStop;  // entries below this prove nothing for any lane
@@ -172,30 +211,40 @@ bool buildShadowExit(const Scene& scene, const FrameContext& ctx, const float* o
         const float L = fieldDistance(scene, box).lo;
         return hard ? L : (L > 0.0f ? (k * Interval(L) / Interval(b)).lo : minusInf);
     };
-    for (int i = 0; i < P; ++i) entries[i] = minusInf;
     // A pixel's angle (screen v spans 2 / fl over the height), times the cell's width in pixels.
+    const int pshift = ShadowExitTable::kParentShift;
     const float cellPerT = 2.0f / (ctx.cam.fl * float(s.height)) * ShadowExitTable::kCellPixels;
+    Cell last{0, 0, 0, 0, 0};
+    int lastRow = -1;  // neighbouring hits of the queue mostly share a cell
     for (int e = 0; e < n; ++e) {
         const int32_t noExit = 0;  // row 0: -inf, nothing proven
         std::memcpy(rowOf + e, &noExit, 4);
         const float size = pt[e] * cellPerT;
-        if (!(size > 0.0f) || !std::isfinite(size)) continue;
-        const int level = std::ilogb(size);
-        if (level < -100 || level > 100) continue;  // the cell's corners and its parent's stay finite normal floats
-        Cell c{level, 0, 0, 0};
-        if (!cellIndex(ox[e], level, c.ix) || !cellIndex(oy[e], level, c.iy) || !cellIndex(oz[e], level, c.iz)) continue;
+        if (!(size >= 1e-30f && size <= 1e30f)) continue;  // also NaN; the levels below stay in range
+        uint32_t bits;
+        std::memcpy(&bits, &size, 4);
+        const int level = int(bits >> 23) - 127;  // floor(log2(size)): the cell's side is 2^level <= size
+        const float side = pow2(level), inv = pow2(-level);
+        Cell c{level, 0, 0, 0, 0};
+        if (!cellIndex(ox[e], side, inv, c.ix) || !cellIndex(oy[e], side, inv, c.iy) || !cellIndex(oz[e], side, inv, c.iz))
+            continue;
+        if (lastRow >= 0 && c == last) {
+            std::memcpy(rowOf + e, &lastRow, 4);
+            continue;
+        }
         bool fresh;
-        const int row = fine.find(c, fresh);
+        const int row = fc.find(c, fresh);
         const int32_t offset = (row + 1) * P;  // rows <= n, pieces <= 64
         std::memcpy(rowOf + e, &offset, 4);
+        last = c;
+        lastRow = offset;
         if (!fresh) continue;
         float* out = entries + std::size_t(row + 1) * std::size_t(P);
         // The parent: its far pieces, once for all its cells.
-        const Cell pc{level + ShadowExitTable::kParentShift, c.ix >> ShadowExitTable::kParentShift,
-                      c.iy >> ShadowExitTable::kParentShift, c.iz >> ShadowExitTable::kParentShift};
+        const Cell pc{level + pshift, c.ix >> pshift, c.iy >> pshift, c.iz >> pshift, 1};
         bool pfresh;
-        const int prow = parent.find(pc, pfresh);
-        float* pe = parentEntry + std::size_t(prow) * std::size_t(P);
+        const int prow = fc.find(pc, pfresh);
+        float* pe = entries + std::size_t(prow + 1) * std::size_t(P);
         if (pfresh) {
             const Vec3<Interval> pbox = cellBox(pc);
             int shared = P;
@@ -207,9 +256,9 @@ bool buildShadowExit(const Scene& scene, const FrameContext& ctx, const float* o
                 suffix = std::fmin(suffix, v);
                 pe[shared] = suffix;
             }
-            parentShared[prow] = shared;
+            fc.shared[prow] = shared;
         }
-        const int shared = parentShared[prow];
+        const int shared = fc.shared[prow];
         for (int i = shared; i < P; ++i) out[i] = pe[i];
         float suffix = shared < P ? pe[shared] : std::numeric_limits<float>::infinity();
         int i = shared - 1;
