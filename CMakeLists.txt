@@ -49,6 +49,7 @@ add_library(sdfmarch SHARED
   src/scene/compile.cpp
   src/scene/tree_walk.cpp
   src/scene/scene_file.cpp
+  src/scene/tape_bounds.cpp
   src/scene/tape_sse4.cpp
   src/scene/tape_avx2.cpp
   src/scene/tape_avx512.cpp)
@@ -61,6 +62,9 @@ set_source_files_properties(src/scene/tape_avx2.cpp PROPERTIES COMPILE_OPTIONS "
 set_source_files_properties(src/scene/tape_avx512.cpp PROPERTIES COMPILE_OPTIONS "${SDFMARCH_ISA_FLAGS_avx512}")
 set_source_files_properties(src/scene/tape_sse4.cpp src/scene/tape_avx2.cpp src/scene/tape_avx512.cpp
   PROPERTIES OBJECT_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/src/scene/tape_isa.inc")
+if(SDFMARCH_UNINSTRUMENTED_ISA_UNITS)  # (see cmake/sdfmarchPacketScene.cmake)
+  set_source_files_properties(src/scene/tape_bounds.cpp PROPERTIES COMPILE_OPTIONS "-fno-sanitize=all;-g0")
+endif()
 target_compile_definitions(sdfmarch PRIVATE SDFMARCH_HAVE_SSE4 SDFMARCH_HAVE_AVX2 SDFMARCH_HAVE_AVX512)
 target_include_directories(sdfmarch PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>

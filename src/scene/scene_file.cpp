@@ -13,7 +13,6 @@
 #include "settings_by_name.hpp"
 #include "sdfmarch/detail/packet_scene_units.hpp"
 #include "tape_scene.hpp"
-#include "sdfmarch/bounds.hpp"
 
 // The tape scene's packet kernels are the library's own units (tape_*.cpp).
 SDFMARCH_PACKET_SCENE_UNITS(sdfmarch::detail::TapeScene)
@@ -116,14 +115,6 @@ void sampleField(const LoadedScene& scene, Isa isa, const float* x, const float*
         id[i] = r.id;
         if (dist) dist[i] = fieldDistance(ts, p);
     }
-}
-
-FieldRange fieldBounds(const LoadedScene& scene, const Float3& lo, const Float3& hi) {
-    if (!(lo.x <= hi.x && lo.y <= hi.y && lo.z <= hi.z))
-        throw std::invalid_argument("fieldBounds: the box's lo must not exceed its hi on any axis");
-    const detail::TapeScene ts(scene.program());
-    const Interval b = fieldDistance(ts, boxPoint(lo, hi));
-    return {b.lo, b.hi};
 }
 
 void sampleAlbedo(const LoadedScene& scene, Isa isa, const float* x, const float* y, const float* z, const float* id,
