@@ -40,32 +40,15 @@ add_library(sdfmarch SHARED
   src/scenes.cpp
   src/settings.cpp
   src/transform.cpp
-  src/packet_sse4.cpp
-  src/packet_avx2.cpp
-  src/packet_avx512.cpp
   src/scene/json_dom.cpp
   src/scene/loader.cpp
   src/scene/settings_by_name.cpp
   src/scene/compile.cpp
   src/scene/tree_walk.cpp
-  src/scene/scene_file.cpp
-  src/scene/tape_bounds.cpp
-  src/scene/tape_sse4.cpp
-  src/scene/tape_avx2.cpp
-  src/scene/tape_avx512.cpp)
+  src/scene/scene_file.cpp)
 add_library(sdfmarch::sdfmarch ALIAS sdfmarch)
-set_source_files_properties(src/packet_sse4.cpp PROPERTIES COMPILE_OPTIONS "${SDFMARCH_ISA_FLAGS_sse4}")
-set_source_files_properties(src/packet_avx2.cpp PROPERTIES COMPILE_OPTIONS "${SDFMARCH_ISA_FLAGS_avx2}")
-set_source_files_properties(src/packet_avx512.cpp PROPERTIES COMPILE_OPTIONS "${SDFMARCH_ISA_FLAGS_avx512}")
-set_source_files_properties(src/scene/tape_sse4.cpp PROPERTIES COMPILE_OPTIONS "${SDFMARCH_ISA_FLAGS_sse4}")
-set_source_files_properties(src/scene/tape_avx2.cpp PROPERTIES COMPILE_OPTIONS "${SDFMARCH_ISA_FLAGS_avx2}")
-set_source_files_properties(src/scene/tape_avx512.cpp PROPERTIES COMPILE_OPTIONS "${SDFMARCH_ISA_FLAGS_avx512}")
-set_source_files_properties(src/scene/tape_sse4.cpp src/scene/tape_avx2.cpp src/scene/tape_avx512.cpp
-  PROPERTIES OBJECT_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/src/scene/tape_isa.inc")
-if(SDFMARCH_UNINSTRUMENTED_ISA_UNITS)  # (see cmake/sdfmarchPacketScene.cmake)
-  set_source_files_properties(src/scene/tape_bounds.cpp PROPERTIES COMPILE_OPTIONS "-fno-sanitize=all;-g0")
-endif()
-target_compile_definitions(sdfmarch PRIVATE SDFMARCH_HAVE_SSE4 SDFMARCH_HAVE_AVX2 SDFMARCH_HAVE_AVX512)
+set(SDFMARCH_ISA_DEFINITIONS SDFMARCH_HAVE_SSE4 SDFMARCH_HAVE_AVX2 SDFMARCH_HAVE_AVX512)
+target_compile_definitions(sdfmarch PRIVATE ${SDFMARCH_ISA_DEFINITIONS})
 target_include_directories(sdfmarch PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
@@ -73,6 +56,82 @@ target_include_directories(sdfmarch PUBLIC
 target_compile_options(sdfmarch PRIVATE ${SDFMARCH_WARNINGS})
 target_link_libraries(sdfmarch PRIVATE TBB::tbb nlohmann_json::nlohmann_json)
 set_target_properties(sdfmarch PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0)
+
+# The library's kernel units: the packet kernels of the built-in scenes and of
+# scene files once per ISA, and the tape run on intervals (tape_bounds.cpp: one
+# huge computed-goto function). They are most of the library's compile time,
+# so they are a target of their own, sdfmarch_kernels (an OBJECT library: its
+# objects go into libsdfmarch.so whole, after the library's own objects, so
+# xsimd_baseline.cpp stays first in link order). They include neither TBB nor
+# nlohmann_json: the include directories and definitions below are all they get.
+#
+# SDFMARCH_PREBUILT_KERNELS=<build dir>/sdfmarch_kernels.cmake (the file every
+# build that compiles them writes) links that build's objects instead of
+# compiling them. The sanitizer builds (scripts/sanitizers.sh) take them from
+# the Release build: they would be uninstrumented there anyway (see
+# cmake/sdfmarchPacketScene.cmake) and took most of each sanitizer build's
+# time. So a sanitizer build runs Release kernels (-O3 -DNDEBUG) inside an
+# -O1 -g1 build; the two agree on every type (no header depends on NDEBUG),
+# and the kernels were not instrumented before either. The objects are not
+# rebuilt from the sanitizer build dir: build target sdfmarch_kernels in the
+# other build first (scripts/sanitizers.sh does).
+set(SDFMARCH_KERNEL_SOURCES
+  src/packet_sse4.cpp src/packet_avx2.cpp src/packet_avx512.cpp
+  src/scene/tape_sse4.cpp src/scene/tape_avx2.cpp src/scene/tape_avx512.cpp
+  src/scene/tape_bounds.cpp)
+set(SDFMARCH_PREBUILT_KERNELS "" CACHE FILEPATH
+  "sdfmarch_kernels.cmake of another build of this source: link its kernel objects instead of compiling them")
+if(SDFMARCH_PREBUILT_KERNELS)
+  if(NOT EXISTS "${SDFMARCH_PREBUILT_KERNELS}")
+    message(FATAL_ERROR "SDFMARCH_PREBUILT_KERNELS: no such file: ${SDFMARCH_PREBUILT_KERNELS} (configure that build first)")
+  endif()
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${SDFMARCH_PREBUILT_KERNELS}")
+  include("${SDFMARCH_PREBUILT_KERNELS}")
+  if(NOT SDFMARCH_PREBUILT_KERNELS_SOURCE_DIR STREQUAL CMAKE_CURRENT_SOURCE_DIR)
+    message(FATAL_ERROR "SDFMARCH_PREBUILT_KERNELS: ${SDFMARCH_PREBUILT_KERNELS} was built from "
+                        "${SDFMARCH_PREBUILT_KERNELS_SOURCE_DIR}, not from this source (${CMAKE_CURRENT_SOURCE_DIR})")
+  endif()
+  if(NOT SDFMARCH_PREBUILT_KERNELS_COMPILER STREQUAL "${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}")
+    message(FATAL_ERROR "SDFMARCH_PREBUILT_KERNELS: built with ${SDFMARCH_PREBUILT_KERNELS_COMPILER}, "
+                        "this build uses ${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}")
+  endif()
+  foreach(obj ${SDFMARCH_PREBUILT_KERNEL_OBJECTS})
+    if(NOT EXISTS "${obj}")
+      message(FATAL_ERROR "SDFMARCH_PREBUILT_KERNELS: ${obj} is missing: build target sdfmarch_kernels "
+                          "in ${SDFMARCH_PREBUILT_KERNELS_BINARY_DIR} first")
+    endif()
+  endforeach()
+  message(STATUS "sdfmarch: kernel units prebuilt (${SDFMARCH_PREBUILT_KERNELS_BUILD_TYPE}) in ${SDFMARCH_PREBUILT_KERNELS_BINARY_DIR}")
+  add_library(sdfmarch_kernels OBJECT IMPORTED)
+  set_target_properties(sdfmarch_kernels PROPERTIES IMPORTED_OBJECTS "${SDFMARCH_PREBUILT_KERNEL_OBJECTS}")
+else()
+  add_library(sdfmarch_kernels OBJECT ${SDFMARCH_KERNEL_SOURCES})
+  set_target_properties(sdfmarch_kernels PROPERTIES POSITION_INDEPENDENT_CODE ON)  # they go into a shared library
+  target_compile_definitions(sdfmarch_kernels PRIVATE ${SDFMARCH_ISA_DEFINITIONS})
+  target_include_directories(sdfmarch_kernels PRIVATE $<TARGET_PROPERTY:sdfmarch,INTERFACE_INCLUDE_DIRECTORIES>)
+  target_compile_options(sdfmarch_kernels PRIVATE ${SDFMARCH_WARNINGS})
+  set_source_files_properties(src/packet_sse4.cpp PROPERTIES COMPILE_OPTIONS "${SDFMARCH_ISA_FLAGS_sse4}")
+  set_source_files_properties(src/packet_avx2.cpp PROPERTIES COMPILE_OPTIONS "${SDFMARCH_ISA_FLAGS_avx2}")
+  set_source_files_properties(src/packet_avx512.cpp PROPERTIES COMPILE_OPTIONS "${SDFMARCH_ISA_FLAGS_avx512}")
+  set_source_files_properties(src/scene/tape_sse4.cpp PROPERTIES COMPILE_OPTIONS "${SDFMARCH_ISA_FLAGS_sse4}")
+  set_source_files_properties(src/scene/tape_avx2.cpp PROPERTIES COMPILE_OPTIONS "${SDFMARCH_ISA_FLAGS_avx2}")
+  set_source_files_properties(src/scene/tape_avx512.cpp PROPERTIES COMPILE_OPTIONS "${SDFMARCH_ISA_FLAGS_avx512}")
+  set_source_files_properties(src/scene/tape_sse4.cpp src/scene/tape_avx2.cpp src/scene/tape_avx512.cpp
+    PROPERTIES OBJECT_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/src/scene/tape_isa.inc")
+  if(SDFMARCH_UNINSTRUMENTED_ISA_UNITS)  # (see cmake/sdfmarchPacketScene.cmake)
+    set_source_files_properties(src/scene/tape_bounds.cpp PROPERTIES COMPILE_OPTIONS "-fno-sanitize=all;-g0")
+  endif()
+  file(GENERATE OUTPUT "${CMAKE_CURRENT_BINARY_DIR}/sdfmarch_kernels.cmake" CONTENT
+"# Written by CMake: the kernel objects of this build (target sdfmarch_kernels),
+# for another build of the same source: -DSDFMARCH_PREBUILT_KERNELS=<this file>.
+set(SDFMARCH_PREBUILT_KERNEL_OBJECTS \"$<TARGET_OBJECTS:sdfmarch_kernels>\")
+set(SDFMARCH_PREBUILT_KERNELS_SOURCE_DIR \"${CMAKE_CURRENT_SOURCE_DIR}\")
+set(SDFMARCH_PREBUILT_KERNELS_BINARY_DIR \"${CMAKE_CURRENT_BINARY_DIR}\")
+set(SDFMARCH_PREBUILT_KERNELS_COMPILER \"${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}\")
+set(SDFMARCH_PREBUILT_KERNELS_BUILD_TYPE \"${CMAKE_BUILD_TYPE}\")
+")
+endif()
+target_sources(sdfmarch PRIVATE $<TARGET_OBJECTS:sdfmarch_kernels>)
 
 # Image files through OpenImageIO, apart from the render core: Debian's
 # OpenImageIO pulls in some 260 shared libraries (0.3 s at every start).
