@@ -35,9 +35,14 @@ install_packages() {
     fi
 }
 
+# Configures Release in $BUILD_DIR; extra arguments go to cmake.
+configure_release() {
+    cmake -S "$ROOT" -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=Release "$@" >/dev/null
+}
+
 configure_and_build() {
     local jobs
     jobs="$(nproc 2>/dev/null || echo 2)"
-    cmake -S "$ROOT" -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=Release "$@" >/dev/null
+    configure_release "$@"
     cmake --build "$BUILD_DIR" -j "$jobs"
 }

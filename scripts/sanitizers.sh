@@ -1,8 +1,13 @@
 #!/usr/bin/env bash
 # The tests again under sanitizers (scripts/test.sh runs this after the
 # Release suite; CI fails on any report):
-#  Both leave the per-ISA kernel units uninstrumented (see
-#  cmake/sdfmarchPacketScene.cmake: under ASan they take minutes each to build).
+#  Both leave the kernel units uninstrumented (see
+#  cmake/sdfmarchPacketScene.cmake: under ASan they take minutes each to build)
+#  and do not compile them at all: they link the Release build's objects
+#  (target sdfmarch_kernels in $BUILD_DIR, default build/, built first here if
+#  needed, and $BUILD_DIR configured if absent; SDFMARCH_PREBUILT_KERNELS in
+#  CMakeLists.txt). Compiled a second and third time they were most of this
+#  stage's time. So these builds run Release (-O3) kernels; the rest is -O1.
 #  - AddressSanitizer + UndefinedBehaviorSanitizer: the GoogleTest suites of
 #    $ASAN_TESTS (scene files and their fuzz test, output files, settings,
 #    CLI, cameras, the SDF vocabulary, frames), built -O1 -g1 (line tables: enough for reports) in build-asan with
@@ -28,6 +33,12 @@ command -v ccache >/dev/null && LAUNCHER=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
 GEN=()
 command -v ninja >/dev/null && GEN=(-G Ninja)
 
+# The kernel objects of the Release build, up to date (a no-op after scripts/test.sh's build).
+echo "== kernel units from the Release build ($BUILD_DIR)"
+[ -f "$BUILD_DIR/CMakeCache.txt" ] || configure_release
+cmake --build "$BUILD_DIR" -j "$JOBS" --target sdfmarch_kernels
+KERNELS=(-DSDFMARCH_PREBUILT_KERNELS="$BUILD_DIR/sdfmarch_kernels.cmake")
+
 # Reports are fatal: UBSan stops at the first, LeakSanitizer is on.
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
 # fast_unwind_on_malloc=0: full allocation stacks, so that the suppressions
@@ -40,10 +51,10 @@ export TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1"
 if [ "$WHICH" = all ] || [ "$WHICH" = asan ]; then
     echo "== AddressSanitizer + UndefinedBehaviorSanitizer (build-asan)"
     SAN="-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer"
-    cmake "${GEN[@]}" -S "$ROOT" -B "$ROOT/build-asan" -DCMAKE_BUILD_TYPE=Debug "${LAUNCHER[@]}" -DSDFMARCH_BUILD_BENCH=OFF -DSDFMARCH_UNINSTRUMENTED_ISA_UNITS=ON \
+    cmake "${GEN[@]}" -S "$ROOT" -B "$ROOT/build-asan" -DCMAKE_BUILD_TYPE=Debug "${LAUNCHER[@]}" "${KERNELS[@]}" -DSDFMARCH_BUILD_BENCH=OFF -DSDFMARCH_UNINSTRUMENTED_ISA_UNITS=ON \
         -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g1" -DCMAKE_CXX_FLAGS="$SAN" \
         -DCMAKE_EXE_LINKER_FLAGS="$SAN" -DCMAKE_SHARED_LINKER_FLAGS="$SAN" >/dev/null
-    # The suites of the code ASan can judge here (the per-ISA kernels are not
+    # The suites of the code ASan can judge here (the kernels are not
     # instrumented, so the equivalence, image and thread matrices, which spend
     # their time there, stay in the Release run): scene files with the fuzz
     # test, output files, settings, CLI, cameras, vocabulary, frames.
@@ -64,7 +75,7 @@ fi
 if [ "$WHICH" = all ] || [ "$WHICH" = tsan ]; then
     echo "== ThreadSanitizer (build-tsan): test_concurrency"
     SAN="-fsanitize=thread"
-    cmake "${GEN[@]}" -S "$ROOT" -B "$ROOT/build-tsan" -DCMAKE_BUILD_TYPE=Debug "${LAUNCHER[@]}" -DSDFMARCH_BUILD_BENCH=OFF -DSDFMARCH_UNINSTRUMENTED_ISA_UNITS=ON \
+    cmake "${GEN[@]}" -S "$ROOT" -B "$ROOT/build-tsan" -DCMAKE_BUILD_TYPE=Debug "${LAUNCHER[@]}" "${KERNELS[@]}" -DSDFMARCH_BUILD_BENCH=OFF -DSDFMARCH_UNINSTRUMENTED_ISA_UNITS=ON \
         -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g1" -DCMAKE_CXX_FLAGS="$SAN" \
         -DCMAKE_EXE_LINKER_FLAGS="$SAN" -DCMAKE_SHARED_LINKER_FLAGS="$SAN" >/dev/null
     cmake --build "$ROOT/build-tsan" -j "$JOBS" --target test_concurrency
