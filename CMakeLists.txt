@@ -75,10 +75,13 @@ set_target_properties(sdfmarch PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0
 # and the kernels were not instrumented before either. The objects are not
 # rebuilt from the sanitizer build dir: build target sdfmarch_kernels in the
 # other build first (scripts/sanitizers.sh does).
+# Longest first (CPU seconds at -O3 here: tape_bounds 278, tape_* 111-129,
+# packet_* 17-28; together 65% of a Release build's 1080): builds start them
+# in this order, and the longest started last would leave a core idle.
 set(SDFMARCH_KERNEL_SOURCES
-  src/packet_sse4.cpp src/packet_avx2.cpp src/packet_avx512.cpp
+  src/scene/tape_bounds.cpp
   src/scene/tape_sse4.cpp src/scene/tape_avx2.cpp src/scene/tape_avx512.cpp
-  src/scene/tape_bounds.cpp)
+  src/packet_sse4.cpp src/packet_avx2.cpp src/packet_avx512.cpp)
 set(SDFMARCH_PREBUILT_KERNELS "" CACHE FILEPATH
   "sdfmarch_kernels.cmake of another build of this source: link its kernel objects instead of compiling them")
 if(SDFMARCH_PREBUILT_KERNELS)
