@@ -39,6 +39,7 @@
 
 #include "sdfmarch/bounds.hpp"
 #include "sdfmarch/detail/frame.hpp"
+#include "sdfmarch/detail/lane_ops.hpp"
 
 SDFMARCH_KERNEL_BEGIN
 namespace packet {
@@ -159,9 +160,36 @@ struct FrameCells {
 };
 }  // namespace exit_detail
 
+// The cells of W hits at once (side 2^level just under pt * cellPerT, corner
+// index (ix, iy, iz)), with the same float operations as cellIndex, lane by
+// lane: scaling by powers of two and floor are exact, so every lane gets the
+// bits the one-hit code would. Bit l of the result: hit l has a cell.
+template <class Arch>
+inline unsigned cellsOfLanes(const float* pt, const float* ox, const float* oy, const float* oz, float cellPerT,
+                             int32_t* level, int32_t* ix, int32_t* iy, int32_t* iz) {
+    using B = xsimd::batch<float, Arch>;
+    using I = xsimd::batch<int32_t, Arch>;
+    const B size = B::load_unaligned(pt) * B(cellPerT);
+    auto ok = (size >= B(1e-30f)) && (size <= B(1e30f));  // also NaN; the levels below stay in range
+    // floor(log2(size)) from the exponent bits; clamped so that other lanes' 2^level stay normal floats.
+    const I lv = xsimd::max(xsimd::min((xsimd::bitwise_cast<I>(size) >> 23) - I(127), I(99)), I(-100));
+    const B side = xsimd::bitwise_cast<B>((lv + I(127)) << 23), inv = xsimd::bitwise_cast<B>((I(127) - lv) << 23);
+    auto axis = [&](const float* v, int32_t* out) SDFMARCH_LAMBDA_INLINE {
+        const B p = B::load_unaligned(v);
+        const B q = xsimd::floor(p * inv);
+        ok = ok && (q >= B(-16777216.0f)) && (q <= B(16777215.0f)) && (q * side <= p) && (p <= (q + B(1.0f)) * side);
+        xsimd::batch_cast<int32_t>(xsimd::select(ok, q, B(0.0f))).store_aligned(out);
+    };
+    axis(ox, ix);
+    axis(oy, iy);
+    axis(oz, iz);
+    lv.store_aligned(level);
+    return laneBits<Arch>(ok);
+}
+
 // Fills `x` for the n hits with shadow origins (ox, oy, oz) at primary
 // distances pt; returns false (no exit) when the settings leave nothing to prove.
-template <class Scene>
+template <class Arch, class Scene>
 bool buildShadowExit(const Scene& scene, const FrameContext& ctx, const float* ox, const float* oy, const float* oz,
                      const float* pt, int n, ShadowExitTable& x) {
     using namespace exit_detail;
@@ -216,18 +244,34 @@ bool buildShadowExit(const Scene& scene, const FrameContext& ctx, const float* o
     const float cellPerT = 2.0f / (ctx.cam.fl * float(s.height)) * ShadowExitTable::kCellPixels;
     Cell last{0, 0, 0, 0, 0};
     int lastRow = -1;  // neighbouring hits of the queue mostly share a cell
+    constexpr int W = int(xsimd::batch<float, Arch>::size);
+    alignas(64) int32_t lvl[W], cix[W], ciy[W], ciz[W];
+    unsigned has = 0;
     for (int e = 0; e < n; ++e) {
         const int32_t noExit = 0;  // row 0: -inf, nothing proven
         std::memcpy(rowOf + e, &noExit, 4);
-        const float size = pt[e] * cellPerT;
-        if (!(size >= 1e-30f && size <= 1e30f)) continue;  // also NaN; the levels below stay in range
-        uint32_t bits;
-        std::memcpy(&bits, &size, 4);
-        const int level = int(bits >> 23) - 127;  // floor(log2(size)): the cell's side is 2^level <= size
-        const float side = pow2(level), inv = pow2(-level);
-        Cell c{level, 0, 0, 0, 0};
-        if (!cellIndex(ox[e], side, inv, c.ix) || !cellIndex(oy[e], side, inv, c.iy) || !cellIndex(oz[e], side, inv, c.iz))
-            continue;
+        const int l = e % W;
+        if (l == 0) {
+            if (e + W <= n) {
+                has = cellsOfLanes<Arch>(pt + e, ox + e, oy + e, oz + e, cellPerT, lvl, cix, ciy, ciz);
+            } else {  // the last, partial group: one hit at a time
+                has = 0;
+                for (int j = 0; e + j < n; ++j) {
+                    const float size = pt[e + j] * cellPerT;
+                    if (!(size >= 1e-30f && size <= 1e30f)) continue;
+                    uint32_t bits;
+                    std::memcpy(&bits, &size, 4);
+                    lvl[j] = int(bits >> 23) - 127;  // floor(log2(size)): the cell's side is 2^level <= size
+                    const float side = pow2(lvl[j]), inv = pow2(-lvl[j]);
+                    if (cellIndex(ox[e + j], side, inv, cix[j]) && cellIndex(oy[e + j], side, inv, ciy[j]) &&
+                        cellIndex(oz[e + j], side, inv, ciz[j]))
+                        has |= 1u << j;
+                }
+            }
+        }
+        if (!(has >> l & 1u)) continue;
+        const int level = lvl[l];
+        const Cell c{level, cix[l], ciy[l], ciz[l], 0};
         if (lastRow >= 0 && c == last) {
             std::memcpy(rowOf + e, &lastRow, 4);
             continue;

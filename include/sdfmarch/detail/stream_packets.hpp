@@ -147,7 +147,7 @@ struct StreamPackets : PacketKernel<Scene, Arch> {
     // stops when the exit table proves its result final (shadow_exit.hpp).
     void shadowStream(Hits& h) const {
         ShadowExitTable x;
-        if (buildShadowExit(scene, ctx, h.ox, h.oy, h.oz, h.t, h.n, x)) shadowStream<true>(h, x);
+        if (buildShadowExit<Arch>(scene, ctx, h.ox, h.oy, h.oz, h.t, h.n, x)) shadowStream<true>(h, x);
         else shadowStream<false>(h, x);
     }
     template <bool Exit>
