@@ -183,6 +183,7 @@ struct RenderCase {
     PacketMode packets = kDefaultPackets;  // meaningless for scalar, which keeps the default
     MarchMode march = kDefaultMarch;
     bool shadowExit = true;  // RenderSettings::shadowEarlyExit (the default, on); off: the A/B row
+    bool tileStart = false;  // RenderSettings::tileStart (the default, off); on: the A/B row
 
     std::string name() const {
         std::string n = std::string("render/") + sceneName(scene) + "/" + config + "/" + isaName(isa) + "/" +
@@ -190,6 +191,7 @@ struct RenderCase {
         if (packets != kDefaultPackets) n += std::string("/packets:") + packetModeName(packets);
         if (march != kDefaultMarch) n += std::string("/march:") + marchModeName(march);
         if (!shadowExit) n += "/shadow-exit:off";
+        if (tileStart) n += "/tile-start:on";
         return n;
     }
     RenderSettings settings() const {
@@ -200,6 +202,7 @@ struct RenderCase {
         s.stages = configByName(config).stages;
         s.march = march;
         s.shadowEarlyExit = shadowExit;
+        s.tileStart = tileStart;
         return s;
     }
     RenderOptions options() const {
@@ -634,6 +637,23 @@ void registerAll() {
             addRender(rc);
         }
     }
+
+    // Tile-started primary rays on (A/B against the default rows, which have
+    // it off): fewer primary steps, hits within the surface epsilon.
+    for (int n : {1, 2}) {
+        if (n > cores) continue;
+        RenderCase rc{SceneId::Hero, "everything", bestIsa(), big, n};
+        rc.tileStart = true;
+        addRender(rc);
+    }
+    for (SceneId s : scenes)
+        for (const char* config : {"primary", "everything"})
+            for (Isa i : isas) {
+                if (i == Isa::Scalar) continue;
+                RenderCase rc{s, config, i, size, 1};
+                rc.tileStart = true;
+                addRender(rc);
+            }
 
     // The shadow early exit off (A/B against the default rows above, which
     // have it on): the same image, more shadow samples.

@@ -366,7 +366,7 @@ const std::vector<EnumSetting>& enumSettings() {
          [](const RS& s) { return std::string(marchModeName(s.march)); }},
         {"shadow-early-exit",
          "stop a shadow ray once bounds of the field prove the rest of its segment cannot change it (stream "
-         "packets; the image is bit-identical, only shadow sample counts drop): on or off (default on)",
+         "packets; the image is bit-identical, only shadow sample counts drop): on or off",
          "on or off",
          [](RS& s, const std::string& v) {
              if (v == "on") s.shadowEarlyExit = true;
@@ -374,6 +374,17 @@ const std::vector<EnumSetting>& enumSettings() {
              else unknownEnum("shadow-early-exit", v, "on or off");
          },
          [](const RS& s) { return std::string(s.shadowEarlyExit ? "on" : "off"); }},
+        {"tile-start",
+         "start the camera rays of each 32x32 pixel block where bounds of the field prove none of them can hit "
+         "(stream packets; fewer primary steps, hits move within the surface epsilon, so the image is close to "
+         "but not bit-identical with the plain march's): on or off",
+         "on or off",
+         [](RS& s, const std::string& v) {
+             if (v == "on") s.tileStart = true;
+             else if (v == "off") s.tileStart = false;
+             else unknownEnum("tile-start", v, "on or off");
+         },
+         [](const RS& s) { return std::string(s.tileStart ? "on" : "off"); }},
     };
     return rows;
 }

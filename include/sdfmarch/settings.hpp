@@ -70,6 +70,12 @@ struct RenderSettings {
     // (docs/bounds.md); only the shadow sample counts drop, and they too are
     // the same for every tile size, tile order and thread count.
     bool shadowEarlyExit = true;
+    // Tile-started primary rays (stream packets only): each fixed 32x32 pixel
+    // block's camera rays start where bounds of the field prove no ray of the
+    // block can hit, instead of at tmin. Hits move within the surface epsilon
+    // and step counts drop, so the image is not bit-identical to the plain
+    // march's: off by default (docs/bounds.md, docs/renderer.md section 10).
+    bool tileStart = false;
 
     // ambient occlusion (docs/renderer.md section 7)
     int aoSamples = 5;
@@ -148,6 +154,7 @@ struct EnumSetting {
 //   normals  tetra | central
 //   march    plain | relaxed
 //   shadow-early-exit  on | off (RenderSettings::shadowEarlyExit)
+//   tile-start         on | off (RenderSettings::tileStart)
 const std::vector<EnumSetting>& enumSettings();
 
 // A setting's name and help (with its allowed values), every kind alike.

@@ -9,6 +9,7 @@
 #include "sdfmarch/detail/packet_stream.hpp"
 #include "sdfmarch/detail/pixel_out.hpp"
 #include "sdfmarch/detail/stream_queues.hpp"
+#include "sdfmarch/detail/tile_start.hpp"
 
 SDFMARCH_KERNEL_BEGIN
 namespace packet {
@@ -36,12 +37,14 @@ struct StreamPackets : PacketKernel<Scene, Arch> {
         const B offX = K::laneOffsetX(), offY = K::laneOffsetY();
         const B x1 = B(float(tile.x1)), y1 = B(float(tile.y1));
         int n = 0;
+        const TileStarts starts = tileStarts(scene, ctx, tile);  // (null when the setting is off)
         K::forBlocks(tile, [&](int bx, int by, int, int) SDFMARCH_LAMBDA_INLINE {
             const B x = B(float(bx)) + offX, y = B(float(by)) + offY;
             const unsigned valid = laneBits<Arch>((x < x1) && (y < y1));
             B dither(0.0f);
             if (ctx.s.dither > 0) dither = B(ctx.s.dither) * ign(x, y);
-            const B t0 = B(ctx.s.tmin) + dither;
+            B t0 = B(ctx.s.tmin) + dither;
+            if (starts.v) t0 = xsimd::max(t0, blockStarts(starts, tile, bx, by));
             for (int s = 0; s < spp; ++s) {
                 const int i = s % ctx.s.aa, j = s / ctx.s.aa;
                 B u, v;
@@ -66,6 +69,18 @@ struct StreamPackets : PacketKernel<Scene, Arch> {
             }
         });
         r.n = n;
+    }
+
+    // The tile start of each lane of the packet block at (bx, by) (tile_start.hpp).
+    static B blockStarts(const TileStarts& ts, const Tile& tile, int bx, int by) {
+        constexpr int S = TileStart::kBlock;
+        if (bx / S == (bx + BW - 1) / S && by / S == (by + BH - 1) / S) return B(ts.at(bx, by));
+        alignas(64) float v[W];  // a block across the edge of a start block (tiles not aligned to it)
+        for (int l = 0; l < W; ++l) {
+            const int px = bx + l % BW, py = by + l / BW;
+            v[l] = ts.at(px < tile.x1 ? px : tile.x1 - 1, py < tile.y1 ? py : tile.y1 - 1);
+        }
+        return B::load_aligned(v);
     }
 
     // The primary march as a stream: a lane whose ray is done takes the next
