@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "cli_support.hpp"
 #include "../src/viewer/view_state.hpp"
 #include "sdfmarch/image.hpp"
 
@@ -25,17 +26,8 @@ using namespace sdfmarch;
 
 namespace {
 
-struct RunResult {
-    int code = -1;
-    std::string out, err;
-};
-
-std::string slurp(const std::string& path) {
-    std::ifstream f(path, std::ios::binary);
-    std::ostringstream s;
-    s << f.rdbuf();
-    return s.str();
-}
+using cli_test::RunResult;
+using cli_test::slurp;
 
 std::vector<std::string> words(const std::string& line) {
     std::istringstream in(line);
@@ -80,12 +72,7 @@ struct Viewer : ::testing::Test {
     RunResult shell(const std::string& cmd) {
         static int counter = 0;
         const std::string base = dir + "/.run" + std::to_string(++counter);
-        const int status = std::system((cmd + " >'" + base + ".out' 2>'" + base + ".err' </dev/null").c_str());
-        RunResult r;
-        r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-        r.out = slurp(base + ".out");
-        r.err = slurp(base + ".err");
-        return r;
+        return cli_test::runCaptured(cmd, base);
     }
     RunResult run(const std::string& args, const std::string& env = "SDL_VIDEODRIVER=offscreen") {
         return shell(env + " '" + std::string(SDFMARCH_CLI_PATH) + "' " + args);
@@ -384,7 +371,8 @@ TEST_F(Viewer, ResizeRendersAtTheNewSize) {
 
 TEST_F(Viewer, RenderOptionsApplyAndTheCommandLineCarriesThem) {
     const RunResult r = script("0 key O\n0 screenshot " + path("shot.png") + "\n", 48, 32,
-                               "--scene rings --view steps --shadow-k 4.5 --light-dir 0.3,0.8,-0.2 --aa 2 --yaw 12.3 --tile 8");
+                               "--scene rings --view steps --shadow-k 4.5 --light-dir 0.3,0.8,-0.2 --aa 2 --yaw 12.3 --tile 8 "
+                               "--tile-start on --shadow-early-exit off");
     ASSERT_EQ(r.code, 0) << r.err;
     const std::string txt = slurp(path("shot.txt"));
     const auto o = optionsOf(txt);
@@ -395,6 +383,8 @@ TEST_F(Viewer, RenderOptionsApplyAndTheCommandLineCarriesThem) {
     EXPECT_EQ(o.at("--aa"), "2");
     EXPECT_EQ(o.at("--yaw"), "12.3");
     EXPECT_EQ(o.at("--tile"), "8");
+    EXPECT_EQ(o.at("--tile-start"), "on");  // changes the steps view: the render below must have it too
+    EXPECT_EQ(o.at("--shadow-early-exit"), "off");
     ASSERT_EQ(renderLine(txt, path("render.png")).code, 0);
     expectSamePixels(path("render.png"), path("shot.png"));
 }

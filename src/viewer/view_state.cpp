@@ -49,25 +49,6 @@ std::string floatText(float v) {
     return s;
 }
 
-std::string stagesOption(const Stages& st) {
-    std::string out;
-    int on = 0;
-    auto add = [&](bool b, const char* n) {
-        if (!b) return;
-        ++on;
-        out += (out.empty() ? "" : ",") + std::string(n);
-    };
-    add(st.diffuse, "diffuse");
-    add(st.specular, "specular");
-    add(st.shadows != ShadowMode::Off, "shadows");
-    add(st.ao, "ao");
-    add(st.fog, "fog");
-    add(st.gamma, "gamma");
-    add(st.materials, "materials");
-    if (on == 7) return "all";
-    return out.empty() ? "none" : out;
-}
-
 const std::vector<KeyBinding>& keyBindings() {
     static const std::vector<KeyBinding> keys = {
         {"1", Action::Diffuse, "diffuse stage on/off"},
@@ -240,11 +221,10 @@ std::string renderCommandLine(const ViewState& s, const SceneSource& scene, cons
     auto opt = [&](const std::string& name, const std::string& value) { c += " --" + name + " " + shellWord(value); };
     opt("width", std::to_string(r.width));
     opt("height", std::to_string(r.height));
-    opt("view", viewName(r.view));
-    opt("stages", stagesOption(r.stages));
-    opt("shadows", shadowModeName(r.stages.shadows == ShadowMode::Off ? ShadowMode::Off : r.stages.shadows));
-    opt("normals", normalMethodName(r.normals));
-    opt("march", marchModeName(r.march));
+    // Every choice that is not a number, spelt as the CLI reads it back (in
+    // the order they apply: stages before shadows): view, stages, shadows,
+    // normals, march, shadow-early-exit, tile-start.
+    for (const EnumSetting& e : enumSettings()) opt(e.name, e.text(r));
     opt("yaw", floatText(s.orbit.yaw));
     opt("pitch", floatText(s.orbit.pitch));
     opt("radius", floatText(s.orbit.radius));

@@ -79,7 +79,4 @@ void applyChangedSettings(const RenderSettings& from, const RenderSettings& to, 
 // through CLI11's strtold-then-cast).
 std::string floatText(float v);
 
-// Stage list spelling of `--stages` (all / none / comma list) and the mode of `--shadows`.
-std::string stagesOption(const Stages& st);
-
 }  // namespace sdfmarch::viewer
