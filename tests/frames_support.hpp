@@ -13,32 +13,16 @@
 #include <string>
 #include <vector>
 
+#include "cli_support.hpp"
+
 namespace frames_test {
 
 namespace fs = std::filesystem;
 
-struct RunResult {
-    int code = -1;
-    std::string out, err;
-};
+using cli_test::RunResult;
+using cli_test::slurp;
+using cli_test::filesIn;
 
-inline std::string slurp(const std::string& path) {
-    std::ifstream f(path, std::ios::binary);
-    std::ostringstream s;
-    s << f.rdbuf();
-    return s.str();
-}
-
-// Files in `dir` (names only, sorted), other than the run captures.
-inline std::vector<std::string> filesIn(const std::string& dir) {
-    std::vector<std::string> v;
-    for (const auto& e : fs::directory_iterator(dir)) {
-        const std::string n = e.path().filename().string();
-        if (n.rfind(".run", 0) != 0) v.push_back(n);
-    }
-    std::sort(v.begin(), v.end());
-    return v;
-}
 
 // Inode and modification time: a skipped frame keeps both.
 struct FileId {
@@ -68,16 +52,9 @@ struct Scratch : ::testing::Test {
     RunResult run(const std::string& args, const std::string& prefix = "") {
         static int counter = 0;
         const std::string base = dir + "/.run" + std::to_string(++counter);
-        const std::string cmd = "cd '" + dir + "' && " + prefix + (prefix.empty() ? "" : " ") + "'" + SDFMARCH_CLI_PATH +
-                                "' " + args + " >'" + base + ".out' 2>'" + base + ".err' </dev/null";
-        const int status = std::system(cmd.c_str());
-        RunResult r;
-        r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-        r.out = slurp(base + ".out");
-        r.err = slurp(base + ".err");
-        fs::remove(base + ".out");
-        fs::remove(base + ".err");
-        return r;
+        return cli_test::runCaptured("cd '" + dir + "' && " + prefix + (prefix.empty() ? "" : " ") + "'" +
+                                         SDFMARCH_CLI_PATH + "' " + args,
+                                     base);
     }
 };
 

@@ -21,6 +21,7 @@
 #include <string>
 #include <vector>
 
+#include "cli_support.hpp"
 #include "../src/cli/font.hpp"
 #include "../src/cli/sheet.hpp"
 #include "sdfmarch/sdfmarch.hpp"
@@ -30,17 +31,10 @@ using namespace sdfmarch;
 
 namespace {
 
-struct RunResult {
-    int code = -1;
-    std::string out, err;
-};
-
-std::string slurp(const std::string& path) {
-    std::ifstream f(path, std::ios::binary);
-    std::ostringstream s;
-    s << f.rdbuf();
-    return s.str();
-}
+using cli_test::contains;
+using cli_test::filesIn;
+using cli_test::RunResult;
+using cli_test::slurp;
 
 // A scratch directory of its own for each test (ctest may run tests in parallel).
 std::string testDir() {
@@ -62,28 +56,10 @@ struct Cli : ::testing::Test {
     RunResult run(const std::string& args, const std::string& env = "") {
         static int counter = 0;
         const std::string base = dir + "/.run" + std::to_string(++counter);
-        const std::string cmd = env + (env.empty() ? "" : " ") + "'" + SDFMARCH_CLI_PATH + "' " + args + " >'" + base +
-                                ".out' 2>'" + base + ".err' </dev/null";
-        const int status = std::system(cmd.c_str());
-        RunResult r;
-        r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-        r.out = slurp(base + ".out");
-        r.err = slurp(base + ".err");
-        fs::remove(base + ".out");
-        fs::remove(base + ".err");
-        return r;
+        return cli_test::runCaptured(env + (env.empty() ? "" : " ") + "'" + SDFMARCH_CLI_PATH + "' " + args, base);
     }
 };
 
-// Files in the test directory, other than the run captures.
-std::vector<std::string> filesIn(const std::string& dir) {
-    std::vector<std::string> v;
-    for (const auto& e : fs::directory_iterator(dir)) {
-        const std::string n = e.path().filename().string();
-        if (n.rfind(".run", 0) != 0) v.push_back(n);
-    }
-    return v;
-}
 
 // 8-bit values of a loaded 8-bit image (readImage gives v/255).
 uint8_t byteAt(const LoadedImage& img, int x, int y, int c) {
@@ -130,7 +106,6 @@ std::string f2(double v) {
     return b;
 }
 
-bool contains(const std::string& hay, const std::string& needle) { return hay.find(needle) != std::string::npos; }
 
 }  // namespace
 

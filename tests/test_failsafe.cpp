@@ -22,6 +22,7 @@
 #include <thread>
 #include <vector>
 
+#include "cli_support.hpp"
 #include "sdfmarch/image.hpp"
 
 namespace fs = std::filesystem;
@@ -29,19 +30,10 @@ using namespace sdfmarch;
 
 namespace {
 
-std::string slurp(const std::string& path) {
-    std::ifstream f(path, std::ios::binary);
-    std::ostringstream s;
-    s << f.rdbuf();
-    return s.str();
-}
+using cli_test::contains;
+using cli_test::RunResult;
+using cli_test::slurp;
 void spit(const std::string& path, const std::string& text) { std::ofstream(path, std::ios::binary) << text; }
-bool contains(const std::string& hay, const std::string& needle) { return hay.find(needle) != std::string::npos; }
-
-struct RunResult {
-    int code = -1;
-    std::string out, err;
-};
 
 struct Failsafe : ::testing::Test {
     std::string dir;
@@ -59,15 +51,7 @@ struct Failsafe : ::testing::Test {
         const std::string script = prefix + "; exec '" + SDFMARCH_CLI_PATH + "' " + args;
         std::string quoted;
         for (char c : script) quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
-        const std::string cmd = "bash -c '" + quoted + "' >'" + base + ".out' 2>'" + base + ".err' </dev/null";
-        const int status = std::system(cmd.c_str());
-        RunResult r;
-        r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-        r.out = slurp(base + ".out");
-        r.err = slurp(base + ".err");
-        fs::remove(base + ".out");
-        fs::remove(base + ".err");
-        return r;
+        return cli_test::runCaptured("bash -c '" + quoted + "'", base);
     }
 
     std::vector<std::string> files(const std::string& d = "") const {
