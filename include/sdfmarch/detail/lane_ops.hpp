@@ -21,6 +21,24 @@ inline unsigned laneBits(const xsimd::batch_bool<float, Arch>& m) {
     }
 }
 
+// base[idx[l]] for each lane l, inline (xsimd's gather is an out-of-line call,
+// which in a loop with several packets in flight spills every live register).
+template <class Arch>
+SDFMARCH_INLINE xsimd::batch<float, Arch> gatherLanes(const float* base, const xsimd::batch<int32_t, Arch>& idx) {
+    using B = xsimd::batch<float, Arch>;
+    using IR = typename xsimd::batch<int32_t, Arch>::register_type;
+    constexpr std::size_t W = B::size;
+    if constexpr (W == 16) {
+        return B(_mm512_i32gather_ps(IR(idx), base, 4));
+    } else if constexpr (W == 8) {
+        return B(_mm256_i32gather_ps(base, IR(idx), 4));
+    } else {  // SSE4 has no gather
+        const __m128i i = IR(idx);
+        return B(_mm_setr_ps(base[_mm_cvtsi128_si32(i)], base[_mm_extract_epi32(i, 1)], base[_mm_extract_epi32(i, 2)],
+                             base[_mm_extract_epi32(i, 3)]));
+    }
+}
+
 // Lane refills without a round trip through memory: AVX-512 has expand
 // loads; AVX2 and SSE4 permute a plain load with a table of lane orders.
 template <class Arch>

@@ -138,7 +138,7 @@ struct PacketKernel {
         using I = xsimd::batch<int32_t, Arch>;
         I key = xsimd::bitwise_cast<I>(s.t) >> ShadowExitTable::kKeyShift;
         key = min(max(key, I(x.base)), I(x.top)) - I(x.base);
-        const B bound = B::gather(x.entries, xsimd::bitwise_cast<I>(row) + key);
+        const B bound = gatherLanes<Arch>(x.entries, xsimd::bitwise_cast<I>(row) + key);
         return bound >= (c.hard ? c.hitEps : s.res);
     }
     SDFMARCH_INLINE B shadowValue(const ShadowLanes& s) const {
