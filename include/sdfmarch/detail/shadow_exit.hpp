@@ -163,10 +163,11 @@ struct FrameCells {
 // The cells of W hits at once (side 2^level just under pt * cellPerT, corner
 // index (ix, iy, iz)), with the same float operations as cellIndex, lane by
 // lane: scaling by powers of two and floor are exact, so every lane gets the
-// bits the one-hit code would. Bit l of the result: hit l has a cell.
+// bits the one-hit code would. Bit l of the result: hit l has a cell;
+// `uniform`: every hit has one, the same.
 template <class Arch>
 inline unsigned cellsOfLanes(const float* pt, const float* ox, const float* oy, const float* oz, float cellPerT,
-                             int32_t* level, int32_t* ix, int32_t* iy, int32_t* iz) {
+                             int32_t* level, int32_t* ix, int32_t* iy, int32_t* iz, bool& uniform) {
     using B = xsimd::batch<float, Arch>;
     using I = xsimd::batch<int32_t, Arch>;
     const B size = B::load_unaligned(pt) * B(cellPerT);
@@ -184,7 +185,12 @@ inline unsigned cellsOfLanes(const float* pt, const float* ox, const float* oy, 
     axis(oy, iy);
     axis(oz, iz);
     lv.store_aligned(level);
-    return laneBits<Arch>(ok);
+    const unsigned bits = laneBits<Arch>(ok);
+    // The common case: neighbouring hits of the queue (a pixel block) in one cell.
+    uniform = bits == (1u << B::size) - 1u &&
+              xsimd::all((lv == I(level[0])) && (I::load_aligned(ix) == I(ix[0])) && (I::load_aligned(iy) == I(iy[0])) &&
+                         (I::load_aligned(iz) == I(iz[0])));
+    return bits;
 }
 
 // Fills `x` for the n hits with shadow origins (ox, oy, oz) at primary
@@ -247,34 +253,15 @@ bool buildShadowExit(const Scene& scene, const FrameContext& ctx, const float* o
     constexpr int W = int(xsimd::batch<float, Arch>::size);
     alignas(64) int32_t lvl[W], cix[W], ciy[W], ciz[W];
     unsigned has = 0;
-    for (int e = 0; e < n; ++e) {
-        const int32_t noExit = 0;  // row 0: -inf, nothing proven
-        std::memcpy(rowOf + e, &noExit, 4);
-        const int l = e % W;
-        if (l == 0) {
-            if (e + W <= n) {
-                has = cellsOfLanes<Arch>(pt + e, ox + e, oy + e, oz + e, cellPerT, lvl, cix, ciy, ciz);
-            } else {  // the last, partial group: one hit at a time
-                has = 0;
-                for (int j = 0; e + j < n; ++j) {
-                    const float size = pt[e + j] * cellPerT;
-                    if (!(size >= 1e-30f && size <= 1e30f)) continue;
-                    uint32_t bits;
-                    std::memcpy(&bits, &size, 4);
-                    lvl[j] = int(bits >> 23) - 127;  // floor(log2(size)): the cell's side is 2^level <= size
-                    const float side = pow2(lvl[j]), inv = pow2(-lvl[j]);
-                    if (cellIndex(ox[e + j], side, inv, cix[j]) && cellIndex(oy[e + j], side, inv, ciy[j]) &&
-                        cellIndex(oz[e + j], side, inv, ciz[j]))
-                        has |= 1u << j;
-                }
-            }
-        }
-        if (!(has >> l & 1u)) continue;
+    bool uniform = false;
+    // One hit (queue position e, lane l of its group): its cell's row, the row
+    // worked out when the cell is new.
+    auto oneHit = [&](int e, int l) {
         const int level = lvl[l];
         const Cell c{level, cix[l], ciy[l], ciz[l], 0};
         if (lastRow >= 0 && c == last) {
             std::memcpy(rowOf + e, &lastRow, 4);
-            continue;
+            return;
         }
         bool fresh;
         const int row = fc.find(c, fresh);
@@ -282,7 +269,7 @@ bool buildShadowExit(const Scene& scene, const FrameContext& ctx, const float* o
         std::memcpy(rowOf + e, &offset, 4);
         last = c;
         lastRow = offset;
-        if (!fresh) continue;
+        if (!fresh) return;
         float* out = entries + std::size_t(row + 1) * std::size_t(P);
         // The parent: its far pieces, once for all its cells.
         const Cell pc{level + pshift, c.ix >> pshift, c.iy >> pshift, c.iz >> pshift, 1};
@@ -316,6 +303,35 @@ bool buildShadowExit(const Scene& scene, const FrameContext& ctx, const float* o
             --i;
         }
         for (; i >= 0; --i) out[i] = minusInf;
+    };
+    for (int e = 0; e < n; e += W) {
+        const int32_t noExit = 0;  // row 0: -inf, nothing proven
+        const int m = n - e < W ? n - e : W;
+        for (int l = 0; l < m; ++l) std::memcpy(rowOf + e + l, &noExit, 4);
+        if (m == W) {
+            has = cellsOfLanes<Arch>(pt + e, ox + e, oy + e, oz + e, cellPerT, lvl, cix, ciy, ciz, uniform);
+        } else {  // the last, partial group: one hit at a time
+            has = 0;
+            uniform = false;
+            for (int j = 0; j < m; ++j) {
+                const float size = pt[e + j] * cellPerT;
+                if (!(size >= 1e-30f && size <= 1e30f)) continue;
+                uint32_t bits;
+                std::memcpy(&bits, &size, 4);
+                lvl[j] = int(bits >> 23) - 127;  // floor(log2(size)): the cell's side is 2^level <= size
+                const float side = pow2(lvl[j]), inv = pow2(-lvl[j]);
+                if (cellIndex(ox[e + j], side, inv, cix[j]) && cellIndex(oy[e + j], side, inv, ciy[j]) &&
+                    cellIndex(oz[e + j], side, inv, ciz[j]))
+                    has |= 1u << j;
+            }
+        }
+        if (uniform) {  // one look-up for the group
+            oneHit(e, 0);
+            for (int l = 1; l < W; ++l) std::memcpy(rowOf + e + l, rowOf + e, 4);
+            continue;
+        }
+        for (int l = 0; l < m; ++l)
+            if (has >> l & 1u) oneHit(e + l, l);
     }
     x.entries = entries;
     x.rowOf = rowOf;
