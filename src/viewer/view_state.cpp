@@ -65,6 +65,8 @@ const std::vector<KeyBinding>& keyBindings() {
         {"I", Action::CycleIsa, "ISA: the next one this CPU runs (scalar, sse4, avx2, avx512)"},
         {"P", Action::CyclePackets, "packet feed: stream, plain"},
         {"T", Action::CycleThreads, "threads: all, 1, 2, ... (cores - 1)"},
+        {"E", Action::ToggleShadowExit, "shadow early exit on/off (same image; watch the shadow samples)"},
+        {"B", Action::ToggleTileStart, "tile-started primary rays on/off (fewer steps, hits within the epsilon)"},
         {"R", Action::ResetCamera, "reset the camera"},
         {"O", Action::ToggleOverlay, "overlay on/off"},
         {"H", Action::ToggleHelp, "this help on/off (also F1)"},
@@ -136,6 +138,12 @@ std::string applyAction(ViewState& s, Action a) {
             t = t == 0 ? 1 : (t + 1 >= cores ? 0 : t + 1);
             return t == 0 ? std::string("threads all") : "threads " + std::to_string(t);
         }
+        case Action::ToggleShadowExit:
+            s.settings.shadowEarlyExit = !s.settings.shadowEarlyExit;
+            return std::string("shadow early exit ") + onOff(s.settings.shadowEarlyExit);
+        case Action::ToggleTileStart:
+            s.settings.tileStart = !s.settings.tileStart;
+            return std::string("tile start ") + onOff(s.settings.tileStart);
         case Action::ResetCamera: s.orbit = s.home; return "camera reset";
         case Action::ToggleOverlay: s.overlay = !s.overlay; return std::string("overlay ") + onOff(s.overlay);
         case Action::ToggleHelp: s.help = !s.help; return std::string("help ") + onOff(s.help);
