@@ -49,25 +49,6 @@ std::string floatText(float v) {
     return s;
 }
 
-std::string stagesOption(const Stages& st) {
-    std::string out;
-    int on = 0;
-    auto add = [&](bool b, const char* n) {
-        if (!b) return;
-        ++on;
-        out += (out.empty() ? "" : ",") + std::string(n);
-    };
-    add(st.diffuse, "diffuse");
-    add(st.specular, "specular");
-    add(st.shadows != ShadowMode::Off, "shadows");
-    add(st.ao, "ao");
-    add(st.fog, "fog");
-    add(st.gamma, "gamma");
-    add(st.materials, "materials");
-    if (on == 7) return "all";
-    return out.empty() ? "none" : out;
-}
-
 const std::vector<KeyBinding>& keyBindings() {
     static const std::vector<KeyBinding> keys = {
         {"1", Action::Diffuse, "diffuse stage on/off"},
@@ -84,6 +65,8 @@ const std::vector<KeyBinding>& keyBindings() {
         {"I", Action::CycleIsa, "ISA: the next one this CPU runs (scalar, sse4, avx2, avx512)"},
         {"P", Action::CyclePackets, "packet feed: stream, plain"},
         {"T", Action::CycleThreads, "threads: all, 1, 2, ... (cores - 1)"},
+        {"E", Action::ToggleShadowExit, "shadow early exit on/off (same image; watch the shadow samples)"},
+        {"B", Action::ToggleTileStart, "tile-started primary rays on/off (fewer steps, hits within the epsilon)"},
         {"R", Action::ResetCamera, "reset the camera"},
         {"O", Action::ToggleOverlay, "overlay on/off"},
         {"H", Action::ToggleHelp, "this help on/off (also F1)"},
@@ -155,6 +138,12 @@ std::string applyAction(ViewState& s, Action a) {
             t = t == 0 ? 1 : (t + 1 >= cores ? 0 : t + 1);
             return t == 0 ? std::string("threads all") : "threads " + std::to_string(t);
         }
+        case Action::ToggleShadowExit:
+            s.settings.shadowEarlyExit = !s.settings.shadowEarlyExit;
+            return std::string("shadow early exit ") + onOff(s.settings.shadowEarlyExit);
+        case Action::ToggleTileStart:
+            s.settings.tileStart = !s.settings.tileStart;
+            return std::string("tile start ") + onOff(s.settings.tileStart);
         case Action::ResetCamera: s.orbit = s.home; return "camera reset";
         case Action::ToggleOverlay: s.overlay = !s.overlay; return std::string("overlay ") + onOff(s.overlay);
         case Action::ToggleHelp: s.help = !s.help; return std::string("help ") + onOff(s.help);
@@ -240,11 +229,10 @@ std::string renderCommandLine(const ViewState& s, const SceneSource& scene, cons
     auto opt = [&](const std::string& name, const std::string& value) { c += " --" + name + " " + shellWord(value); };
     opt("width", std::to_string(r.width));
     opt("height", std::to_string(r.height));
-    opt("view", viewName(r.view));
-    opt("stages", stagesOption(r.stages));
-    opt("shadows", shadowModeName(r.stages.shadows == ShadowMode::Off ? ShadowMode::Off : r.stages.shadows));
-    opt("normals", normalMethodName(r.normals));
-    opt("march", marchModeName(r.march));
+    // Every choice that is not a number, spelt as the CLI reads it back (in
+    // the order they apply: stages before shadows): view, stages, shadows,
+    // normals, march, shadow-early-exit, tile-start.
+    for (const EnumSetting& e : enumSettings()) opt(e.name, e.text(r));
     opt("yaw", floatText(s.orbit.yaw));
     opt("pitch", floatText(s.orbit.pitch));
     opt("radius", floatText(s.orbit.radius));

@@ -40,6 +40,7 @@ struct ViewState {
 enum class Action {
     Diffuse, Specular, Shadows, AO, Fog, Gamma, Materials,  // the shading stages, on/off
     CycleView, CycleShadowMode, CycleNormals, CycleMarch, CycleIsa, CyclePackets, CycleThreads,
+    ToggleShadowExit, ToggleTileStart,  // the skips that bounds prove (docs/bounds.md)
     ResetCamera, ToggleOverlay, ToggleHelp, ToggleLowRes, Screenshot, Quit,
 };
 
@@ -78,8 +79,5 @@ void applyChangedSettings(const RenderSettings& from, const RenderSettings& to, 
 // Shortest decimal text that reads back as exactly `v` (through strtof and
 // through CLI11's strtold-then-cast).
 std::string floatText(float v);
-
-// Stage list spelling of `--stages` (all / none / comma list) and the mode of `--shadows`.
-std::string stagesOption(const Stages& st);
 
 }  // namespace sdfmarch::viewer
