@@ -154,6 +154,10 @@ TEST_F(Failsafe, SignalDuringTheWriteRemovesTheTempFile) {
             const int devnull = ::open("/dev/null", O_WRONLY);
             ::dup2(devnull, 1);
             ::dup2(devnull, 2);
+            // Each signal's disposition as the run needs it, not as inherited: under
+            // nohup (or a CI job started so) SIGHUP arrives ignored, and the CLI
+            // rightly keeps it so.
+            for (int s : {SIGTERM, SIGINT, SIGHUP}) ::signal(s, SIG_DFL);
             if (ignored) ::signal(SIGHUP, SIG_IGN);
             // cheap pixels, a large file: most of the time goes to encoding
             ::execl(SDFMARCH_CLI_PATH, "sdfmarch", "render", "--width", "4096", "--height", "4096", "--view", "depth",
