@@ -327,6 +327,16 @@ Float3 parseFloat3(const std::string& text, const std::string& what) {
     return {c[0], c[1], c[2]};
 }
 
+namespace {
+// The switches spelt on / off.
+bool parseOnOff(const char* name, const std::string& v) {
+    if (v == "on") return true;
+    if (v != "off") unknownEnum(name, v, "on or off");
+    return false;
+}
+std::string onOffText(bool on) { return on ? "on" : "off"; }
+}  // namespace
+
 const std::vector<EnumSetting>& enumSettings() {
     static const std::vector<EnumSetting> rows = {
         {"view", "what to show: beauty, normals, steps or depth", kViewValues,
@@ -368,23 +378,15 @@ const std::vector<EnumSetting>& enumSettings() {
          "stop a shadow ray once bounds of the field prove the rest of its segment cannot change it (stream "
          "packets; the image is bit-identical, only shadow sample counts drop): on or off",
          "on or off",
-         [](RS& s, const std::string& v) {
-             if (v == "on") s.shadowEarlyExit = true;
-             else if (v == "off") s.shadowEarlyExit = false;
-             else unknownEnum("shadow-early-exit", v, "on or off");
-         },
-         [](const RS& s) { return std::string(s.shadowEarlyExit ? "on" : "off"); }},
+         [](RS& s, const std::string& v) { s.shadowEarlyExit = parseOnOff("shadow-early-exit", v); },
+         [](const RS& s) { return onOffText(s.shadowEarlyExit); }},
         {"tile-start",
          "start the camera rays of each 32x32 pixel block where bounds of the field prove none of them can hit "
          "(stream packets; fewer primary steps, hits move within the surface epsilon, so the image is close to "
          "but not bit-identical with the plain march's): on or off",
          "on or off",
-         [](RS& s, const std::string& v) {
-             if (v == "on") s.tileStart = true;
-             else if (v == "off") s.tileStart = false;
-             else unknownEnum("tile-start", v, "on or off");
-         },
-         [](const RS& s) { return std::string(s.tileStart ? "on" : "off"); }},
+         [](RS& s, const std::string& v) { s.tileStart = parseOnOff("tile-start", v); },
+         [](const RS& s) { return onOffText(s.tileStart); }},
     };
     return rows;
 }
