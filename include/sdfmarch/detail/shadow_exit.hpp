@@ -95,16 +95,6 @@ inline float pow2(int k) {
     std::memcpy(&f, &b, 4);
     return f;
 }
-// The index of the cell of side `side` (= 1 / inv, a power of two) holding v,
-// or false if it leaves 24 bits or the cell's float corners would not hold v
-// (v * inv underflowing, say): such a hit simply gets no exit.
-inline bool cellIndex(float v, float side, float inv, int& i) {
-    const float q = std::floor(v * inv);  // exact: scaling by a power of two
-    if (!(q >= -16777216.0f && q <= 16777215.0f)) return false;  // corners q * side and (q + 1) * side stay exact
-    if (!(q * side <= v && v <= (q + 1.0f) * side)) return false;
-    i = int(q);
-    return true;
-}
 inline Vec3<Interval> cellBox(const Cell& c) {
     const float s = pow2(c.level);
     return {Interval(float(c.ix) * s, float(c.ix + 1) * s), Interval(float(c.iy) * s, float(c.iy + 1) * s),
@@ -160,11 +150,11 @@ struct FrameCells {
 };
 }  // namespace exit_detail
 
-// The cells of W hits at once (side 2^level just under pt * cellPerT, corner
-// index (ix, iy, iz)), with the same float operations as cellIndex, lane by
-// lane: scaling by powers of two and floor are exact, so every lane gets the
-// bits the one-hit code would. Bit l of the result: hit l has a cell;
-// `uniform`: every hit has one, the same.
+// The cells of W hits at once: side 2^level just under pt * cellPerT, corner
+// index (ix, iy, iz) = floor(o / side) (exact: scaling by a power of two). A
+// hit gets no cell (so no exit) if the index leaves 24 bits or the cell's
+// float corners would not hold o (o * inv underflowing, say). Bit l of the
+// result: hit l has a cell; `uniform`: every hit has one, the same.
 template <class Arch>
 inline unsigned cellsOfLanes(const float* pt, const float* ox, const float* oy, const float* oz, float cellPerT,
                              int32_t* level, int32_t* ix, int32_t* iy, int32_t* iz, bool& uniform) {
@@ -310,20 +300,14 @@ bool buildShadowExit(const Scene& scene, const FrameContext& ctx, const float* o
         for (int l = 0; l < m; ++l) std::memcpy(rowOf + e + l, &noExit, 4);
         if (m == W) {
             has = cellsOfLanes<Arch>(pt + e, ox + e, oy + e, oz + e, cellPerT, lvl, cix, ciy, ciz, uniform);
-        } else {  // the last, partial group: one hit at a time
-            has = 0;
+        } else {  // the last, partial group: padded with its first hit, the padding's bits dropped
+            alignas(64) float pad[4][W];
+            const float* src[4] = {pt, ox, oy, oz};
+            for (int a = 0; a < 4; ++a)
+                for (int l = 0; l < W; ++l) pad[a][l] = src[a][e + (l < m ? l : 0)];
+            has = cellsOfLanes<Arch>(pad[0], pad[1], pad[2], pad[3], cellPerT, lvl, cix, ciy, ciz, uniform) &
+                  ((1u << m) - 1u);
             uniform = false;
-            for (int j = 0; j < m; ++j) {
-                const float size = pt[e + j] * cellPerT;
-                if (!(size >= 1e-30f && size <= 1e30f)) continue;
-                uint32_t bits;
-                std::memcpy(&bits, &size, 4);
-                lvl[j] = int(bits >> 23) - 127;  // floor(log2(size)): the cell's side is 2^level <= size
-                const float side = pow2(lvl[j]), inv = pow2(-lvl[j]);
-                if (cellIndex(ox[e + j], side, inv, cix[j]) && cellIndex(oy[e + j], side, inv, ciy[j]) &&
-                    cellIndex(oz[e + j], side, inv, ciz[j]))
-                    has |= 1u << j;
-            }
         }
         if (uniform) {  // one look-up for the group
             oneHit(e, 0);
