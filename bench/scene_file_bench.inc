@@ -1,7 +1,10 @@
 // Scene files against compiled scenes (issue 9), included by bench_main.cpp.
 //   scene_file/<file>/<isa>/<W>x<H>/threads:1   every stage; the compiled twin (if the
 //        file is one of scenes/{hero,grid,rings}.json) is timed in the same benchmark,
-//        alternating with the file: counters ns_per_px, compiled_ns_per_px, vs_compiled
+//        alternating with the file: counters ns_per_px, compiled_ns_per_px, vs_compiled;
+//        first_frame_ms: the first frame alone, before the timed ones
+//   .../prune-tapes:on   the same with pruned tapes (scenes that have them, field.json):
+//        pruned_cells, pruned_mean_length (instructions, of the distinct cell tapes)
 //   bare_tape/<file>/<isa>    the tape's map on the bare-field points of its compiled twin:
 //        samples_per_s, compiled_samples_per_s, vs_compiled (time ratio)
 // --scene-file=path adds scene_file/ cases for any file (no twin: no ratio).
@@ -26,11 +29,12 @@ std::string shortName(const std::string& path) {
     return s == std::string::npos ? path : path.substr(s + 1);
 }
 
-void BM_SceneFile(benchmark::State& st, std::string path, Isa isa) {
+void BM_SceneFile(benchmark::State& st, std::string path, Isa isa, bool prune) {
     try {
         const LoadedScene scene = LoadedScene::fromFile(path);
         RenderSettings s;
         scene.applySettings(s);
+        s.pruneTapes = prune;
         s.width = defaultSize().w;
         s.height = defaultSize().h;
         RenderOptions o;
@@ -44,6 +48,10 @@ void BM_SceneFile(benchmark::State& st, std::string path, Isa isa) {
         const bool hasTwin = twinOf(path, twin);
         Timing mine, compiled;
         RenderStats last;
+        // The first frame on its own (it builds the pruned tapes it needs): the loop times frames after it.
+        const Clock::time_point f0 = Clock::now();
+        render(scene, scene.camera(), s, t, o);
+        st.counters["first_frame_ms"] = 1e3 * seconds(f0, Clock::now());
         for (auto _ : st) {
             const Clock::time_point a = Clock::now();
             last = render(scene, scene.camera(), s, t, o);
@@ -62,6 +70,11 @@ void BM_SceneFile(benchmark::State& st, std::string path, Isa isa) {
         st.counters["samples_px"] = last.totalSamples() / px;
         st.counters["tape_length"] = double(scene.tapeLength());
         st.counters["primitives"] = double(scene.primitiveCount());
+        if (prune) {
+            const LoadedScene::PrunedTapeStats ps = scene.prunedTapeStats();
+            st.counters["pruned_cells"] = double(ps.cells);
+            st.counters["pruned_mean_length"] = ps.distinct ? double(ps.instructions) / double(ps.distinct) : 0.0;
+        }
         if (hasTwin) {
             st.counters["compiled_ns_per_px"] = 1e9 * compiled.mean() / px;
             st.counters["vs_compiled"] = mine.mean() / compiled.mean();
@@ -102,7 +115,12 @@ void registerSceneFiles() {
             if (i == Isa::Scalar && f.find("field.json") != std::string::npos) continue;  // minutes a frame
             const std::string name = "scene_file/" + shortName(f) + "/" + isaName(i) + "/" + std::to_string(size.w) +
                                      "x" + std::to_string(size.h) + "/threads:1";
-            benchmark::RegisterBenchmark(name.c_str(), BM_SceneFile, f, i)->UseManualTime()->Unit(benchmark::kMillisecond);
+            benchmark::RegisterBenchmark(name.c_str(), BM_SceneFile, f, i, false)->UseManualTime()->Unit(benchmark::kMillisecond);
+            // Pruned tapes (off by default): the scenes that have them.
+            if (LoadedScene::fromFile(f).prunedTapeStats().available)
+                benchmark::RegisterBenchmark((name + "/prune-tapes:on").c_str(), BM_SceneFile, f, i, true)
+                    ->UseManualTime()
+                    ->Unit(benchmark::kMillisecond);
         }
     for (const std::string& f : files) {
         SceneId twin;
