@@ -44,6 +44,7 @@ add_library(sdfmarch SHARED
   src/scene/loader.cpp
   src/scene/settings_by_name.cpp
   src/scene/compile.cpp
+  src/scene/region_tapes.cpp
   src/scene/tree_walk.cpp
   src/scene/scene_file.cpp)
 add_library(sdfmarch::sdfmarch ALIAS sdfmarch)

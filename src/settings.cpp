@@ -387,6 +387,12 @@ const std::vector<EnumSetting>& enumSettings() {
          "on or off",
          [](RS& s, const std::string& v) { s.tileStart = parseOnOff("tile-start", v); },
          [](const RS& s) { return onOffText(s.tileStart); }},
+        {"prune-tapes",
+         "run scene files on tapes pruned to the region each packet's points occupy (scene files of 24 or more "
+         "primitives; the image is bit-identical, only the time changes): on or off",
+         "on or off",
+         [](RS& s, const std::string& v) { s.pruneTapes = parseOnOff("prune-tapes", v); },
+         [](const RS& s) { return onOffText(s.pruneTapes); }},
     };
     return rows;
 }

@@ -61,6 +61,21 @@ public:
     std::size_t materialCount() const;
     SceneBounds bounds() const;
     std::string tapeListing() const;        // the tape, one instruction a line (for `sdfmarch scene check --tape`)
+    // The tape pruned to the box [lo, hi] (docs/bounds.md, "Pruned tapes"):
+    // at every point of the box it gives the same bits as the full tape.
+    std::size_t prunedTapeLength(const Float3& lo, const Float3& hi) const;
+    std::string prunedTapeListing(const Float3& lo, const Float3& hi) const;
+    // The cache of pruned tapes the renderer has built so far for this scene
+    // (shared by every copy of it). available: the scene has one (scene files
+    // of fewer than 24 primitives, or with no finite part, run the full tape).
+    struct PrunedTapeStats {
+        bool available = false;
+        std::size_t cells = 0;         // octree cells with a tape
+        std::size_t distinct = 0;      // distinct tapes among them (equal ones are shared)
+        std::size_t instructions = 0;  // over the distinct tapes
+        std::size_t fullLength = 0;    // the full tape's
+    };
+    PrunedTapeStats prunedTapeStats() const;
 
     const detail::SceneProgram& program() const { return *p_; }
 
@@ -81,8 +96,10 @@ RenderStats renderTile(const LoadedScene& scene, const Camera& camera, const Ren
 // backend: the tape on packets (n need not be a multiple of the lanes) or,
 // for Isa::Scalar, the tree walk. d and id receive map(p); dist (optional)
 // receives the distance-only tape's (or walk's) value. For tests and benchmarks.
+// pruned: packets run the scene's pruned tapes (RenderSettings::pruneTapes);
+// the values are the same bits either way.
 void sampleField(const LoadedScene& scene, Isa isa, const float* x, const float* y, const float* z, std::size_t n,
-                 float* d, float* id, float* dist = nullptr);
+                 float* d, float* id, float* dist = nullptr, bool pruned = false);
 // Lower and upper bound of the scene's distance over the box [lo, hi] (per
 // axis lo <= hi): the tape run with interval arithmetic (docs/bounds.md). Every
 // distance any backend computes at a point of the box lies inside.

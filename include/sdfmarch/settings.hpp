@@ -76,6 +76,14 @@ struct RenderSettings {
     // and step counts drop, so the image is not bit-identical to the plain
     // march's: off by default (docs/bounds.md, docs/renderer.md section 10).
     bool tileStart = false;
+    // Pruned tapes (scene files of 24 or more primitives, packets only): a
+    // packet runs the scene's tape pruned to the octree cell (or cells) that
+    // hold its points, with the union, intersection and subtraction children
+    // that bounds prove cannot decide the value there left out. The distances,
+    // and so the image and every count, are bit-identical either way
+    // (docs/bounds.md). Off by default: cells are built on first use, which
+    // costs a one-frame render more than the later frames gain.
+    bool pruneTapes = false;
 
     // ambient occlusion (docs/renderer.md section 7)
     int aoSamples = 5;
@@ -155,6 +163,7 @@ struct EnumSetting {
 //   march    plain | relaxed
 //   shadow-early-exit  on | off (RenderSettings::shadowEarlyExit)
 //   tile-start         on | off (RenderSettings::tileStart)
+//   prune-tapes        on | off (RenderSettings::pruneTapes)
 const std::vector<EnumSetting>& enumSettings();
 
 // A setting's name and help (with its allowed values), every kind alike.

@@ -60,10 +60,18 @@ Xf compose(const Xf& x, const TreeNode& n) {
 struct Compiler {
     const SceneProgram& g;
     std::vector<TapeInstr> out;
-    std::vector<int> constId;             // per node: the one material id of its subtree, or -1
-    std::vector<std::pair<std::size_t, std::size_t>> pointPairs;  // (save, restore) instruction indices
+    std::vector<int>& constId;  // per node: the one material id of its subtree, or -1 (-2: not yet known)
+    // Pruning (compilePrunedTapes): the box the point register P holds at the
+    // instruction being emitted, for every point of the region.
+    bool prune = false;
+    Float3 boxLo, boxHi;
+    // Optional: the children a region holding this one kept (bits by node
+    // index; the others are left out unexamined), and the set this compile keeps.
+    const std::vector<uint64_t>* parentKept = nullptr;
+    std::vector<uint64_t>* kept = nullptr;
+    static bool has(const std::vector<uint64_t>& bits, int i) { return (bits[std::size_t(i) >> 6] >> (i & 63)) & 1u; }
 
-    explicit Compiler(const SceneProgram& prog) : g(prog), constId(prog.nodes.size(), -2) {}
+    Compiler(const SceneProgram& prog, std::vector<int>& ids) : g(prog), constId(ids) {}
 
     const TreeNode& node(int i) const { return g.nodes[std::size_t(i)]; }
 
@@ -205,6 +213,8 @@ struct Compiler {
         const bool pointOp = n.kind == NodeKind::Mirror || n.kind == NodeKind::Repeat || n.kind == NodeKind::RepeatLimited;
         if ((isCombination(n.kind) && !xf.translateOnly()) || (pointOp && !xf.identity())) return materialise(i, xf, depth, pdepth);
         if (isCombination(n.kind)) {
+            const bool sharp = n.kind == NodeKind::Union || n.kind == NodeKind::Intersection || n.kind == NodeKind::Subtraction;
+            if (prune && sharp && n.children.size() > 1) return prunedCombination(n, xf, depth, pdepth);
             const uint8_t base = combOf(n.kind);
             const float k = n.f[0] * xf.S;
             into(n.children[0], xf, CSet + 1, 0, depth, pdepth);
@@ -219,7 +229,6 @@ struct Compiler {
         }
         if (pointOp) {
             checkSlot(pdepth);
-            const std::size_t save = out.size();
             emitOp(OpPointSave, uint8_t(pdepth));
             TapeInstr in;
             if (n.kind == NodeKind::Mirror) {
@@ -232,8 +241,10 @@ struct Compiler {
                 in.a[0] = n.v[1].x, in.a[1] = n.v[1].y, in.a[2] = n.v[1].z;
             }
             emit(in);
+            const Float3 lo = boxLo, hi = boxHi;
+            if (prune) tapePointBox(in, boxLo, boxHi);
             value(n.children[0], Xf{}, depth, pdepth + 1);
-            pointPairs.push_back({save, out.size()});
+            boxLo = lo, boxHi = hi;
             emitOp(OpPointRestore, uint8_t(pdepth));
             return;
         }
@@ -242,10 +253,97 @@ struct Compiler {
         emitOp(n.kind == NodeKind::Round ? OpRoundD : OpOnionD, 0, n.f[0] * xf.S);
     }
 
+    // A sharp combination for the region: each child's code is compiled on
+    // its own (pruned in turn) and run on the region's intervals; a child whose
+    // range proves it never decides the fold anywhere in the region is left
+    // out. Why that keeps every bit (docs/bounds.md, "Pruned tapes"): min and
+    // max are exact, so dropping values that are strictly above (union) or
+    // below (intersection, subtraction's cutters) the result everywhere leaves
+    // the result and the first child reaching it, whose id wins ties, as they
+    // were. The kept children's code is the code the full compile emits.
+    void prunedCombination(const TreeNode& n, const Xf& xf, int depth, int pdepth) {
+        const std::size_t count = n.children.size();
+        std::vector<std::vector<TapeInstr>> code(count);
+        std::vector<TapeRange> range(count);
+        TapeInstr end;
+        end.op = OpEnd;
+        std::vector<bool> keep(count, true);
+        for (std::size_t c = 0; c < count; ++c) {
+            if (parentKept && !has(*parentKept, n.children[c])) {  // dominated in the larger region already
+                keep[c] = false;
+                continue;
+            }
+            Compiler sub(g, constId);
+            sub.prune = true;
+            sub.boxLo = boxLo;
+            sub.boxHi = boxHi;
+            sub.parentKept = parentKept;
+            sub.kept = kept;
+            // The first child's code sits at this depth in the full compile, the others one deeper (after a push).
+            sub.into(n.children[c], xf, CSet + 1, 0, c == 0 ? depth : depth + 1, pdepth);
+            sub.out.push_back(end);
+            range[c] = tapeRange(sub.out.data(), boxLo, boxHi);
+            sub.out.pop_back();
+            code[c] = std::move(sub.out);
+        }
+        // The values that fold: the children's, negated for subtraction's
+        // cutters. Children left out by the larger region take no part.
+        if (n.kind == NodeKind::Union) {
+            float m = std::numeric_limits<float>::infinity();  // the result is at most this everywhere
+            for (std::size_t c = 0; c < count; ++c)
+                if (keep[c]) m = std::fmin(m, range[c].hi);
+            for (std::size_t c = 0; c < count; ++c) keep[c] = keep[c] && !(range[c].lo > m);
+        } else if (n.kind == NodeKind::Intersection) {
+            float m = -std::numeric_limits<float>::infinity();  // the result is at least this everywhere
+            for (std::size_t c = 0; c < count; ++c)
+                if (keep[c]) m = std::fmax(m, range[c].lo);
+            for (std::size_t c = 0; c < count; ++c) keep[c] = keep[c] && !(range[c].hi < m);
+        } else {  // subtraction: max(base, -cutter, ...); the base always stays (it is the fold's start)
+            float m = range[0].lo;
+            for (std::size_t c = 1; c < count; ++c)
+                if (keep[c]) m = std::fmax(m, -range[c].hi);
+            for (std::size_t c = 1; c < count; ++c) keep[c] = keep[c] && !(-range[c].lo < m);
+        }
+        if (kept)
+            for (std::size_t c = 0; c < count; ++c)
+                if (keep[c]) (*kept)[std::size_t(n.children[c]) >> 6] |= uint64_t(1) << (n.children[c] & 63);
+        const uint8_t base = combOf(n.kind);
+        const float k = n.f[0] * xf.S;
+        bool first = true;
+        int acc = -1;
+        for (std::size_t c = 0; c < count; ++c) {
+            if (!keep[c]) continue;
+            const int child = n.children[c];
+            const int cid = idOf(child);
+            if (first) {
+                if (simple(child)) into(child, xf, CSet + 1, 0, depth, pdepth);
+                else out.insert(out.end(), code[c].begin(), code[c].end());
+                acc = cid;
+                first = false;
+                continue;
+            }
+            const bool sameId = acc >= 0 && acc == cid;
+            const uint8_t comb = uint8_t(base + (sameId ? 0 : 1));
+            if (simple(child)) {
+                into(child, xf, comb, k, depth, pdepth);
+            } else {
+                checkSlot(depth);
+                emitOp(OpPush, uint8_t(depth));
+                out.insert(out.end(), code[c].begin(), code[c].end());
+                TapeInstr pop;
+                pop.op = OpPop;
+                pop.slot = uint8_t(depth);
+                pop.comb = comb;
+                pop.k = k;
+                emit(pop);
+            }
+            if (!sameId) acc = -1;
+        }
+    }
+
     // Maps the point once for a subtree that cannot take the map into its primitives.
     void materialise(int i, const Xf& xf, int depth, int pdepth) {
         checkSlot(pdepth);
-        const std::size_t save = out.size();
         emitOp(OpPointSave, uint8_t(pdepth));
         TapeInstr in;
         in.t[0] = xf.c.x, in.t[1] = xf.c.y, in.t[2] = xf.c.z;
@@ -256,9 +354,11 @@ struct Compiler {
             in.m = xf.inverseLinear();
         }
         emit(in);
+        const Float3 lo = boxLo, hi = boxHi;
+        if (prune) tapePointBox(in, boxLo, boxHi);
         value(i, Xf{}, depth, pdepth + 1);
+        boxLo = lo, boxHi = hi;
         if (xf.S != 1.0f) emitOp(OpScaleD, 0, xf.S);
-        pointPairs.push_back({save, out.size()});
         emitOp(OpPointRestore, uint8_t(pdepth));
     }
 
@@ -276,33 +376,63 @@ struct Compiler {
                 live = false;
             }
         }
-        for (const auto& pr : pointPairs)
-            if (dead[pr.second]) dead[pr.first] = true;
-        std::vector<TapeInstr> kept;
+        // A dead restore's save goes too: saves and restores nest like brackets.
+        std::vector<std::size_t> open;
+        for (std::size_t j = 0; j < out.size(); ++j) {
+            if (out[j].op == OpPointSave) {
+                open.push_back(j);
+            } else if (out[j].op == OpPointRestore) {
+                if (dead[j]) dead[open.back()] = true;
+                open.pop_back();
+            }
+        }
+        std::vector<TapeInstr> survivors;
         for (std::size_t j = 0; j < out.size(); ++j)
-            if (!dead[j]) kept.push_back(out[j]);
-        out.swap(kept);
+            if (!dead[j]) survivors.push_back(out[j]);
+        out.swap(survivors);
     }
 };
 
 }  // namespace
 
-void compileTape(SceneProgram& prog) {
-    Compiler c(prog);
-    c.value(prog.root, Xf{}, 0, 0);
+namespace {
+// Ends the compiled program and makes its distance-only twin: the same program without the ids.
+void finish(Compiler& c, std::vector<TapeInstr>& tape, std::vector<TapeInstr>& distTape) {
     c.dropDeadRestores();
     TapeInstr end;
     end.op = OpEnd;
     c.out.push_back(end);
-    prog.tape = c.out;
-    // The distance-only tape: the same program without the ids.
-    prog.distTape = c.out;
-    for (TapeInstr& in : prog.distTape) {
+    tape = c.out;
+    distTape = c.out;
+    for (TapeInstr& in : distTape) {
         in.comb = uint8_t(in.comb & ~1u);
         in.id = 0;
         if (in.op <= OpPrimLast && opcodeJoin(in.op) == JUnionId)
             in.op = primOpcode(opcodePrim(in.op), opcodeVariant(in.op), JUnion);
     }
+}
+}  // namespace
+
+void compileTape(SceneProgram& prog) {
+    std::vector<int> ids(prog.nodes.size(), -2);
+    Compiler c(prog, ids);
+    c.value(prog.root, Xf{}, 0, 0);
+    finish(c, prog.tape, prog.distTape);
+}
+
+void compilePrunedTapes(const SceneProgram& prog, const Float3& lo, const Float3& hi, std::vector<TapeInstr>& tape,
+                        std::vector<TapeInstr>& distTape, const std::vector<uint64_t>* parentKept,
+                        std::vector<uint64_t>* kept) {
+    std::vector<int> ids(prog.nodes.size(), -2);
+    Compiler c(prog, ids);
+    c.prune = true;
+    c.boxLo = lo;
+    c.boxHi = hi;
+    c.parentKept = parentKept;
+    if (kept) kept->assign((prog.nodes.size() + 63) / 64, 0);
+    c.kept = kept;
+    c.value(prog.root, Xf{}, 0, 0);
+    finish(c, tape, distTape);
 }
 
 namespace {
@@ -513,6 +643,30 @@ SceneBounds computeBounds(const SceneProgram& prog) {
     r.lo = b.lo;
     r.hi = b.hi;
     return r;
+}
+
+namespace {
+bool finiteBox(const Box3& b) {
+    return std::isfinite(b.lo.x) && std::isfinite(b.lo.y) && std::isfinite(b.lo.z) && std::isfinite(b.hi.x) &&
+           std::isfinite(b.hi.y) && std::isfinite(b.hi.z) && b.lo.x <= b.hi.x && b.lo.y <= b.hi.y && b.lo.z <= b.hi.z;
+}
+// The box of the finite parts: a finite subtree's bounds; through unions, the union of their children's.
+Box3 finiteCore(const SceneProgram& g, int i) {
+    const Box3 b = bound(g, i);
+    if (finiteBox(b)) return b;
+    const TreeNode& n = g.nodes[std::size_t(i)];
+    Box3 r;
+    if (n.kind == NodeKind::Union || n.kind == NodeKind::SmoothUnion)
+        for (int c : n.children) r = unite(r, finiteCore(g, c));
+    return r;
+}
+}  // namespace
+
+bool finiteCoreBounds(const SceneProgram& prog, Float3& lo, Float3& hi) {
+    const Box3 b = finiteCore(prog, prog.root);
+    lo = b.lo;
+    hi = b.hi;
+    return finiteBox(b);
 }
 
 }  // namespace sdfmarch::detail

@@ -2,7 +2,10 @@
 // A loaded scene inside the library: the node tree (walked by the scalar
 // oracle), the materials, and the tapes the packet backends run. Plain data,
 // no kernel code (see tape_scene.hpp for the evaluators).
+#include <atomic>
 #include <cstdint>
+#include <memory>
+#include <mutex>
 #include <string>
 #include <utility>
 #include <vector>
@@ -100,6 +103,8 @@ constexpr int kTapeStack = 40;
 constexpr int kMaxNodeDepth = 32;
 constexpr std::size_t kMaxNodes = 100000;
 
+class RegionTapes;
+
 struct SceneProgram {
     std::string source, name;
     std::vector<TreeNode> nodes;
@@ -112,11 +117,35 @@ struct SceneProgram {
     std::vector<TapeInstr> distTape;  // distance only
     SceneBounds bounds;
     std::size_t primitives = 0;
+    // Tapes pruned to regions of space (region_tapes.cpp), for scenes whose
+    // tape is long enough to gain from them; null otherwise.
+    std::shared_ptr<RegionTapes> regions;
 };
 
 // Compiles prog.nodes into prog.tape and prog.distTape.
 void compileTape(SceneProgram& prog);
+// The same program for points inside the box [lo, hi] only: the children of
+// union, intersection and subtraction that interval bounds prove cannot
+// decide the value anywhere in the box are left out. At every float point of
+// the box the two tapes give the same bits (distance and id); see
+// docs/bounds.md, "Pruned tapes".
+// parentKept: what this call returned in `kept` for a box holding this one
+// (children it left out are left out here unexamined); kept: the combination
+// children this compile keeps, one bit by node index.
+void compilePrunedTapes(const SceneProgram& prog, const Float3& lo, const Float3& hi, std::vector<TapeInstr>& tape,
+                        std::vector<TapeInstr>& distTape, const std::vector<uint64_t>* parentKept = nullptr,
+                        std::vector<uint64_t>* kept = nullptr);
+// Bounds of a tape's distance over the box (the tape run on intervals; tape_bounds.cpp).
+struct TapeRange {
+    float lo, hi;
+};
+TapeRange tapeRange(const TapeInstr* code, const Float3& lo, const Float3& hi);
+// The box of the point register after one point instruction, for any point of [lo, hi] before it.
+void tapePointBox(const TapeInstr& in, Float3& lo, Float3& hi);
 std::string tapeText(const std::vector<TapeInstr>& tape);
 SceneBounds computeBounds(const SceneProgram& prog);
+// The box of the scene's finite parts (an infinite plane or a repetition left
+// out, through unions); false when there are none.
+bool finiteCoreBounds(const SceneProgram& prog, Float3& lo, Float3& hi);
 
 }  // namespace sdfmarch::detail

@@ -47,6 +47,7 @@ LoadedScene LoadedScene::fromString(const std::string& json, const std::string& 
         throw SceneError(sourceName + ": scene: too large to compile (" + e.what() + ")");
     }
     p->bounds = detail::computeBounds(*p);
+    p->regions = detail::RegionTapes::forScene(*p);
     return LoadedScene(std::move(p));
 }
 
@@ -78,15 +79,43 @@ std::size_t LoadedScene::materialCount() const { return p_->materials.size(); }
 SceneBounds LoadedScene::bounds() const { return p_->bounds; }
 std::string LoadedScene::tapeListing() const { return detail::tapeText(p_->tape); }
 
+namespace {
+std::vector<detail::TapeInstr> prunedTape(const detail::SceneProgram& g, const Float3& lo, const Float3& hi) {
+    if (!(lo.x <= hi.x && lo.y <= hi.y && lo.z <= hi.z))
+        throw std::invalid_argument("pruned tape: the box's lo must not exceed its hi on any axis");
+    std::vector<detail::TapeInstr> tape, dist;
+    detail::compilePrunedTapes(g, lo, hi, tape, dist);
+    return tape;
+}
+}  // namespace
+
+std::size_t LoadedScene::prunedTapeLength(const Float3& lo, const Float3& hi) const {
+    return prunedTape(*p_, lo, hi).size();
+}
+std::string LoadedScene::prunedTapeListing(const Float3& lo, const Float3& hi) const {
+    return detail::tapeText(prunedTape(*p_, lo, hi));
+}
+LoadedScene::PrunedTapeStats LoadedScene::prunedTapeStats() const {
+    PrunedTapeStats r;
+    if (!p_->regions) return r;
+    const detail::RegionTapeStats s = p_->regions->stats();
+    r.available = true;
+    r.cells = s.cells;
+    r.distinct = s.distinct;
+    r.instructions = s.instructions;
+    r.fullLength = s.fullLength;
+    return r;
+}
+
 RenderStats render(const LoadedScene& scene, const Camera& camera, const RenderSettings& settings,
                    const RenderTarget& target, const RenderOptions& options) {
-    const detail::TapeScene ts(scene.program());
+    const detail::TapeScene ts(scene.program(), settings.pruneTapes);
     return render(ts, camera, settings, target, options);
 }
 
 RenderStats renderTile(const LoadedScene& scene, const Camera& camera, const RenderSettings& settings, const Tile& tile,
                        const RenderTarget& target, const RenderOptions& options) {
-    const detail::TapeScene ts(scene.program());
+    const detail::TapeScene ts(scene.program(), settings.pruneTapes);
     return renderTile(ts, camera, settings, tile, target, options);
 }
 
@@ -98,13 +127,13 @@ void needIsa(Isa isa) {
 }  // namespace
 
 void sampleField(const LoadedScene& scene, Isa isa, const float* x, const float* y, const float* z, std::size_t n,
-                 float* d, float* id, float* dist) {
+                 float* d, float* id, float* dist, bool pruned) {
     const detail::SceneProgram& g = scene.program();
     needIsa(isa);
     switch (isa) {
-        case Isa::SSE4: return isa_sse4::tapeSample(g, x, y, z, n, d, id, dist);
-        case Isa::AVX2: return isa_avx2::tapeSample(g, x, y, z, n, d, id, dist);
-        case Isa::AVX512: return isa_avx512::tapeSample(g, x, y, z, n, d, id, dist);
+        case Isa::SSE4: return isa_sse4::tapeSample(g, x, y, z, n, d, id, dist, pruned);
+        case Isa::AVX2: return isa_avx2::tapeSample(g, x, y, z, n, d, id, dist, pruned);
+        case Isa::AVX512: return isa_avx512::tapeSample(g, x, y, z, n, d, id, dist, pruned);
         case Isa::Scalar: break;
     }
     const detail::TapeScene ts(g);

@@ -10,6 +10,30 @@
 
 namespace sdfmarch {
 
+namespace detail {
+
+TapeRange tapeRange(const TapeInstr* code, const Float3& lo, const Float3& hi) {
+    Interval d, unused;
+    tape::run<false>(code, boxPoint(lo, hi), d, unused);
+    return {d.lo, d.hi};
+}
+
+void tapePointBox(const TapeInstr& in, Float3& lo, Float3& hi) {
+    Vec3<Interval> P = boxPoint(lo, hi);
+    switch (in.op) {
+        case OpPointTranslate: tape::pointOp<OpPointTranslate>(P, &in); break;
+        case OpPointAffine: tape::pointOp<OpPointAffine>(P, &in); break;
+        case OpPointMirror: tape::pointOp<OpPointMirror>(P, &in); break;
+        case OpPointRep: tape::pointOp<OpPointRep>(P, &in); break;
+        case OpPointRepLimited: tape::pointOp<OpPointRepLimited>(P, &in); break;
+        default: throw std::logic_error("tapePointBox: not a point instruction");
+    }
+    lo = {P.x.lo, P.y.lo, P.z.lo};
+    hi = {P.x.hi, P.y.hi, P.z.hi};
+}
+
+}  // namespace detail
+
 FieldRange fieldBounds(const LoadedScene& scene, const Float3& lo, const Float3& hi) {
     if (!(lo.x <= hi.x && lo.y <= hi.y && lo.z <= hi.z))
         throw std::invalid_argument("fieldBounds: the box's lo must not exceed its hi on any axis");

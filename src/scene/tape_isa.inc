@@ -27,8 +27,8 @@ void storePartial(const B& b, float* out, std::size_t i, std::size_t n) {
 }  // namespace
 
 void tapeSample(const SceneProgram& prog, const float* x, const float* y, const float* z, std::size_t n,
-                             float* d, float* id, float* dist) {
-    const TapeScene scene(prog);
+                             float* d, float* id, float* dist, bool pruned) {
+    const TapeScene scene(prog, pruned);
     for (std::size_t i = 0; i < n; i += W) {
         const Vec3<B> p(loadPadded(x, i, n), loadPadded(y, i, n), loadPadded(z, i, n));
         const Dist<B> r = scene.map(p);

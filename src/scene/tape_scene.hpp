@@ -4,9 +4,16 @@
 // recursion); for packets they run the tape: one dispatch per instruction
 // serves every lane. Included by the library's base unit and by the per-ISA
 // units (tape_*.cpp), so the kernel code lands in each ISA's own namespace.
+#include <immintrin.h>
+
+#include <limits>
 #include <type_traits>
 
 #include "program.hpp"
+#include "region_tapes.hpp"
+#if defined(SDFMARCH_ARCH)  // a per-ISA unit: the packet side of the region tapes
+#include "sdfmarch/detail/lane_ops.hpp"
+#endif
 #include "sdfmarch/materials.hpp"
 #include "sdfmarch/sdf.hpp"
 
@@ -112,6 +119,29 @@ SDFMARCH_INLINE void primJoin(T& D, T& I, const T& v, const detail::TapeInstr* i
     }
 }
 
+// The point instructions (one definition for the interpreter and for the
+// pruner's boxes, tapePointBox in tape_bounds.cpp).
+template <int Op, class T>
+SDFMARCH_INLINE void pointOp(Vec3<T>& P, const detail::TapeInstr* in) {
+    using namespace detail;
+    if constexpr (Op == OpPointTranslate) {
+        P = opTranslate(P, Float3{in->t[0], in->t[1], in->t[2]});
+    } else if constexpr (Op == OpPointAffine) {
+        P = opTransform(P, in->m, Float3{in->t[0], in->t[1], in->t[2]});
+    } else if constexpr (Op == OpPointMirror) {
+        P = opSymmetry(P, in->mask);
+    } else if constexpr (Op == OpPointRep) {
+        if (in->mask & 1) P.x = opRep(P.x, in->t[0]);
+        if (in->mask & 2) P.y = opRep(P.y, in->t[1]);
+        if (in->mask & 4) P.z = opRep(P.z, in->t[2]);
+    } else {
+        static_assert(Op == OpPointRepLimited, "a point instruction");
+        if (in->mask & 1) P.x = opRepLimited(P.x, in->t[0], in->a[0]);
+        if (in->mask & 2) P.y = opRepLimited(P.y, in->t[1], in->a[1]);
+        if (in->mask & 4) P.z = opRepLimited(P.z, in->t[2], in->a[2]);
+    }
+}
+
 // Runs a tape on one packet of points; (outD, outI) is the field there.
 // Direct-threaded: every handler ends in its own jump to the next
 // instruction's handler (a computed goto), so one dispatch is an add, a load
@@ -190,23 +220,19 @@ op_prestore:
     P = Vec3<T>(spx[in->slot], spy[in->slot], spz[in->slot]);
     SDFMARCH_TAPE_NEXT();
 op_ptranslate:
-    P = opTranslate(P, Float3{in->t[0], in->t[1], in->t[2]});
+    pointOp<OpPointTranslate>(P, in);
     SDFMARCH_TAPE_NEXT();
 op_paffine:
-    P = opTransform(P, in->m, Float3{in->t[0], in->t[1], in->t[2]});
+    pointOp<OpPointAffine>(P, in);
     SDFMARCH_TAPE_NEXT();
 op_pmirror:
-    P = opSymmetry(P, in->mask);
+    pointOp<OpPointMirror>(P, in);
     SDFMARCH_TAPE_NEXT();
 op_prep:
-    if (in->mask & 1) P.x = opRep(P.x, in->t[0]);
-    if (in->mask & 2) P.y = opRep(P.y, in->t[1]);
-    if (in->mask & 4) P.z = opRep(P.z, in->t[2]);
+    pointOp<OpPointRep>(P, in);
     SDFMARCH_TAPE_NEXT();
 op_preplimited:
-    if (in->mask & 1) P.x = opRepLimited(P.x, in->t[0], in->a[0]);
-    if (in->mask & 2) P.y = opRepLimited(P.y, in->t[1], in->a[1]);
-    if (in->mask & 4) P.z = opRepLimited(P.z, in->t[2], in->a[2]);
+    pointOp<OpPointRepLimited>(P, in);
     SDFMARCH_TAPE_NEXT();
 #undef SDFMARCH_TAPE_NEXT
 op_end:
@@ -232,16 +258,131 @@ SDFMARCH_KERNEL_END
 
 namespace sdfmarch::detail {
 
+// The smallest and largest lane of a packet (x86 shuffles where the unit has them).
+template <class T>
+SDFMARCH_INLINE void laneMinMax(const T& v, float& lo, float& hi) {
+    constexpr std::size_t W = T::size;
+#if defined(__AVX512F__)
+    if constexpr (W == 16) {
+        const __m512 r = v;
+        lo = _mm512_reduce_min_ps(r);
+        hi = _mm512_reduce_max_ps(r);
+        return;
+    }
+#endif
+#if defined(__AVX__)
+    if constexpr (W == 8) {
+        const __m256 r = v;
+        __m128 a = _mm_min_ps(_mm256_castps256_ps128(r), _mm256_extractf128_ps(r, 1));
+        __m128 b = _mm_max_ps(_mm256_castps256_ps128(r), _mm256_extractf128_ps(r, 1));
+        a = _mm_min_ps(a, _mm_movehl_ps(a, a));
+        b = _mm_max_ps(b, _mm_movehl_ps(b, b));
+        lo = _mm_cvtss_f32(_mm_min_ss(a, _mm_shuffle_ps(a, a, 1)));
+        hi = _mm_cvtss_f32(_mm_max_ss(b, _mm_shuffle_ps(b, b, 1)));
+        return;
+    }
+#endif
+    alignas(64) float a[W];
+    v.store_aligned(a);
+    lo = hi = a[0];
+    for (std::size_t l = 1; l < W; ++l) {
+        lo = a[l] < lo ? a[l] : lo;
+        hi = a[l] > hi ? a[l] : hi;
+    }
+}
+
+}  // namespace sdfmarch::detail
+namespace xsimd {
+template <class T, class A>
+class batch;
+}
+namespace sdfmarch::detail {
+
+template <class T>
+struct IsFloatBatch : std::false_type {};
+template <class A>
+struct IsFloatBatch<xsimd::batch<float, A>> : std::true_type {};
+
 struct TapeScene {
     const SceneProgram* prog = nullptr;
     const TapeInstr* mapCode = nullptr;
     const TapeInstr* distCode = nullptr;
     const MaterialDef* mats = nullptr;
     int matCount = 0;
+    const RegionTapes* regions = nullptr;  // packets run the pruned tape of their points' cell (null: the full tape)
 
-    explicit TapeScene(const SceneProgram& p)
+    // pruned: use the scene's region tapes, where it has them (RenderSettings::pruneTapes).
+    explicit TapeScene(const SceneProgram& p, bool pruned = false)
         : prog(&p), mapCode(p.tape.data()), distCode(p.distTape.data()), mats(p.materials.data()),
-          matCount(int(p.materials.size())) {}
+          matCount(int(p.materials.size())), regions(pruned ? p.regions.get() : nullptr) {}
+
+#if defined(SDFMARCH_ARCH)
+    // A packet on the region tapes: either the tape of the smallest cell that
+    // holds all its points (the full tape when a lane is outside the octree or
+    // NaN), or, when its lanes lie in at most W/2 leaf cells, each leaf's
+    // tape for its lanes: whichever runs fewer instructions. Every lane's
+    // value comes from a tape valid at its point, so it has the full tape's bits.
+    template <bool WithId, class T>
+    SDFMARCH_INLINE void runRegions(const Vec3<T>& p, T& d, T& id) const {
+        using M = typename T::batch_bool_type;
+        using Arch = typename T::arch_type;
+        constexpr unsigned W = unsigned(T::size);
+        constexpr int kMaxGroups = int(W / 2);   // leaves a packet may split into
+        constexpr std::size_t kRunCost = 4;      // a tape run's own cost, in instructions
+        const RegionTapes& R = *regions;
+        const T sum = p.x + p.y + p.z;  // NaN in any lane (inf - inf too: then the full tape, safely)
+        float lo[3], hi[3];
+        laneMinMax(p.x, lo[0], hi[0]);
+        laneMinMax(p.y, lo[1], hi[1]);
+        laneMinMax(p.z, lo[2], hi[2]);
+        const RegionTape* common = all(sum == sum) ? R.find(lo, hi) : nullptr;  // xsimd::all, by argument lookup
+        if (!common) {
+            tape::run<WithId>(WithId ? mapCode : distCode, p, d, id);
+            return;
+        }
+        // The leaves the lanes lie in, while there are few enough to pay.
+        const RegionTape* leaves[kMaxGroups];
+        M masks[kMaxGroups];
+        float leafKey[kMaxGroups];
+        int groups = 0;
+        std::size_t groupCost = ~std::size_t(0);
+        if (common->tape.size() > 2 * kRunCost) {
+            const float L = float(RegionTapes::kLeaves);
+            const T fx = (p.x - T(R.origin(0))) * T(R.scale()), fy = (p.y - T(R.origin(1))) * T(R.scale()),
+                    fz = (p.z - T(R.origin(2))) * T(R.scale());
+            const T key = (floor(fx) * T(L) + floor(fy)) * T(L) + floor(fz);  // every lane is inside the octree here
+            alignas(64) float keys[W];
+            key.store_aligned(keys);
+            unsigned todo = (1u << W) - 1u;
+            for (; todo && groups < kMaxGroups; ++groups) {
+                const unsigned l = unsigned(__builtin_ctz(todo));
+                leafKey[groups] = keys[l];
+                masks[groups] = key == T(keys[l]);
+                todo &= ~packet::laneBits<Arch>(masks[groups]);
+            }
+            if (!todo) {
+                groupCost = 0;
+                const int n = RegionTapes::kLeaves;
+                for (int g = 0; g < groups; ++g) {
+                    const int k = int(leafKey[g]);
+                    leaves[g] = R.leaf(k / (n * n), (k / n) % n, k % n);
+                    groupCost += leaves[g]->tape.size() + kRunCost;
+                }
+            }
+        }
+        if (groupCost >= common->tape.size()) {
+            tape::run<WithId>(WithId ? common->mapCode : common->distCode, p, d, id);
+            return;
+        }
+        tape::run<WithId>(WithId ? leaves[0]->mapCode : leaves[0]->distCode, p, d, id);
+        for (int g = 1; g < groups; ++g) {
+            T gd, gi;
+            tape::run<WithId>(WithId ? leaves[g]->mapCode : leaves[g]->distCode, p, gd, gi);
+            d = select(masks[g], gd, d);
+            if (WithId) id = select(masks[g], gi, id);
+        }
+    }
+#endif
 
     // The scalar renderer calls with T = ScalarLane (scalar_lane.hpp): the tree walk.
     template <class T>
@@ -251,6 +392,14 @@ struct TapeScene {
             return {T(r.d), T(r.id)};
         } else {
             Dist<T> r;
+#if defined(SDFMARCH_ARCH)
+            if constexpr (IsFloatBatch<T>::value) {
+                if (regions) {
+                    runRegions<true>(p, r.d, r.id);
+                    return r;
+                }
+            }
+#endif
             tape::run<true>(mapCode, p, r.d, r.id);
             return r;
         }
@@ -261,6 +410,14 @@ struct TapeScene {
             return T(tape::walkDist(*prog, Vec3<float>(p.x.v, p.y.v, p.z.v)));
         } else {
             T d, unused;
+#if defined(SDFMARCH_ARCH)
+            if constexpr (IsFloatBatch<T>::value) {
+                if (regions) {
+                    runRegions<false>(p, d, unused);
+                    return d;
+                }
+            }
+#endif
             tape::run<false>(distCode, p, d, unused);
             return d;
         }
@@ -288,7 +445,7 @@ SDFMARCH_PACKET_SCENE(sdfmarch::detail::TapeScene)
     namespace sdfmarch {                                                                                        \
     namespace ns {                                                                                              \
     void tapeSample(const detail::SceneProgram&, const float*, const float*, const float*, std::size_t, float*,  \
-                    float*, float*);                                                                            \
+                    float*, float*, bool);                                                                      \
     void tapeAlbedo(const detail::SceneProgram&, const float*, const float*, const float*, const float*,         \
                     std::size_t, float*);                                                                       \
     }                                                                                                           \

@@ -1,0 +1,258 @@
+// Pruned tapes (src/scene/region_tapes.hpp, RenderSettings::pruneTapes): a
+// scene file's tape pruned to a box gives the same bits as the full tape at
+// every point of the box (distance, id and the distance-only tape), on every
+// ISA; pruning drops most of a large scene's tape near any one object; a
+// render with pruned tapes is byte-identical to one without, with the same
+// step and sample counts, for every tile size and thread count.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <iostream>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "sdfmarch/scene_file.hpp"
+#include "sdfmarch/sdfmarch.hpp"
+
+using namespace sdfmarch;
+
+namespace {
+
+const std::string kScenes = std::string(SDFMARCH_SOURCE_DIR) + "/scenes/";
+
+std::vector<Isa> packetIsas() {
+    std::vector<Isa> v;
+    for (Isa isa : {Isa::SSE4, Isa::AVX2, Isa::AVX512})
+        if (cpuHasIsa(isa)) v.push_back(isa);
+    return v;
+}
+
+// A generated scene of every combination (sharp and smooth, nested), point
+// modifier and primitive, with several materials, well over the pruning
+// threshold: a 6 x 6 grid of groups over a plane.
+std::string mixedScene() {
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<float> u(0.0f, 1.0f);
+    const char* prims[] = {
+        R"({"type": "sphere", "radius": 0.35})",
+        R"({"type": "box", "half-size": [0.3, 0.25, 0.3]})",
+        R"({"type": "round-box", "half-size": [0.3, 0.2, 0.25], "radius": 0.05})",
+        R"({"type": "box-frame", "half-size": [0.3, 0.3, 0.3], "edge": 0.04})",
+        R"({"type": "torus", "major-radius": 0.3, "minor-radius": 0.08})",
+        R"({"type": "cylinder", "half-height": 0.3, "radius": 0.2})",
+        R"({"type": "capsule", "a": [0, -0.2, 0], "b": [0.1, 0.25, 0], "radius": 0.1})",
+        R"({"type": "cone", "half-height": 0.3, "radius-bottom": 0.3, "radius-top": 0.05})",
+        R"({"type": "octahedron", "size": 0.4})",
+        R"({"type": "ellipsoid", "radii": [0.35, 0.2, 0.3]})"};
+    const char* mats[] = {"red", "blue", "pal", "stripes"};
+    auto prim = [&](int k) { return std::string(prims[k % 10]); };
+    auto at = [&](float x, float y, float z, const std::string& child, const char* mat) {
+        char b[160];
+        std::snprintf(b, sizeof b, R"({"type": "translate", "offset": [%.3f, %.3f, %.3f], "material": "%s", "child": )", x,
+                      y, z, mat);
+        return std::string(b) + child + "}";
+    };
+    std::string groups;
+    int k = 0;
+    for (int j = 0; j < 6; ++j)
+        for (int i = 0; i < 6; ++i, ++k) {
+            const float x = (float(i) - 2.5f) * 1.3f, z = (float(j) - 2.5f) * 1.3f;
+            const char* m = mats[k % 4];
+            std::string g;
+            switch (k % 8) {
+                case 0:  // union of three, one rotated
+                    g = R"({"type": "union", "children": [)" + at(-0.25f, 0, 0, prim(k), "red") + "," +
+                        at(0.25f, 0.1f, 0, R"({"type": "rotate", "euler": [20, 30, 0], "child": )" + prim(k + 1) + "}", "blue") +
+                        "," + at(0, 0.4f, 0.1f, prim(k + 2), "pal") + "]}";
+                    break;
+                case 1:  // subtraction with two cutters
+                    g = R"({"type": "subtraction", "children": [)" + at(0, 0, 0, R"({"type": "box", "half-size": [0.4, 0.4, 0.4]})", m) +
+                        "," + at(0, 0.35f, 0, R"({"type": "sphere", "radius": 0.3})", "red") + "," +
+                        at(0.4f, 0, 0, R"({"type": "cylinder", "half-height": 0.5, "radius": 0.15})", "blue") + "]}";
+                    break;
+                case 2:  // intersection of three
+                    g = R"({"type": "intersection", "children": [)" + at(0, 0, 0, R"({"type": "sphere", "radius": 0.45})", m) + "," +
+                        at(0.05f, 0, 0, R"({"type": "box", "half-size": [0.35, 0.35, 0.35]})", "pal") + "," +
+                        at(0, 0.1f, 0, R"({"type": "octahedron", "size": 0.6})", "stripes") + "]}";
+                    break;
+                case 3:  // smooth union around a sharp union
+                    g = R"({"type": "smooth-union", "k": 0.15, "children": [)" + at(-0.2f, 0, 0, prim(k), m) + "," +
+                        R"({"type": "union", "children": [)" + at(0.2f, 0, 0, prim(k + 3), "blue") + "," +
+                        at(0.2f, 0.35f, 0, prim(k + 4), "red") + "]}]}";
+                    break;
+                case 4:  // mirror of a union
+                    g = R"({"type": "mirror", "axes": "xz", "child": {"type": "union", "children": [)" +
+                        at(0.25f, 0, 0.25f, prim(k), m) + "," + at(0.2f, 0.3f, 0.15f, prim(k + 5), "pal") + "]}}";
+                    break;
+                case 5:  // limited repetition of a union
+                    g = R"({"type": "repeat", "period": [0.45, 0, 0], "count": [1, 0, 0], "child": {"type": "union", "children": [)" +
+                        at(0, 0, 0, R"({"type": "sphere", "radius": 0.15})", m) + "," +
+                        at(0, 0.25f, 0, R"({"type": "box", "half-size": [0.1, 0.1, 0.1]})", "red") + "]}}";
+                    break;
+                case 6:  // scaled onion of a subtraction, rounded union
+                    g = R"({"type": "union", "children": [{"type": "scale", "factor": 0.7, "child": {"type": "onion", "thickness": 0.04, "child": )"
+                        R"({"type": "subtraction", "children": [)" +
+                        at(0, 0, 0, R"({"type": "sphere", "radius": 0.5})", m) + "," +
+                        at(0, 0.45f, 0, R"({"type": "box", "half-size": [0.6, 0.3, 0.6]})", "blue") + "]}}}," +
+                        R"({"type": "round", "radius": 0.03, "child": )" + at(0.3f, 0.1f, 0.3f, prim(k), "pal") + "}]}";
+                    break;
+                default:  // smooth intersection and smooth subtraction
+                    g = R"({"type": "smooth-subtraction", "k": 0.1, "children": [{"type": "smooth-intersection", "k": 0.1, "children": [)" +
+                        at(0, 0, 0, R"({"type": "sphere", "radius": 0.4})", m) + "," +
+                        at(0, 0, 0, R"({"type": "box", "half-size": [0.33, 0.33, 0.33]})", "red") + "]}," +
+                        at(0, 0.3f, 0, R"({"type": "cylinder", "half-height": 0.3, "radius": 0.12})", "blue") + "]}";
+                    break;
+            }
+            const float y = 0.45f + 0.1f * u(rng);
+            groups += (groups.empty() ? "" : ",\n") + at(x, y, z, g, m);
+        }
+    return R"({"sdfmarch": 1, "name": "mixed",
+      "camera": {"target": [0, 0.4, 0], "radius": 9, "yaw": 35, "pitch": 28, "fov": 50},
+      "materials": {
+        "ground": {"type": "checker"}, "red": {"type": "solid", "color": [0.6, 0.1, 0.08]},
+        "blue": {"type": "solid", "color": [0.1, 0.2, 0.6]}, "pal": {"type": "palette"},
+        "stripes": {"type": "stripes", "frequency": 9}},
+      "scene": {"type": "union", "children": [{"type": "plane", "material": "ground"},
+        {"type": "union", "children": [)" +
+           groups + "]}]}}";
+}
+
+struct Samples {
+    std::vector<float> d, id, dist;
+};
+Samples sample(const LoadedScene& s, Isa isa, const std::vector<float>& x, const std::vector<float>& y,
+               const std::vector<float>& z, bool pruned) {
+    Samples r;
+    const std::size_t n = x.size();
+    r.d.resize(n), r.id.resize(n), r.dist.resize(n);
+    sampleField(s, isa, x.data(), y.data(), z.data(), n, r.d.data(), r.id.data(), r.dist.data(), pruned);
+    return r;
+}
+bool sameBits(const std::vector<float>& a, const std::vector<float>& b) {
+    return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(float)) == 0;
+}
+
+RenderOptions options(Isa isa, int threads = 1, int tileSize = 32) {
+    RenderOptions o;
+    o.isaAuto = false;
+    o.isa = isa;
+    o.threads = threads;
+    o.tileSize = tileSize;
+    return o;
+}
+
+void expectSameStats(const RenderStats& a, const RenderStats& b, const std::string& what) {
+    EXPECT_EQ(a.primarySteps, b.primarySteps) << what;
+    for (int s = 0; s < StageCount; ++s) {
+        EXPECT_EQ(a.stage[s].samples, b.stage[s].samples) << what << " stage " << s;
+        EXPECT_EQ(a.stage[s].laneSlots, b.stage[s].laneSlots) << what << " stage " << s;
+    }
+}
+
+}  // namespace
+
+TEST(PrunedTapes, OffByDefaultAndANamedSetting) {
+    EXPECT_FALSE(RenderSettings().pruneTapes);
+    RenderSettings s;
+    applySetting(s, "prune-tapes", "off");
+    EXPECT_FALSE(s.pruneTapes);
+    EXPECT_EQ(settingText(s, "prune-tapes"), "off");
+    applySetting(s, "prune-tapes", "on");
+    EXPECT_TRUE(s.pruneTapes);
+    EXPECT_THROW(applySetting(s, "prune-tapes", "maybe"), std::invalid_argument);
+}
+
+// Near one plinth of the field, the tape keeps a few of its 299 primitives;
+// a box over the whole scene keeps them all; a bad box is an error.
+TEST(PrunedTapes, ABoxNearOneObjectKeepsAFewPrimitives) {
+    const LoadedScene field = LoadedScene::fromFile(kScenes + "field.json");
+    const std::size_t full = field.tapeLength();
+    // The plinth of row 5, column 5 is at x = z = (5 - 5.5) * 1.6 = -0.8.
+    const std::size_t near = field.prunedTapeLength({-1.0f, 0.0f, -1.0f}, {-0.6f, 0.5f, -0.6f});
+    const std::size_t all = field.prunedTapeLength({-20, -1, -20}, {20, 5, 20});
+    std::cout << "[ figures  ] field.json: full tape " << full << ", pruned near one plinth " << near
+              << ", over the whole scene " << all << "\n";
+    EXPECT_LT(near * 10, full);
+    EXPECT_GE(near, 3u);  // the plane, the plinth, its object at least
+    EXPECT_EQ(all, full);
+    EXPECT_EQ(field.prunedTapeListing({-20, -1, -20}, {20, 5, 20}), field.tapeListing());
+    EXPECT_THROW(field.prunedTapeLength({1, 0, 0}, {0, 1, 1}), std::invalid_argument);
+    EXPECT_TRUE(field.prunedTapeStats().available);
+    // A small scene runs the full tape.
+    EXPECT_FALSE(LoadedScene::fromFile(kScenes + "hero.json").prunedTapeStats().available);
+}
+
+// Packets of points clustered in small boxes (so each packet takes a deep
+// cell's tape) and scattered (coarse cells, and points outside the octree):
+// pruned and full tapes give the same bits on every ISA.
+TEST(PrunedTapes, SameBitsAsTheFullTapeOnEveryIsa) {
+    const std::vector<LoadedScene> scenes = {LoadedScene::fromFile(kScenes + "field.json"),
+                                             LoadedScene::fromString(mixedScene(), "mixed")};
+    for (const LoadedScene& sc : scenes) {
+        ASSERT_GE(sc.primitiveCount(), 24u) << sc.name();
+        const SceneBounds b = sc.bounds();
+        (void)b;
+        std::mt19937 rng(3);
+        std::uniform_real_distribution<float> cx(-9.5f, 9.5f), cy(-0.3f, 2.0f), wide(-40.0f, 40.0f);
+        std::vector<float> x, y, z;
+        for (int c = 0; c < 1500; ++c) {
+            const float size = c % 3 == 0 ? 0.02f : (c % 3 == 1 ? 0.2f : 1.0f);
+            std::uniform_real_distribution<float> o(-size, size);
+            const float px = cx(rng), py = cy(rng), pz = cx(rng);
+            for (int l = 0; l < 16; ++l) x.push_back(px + o(rng)), y.push_back(py + o(rng)), z.push_back(pz + o(rng));
+        }
+        for (int i = 0; i < 4000; ++i) x.push_back(wide(rng)), y.push_back(wide(rng) * 0.2f), z.push_back(wide(rng));
+        for (Isa isa : packetIsas()) {
+            const Samples full = sample(sc, isa, x, y, z, false), pruned = sample(sc, isa, x, y, z, true);
+            EXPECT_TRUE(sameBits(full.d, pruned.d)) << sc.name() << " " << isaName(isa);
+            EXPECT_TRUE(sameBits(full.id, pruned.id)) << sc.name() << " " << isaName(isa);
+            EXPECT_TRUE(sameBits(full.dist, pruned.dist)) << sc.name() << " " << isaName(isa);
+        }
+        const LoadedScene::PrunedTapeStats st = sc.prunedTapeStats();
+        std::cout << "[ figures  ] " << sc.name() << ": " << st.cells << " cells, " << st.distinct
+                  << " distinct tapes, mean length " << (st.distinct ? double(st.instructions) / double(st.distinct) : 0.0)
+                  << " of " << st.fullLength << "\n";
+        EXPECT_GT(st.cells, 100u) << sc.name();
+        EXPECT_LE(st.distinct, st.cells) << sc.name();
+        EXPECT_LT(st.instructions, st.distinct * st.fullLength / 2) << sc.name();  // cells are much shorter on average
+    }
+}
+
+// Renders with and without pruned tapes: the same bytes and counts, for tile sizes and thread counts.
+TEST(PrunedTapes, RendersAreByteIdenticalWithTheSameCounts) {
+    const std::vector<LoadedScene> scenes = {LoadedScene::fromFile(kScenes + "field.json"),
+                                             LoadedScene::fromString(mixedScene(), "mixed")};
+    for (const LoadedScene& sc : scenes) {
+        RenderSettings s;
+        sc.applySettings(s);
+        s.width = 96;
+        s.height = 54;
+        const std::size_t bytes = std::size_t(s.width) * std::size_t(s.height) * 4;
+        for (Isa isa : packetIsas()) {
+            std::vector<uint8_t> off(bytes), on(bytes);
+            RenderTarget t;
+            for (int tile : {8, 32}) {
+                s.pruneTapes = false;
+                t.rgba8 = off.data();
+                const RenderStats a = render(sc, sc.camera(), s, t, options(isa, 1, tile));  // lane slots depend on the tile size
+                s.pruneTapes = true;
+                for (int threads : {1, 2}) {
+                    t.rgba8 = on.data();
+                    const RenderStats b = render(sc, sc.camera(), s, t, options(isa, threads, tile));
+                    const std::string what = sc.name() + " " + isaName(isa) + " threads " + std::to_string(threads) +
+                                             " tile " + std::to_string(tile);
+                    EXPECT_EQ(off, on) << what;
+                    expectSameStats(a, b, what);
+                }
+            }
+            // Not a blank frame: the picture has ground and objects in it.
+            std::size_t distinct = 0;
+            std::vector<bool> seen(256, false);
+            for (std::size_t i = 0; i < bytes; i += 4)
+                if (!seen[on[i]]) seen[on[i]] = true, ++distinct;
+            EXPECT_GT(distinct, 40u) << sc.name();
+        }
+    }
+}
