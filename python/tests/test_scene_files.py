@@ -129,3 +129,13 @@ def test_loaded_scenes_render_concurrently_like_sequentially():
         t.join()
     for i, r in enumerate(out):
         _same(r, seq[i % 3])
+
+
+def test_pruned_tapes_by_name_give_the_same_image():
+    s = sdfmarch.Scene.from_file(os.path.join(SCENES, "field.json"))
+    off = sdfmarch.render(s, aovs=True, prune_tapes="off", **SMALL)
+    on = sdfmarch.render(s, aovs=True, prune_tapes="on", **SMALL)
+    _same(off, on)
+    assert off.rgba.std() > 10  # a picture, not a blank frame
+    with pytest.raises(ValueError):
+        sdfmarch.render(s, prune_tapes="sometimes", **SMALL)
