@@ -9,6 +9,9 @@
 namespace sdfmarch::detail {
 
 namespace {
+// The cells inside a cell whose tape is this short share its tape (little is left to prune).
+constexpr std::size_t kShortTape = 16;
+
 uint64_t hashOf(const RegionTape& t) {
     uint64_t h = 1469598103934665603ull;  // FNV-1a over the tape's and the kept set's bytes
     auto add = [&](const void* p, std::size_t n) {
@@ -73,6 +76,13 @@ const RegionTape* RegionTapes::build(int level, int ix, int iy, int iz) const {
     {
         std::lock_guard<std::mutex> lock(mutex_);
         if (const RegionTape* t = slots_[index].load(std::memory_order_acquire)) return t;
+        // A parent that kept little leaves little to prune: its tape serves
+        // (valid here: the parent holds this cell), at no build cost.
+        if (parent && parent->tape.size() <= kShortTape) {
+            ++cells_;
+            slots_[index].store(parent, std::memory_order_release);
+            return parent;
+        }
         if (!capped_ || level == 0) {
             auto t = std::make_unique<RegionTape>();
             Float3 lo, hi;
