@@ -1,7 +1,8 @@
 // render() called at once from plain std::threads (one thread each, so no
 // TBB scheduler is involved: ThreadSanitizer can judge every access) gives
-// every caller the bytes a lone call gives. scripts/sanitizers.sh runs this
-// file under ThreadSanitizer.
+// every caller the bytes a lone call gives, also when the callers share one
+// scene file whose pruned tapes they build at the same time.
+// scripts/sanitizers.sh runs this file under ThreadSanitizer.
 #include <gtest/gtest.h>
 
 #include <string>
@@ -10,6 +11,7 @@
 
 #include "sdfmarch/builtin.hpp"
 #include "sdfmarch/image.hpp"
+#include "sdfmarch/scene_file.hpp"
 
 using namespace sdfmarch;
 
@@ -89,4 +91,34 @@ TEST(Concurrency, SimultaneousRendersFromPlainThreadsGiveTheLoneRendersBytes) {
     }
     std::printf("%zu renders on %zu threads at once (%zu scenes, %zu ISAs)\n", got.size(), threads.size(), scenes.size(),
                 isas.size());
+}
+
+// One loaded scene shared by threads that build its pruned-tape cells at the
+// same time (the cache starts empty): each gets the unpruned render's bytes.
+TEST(Concurrency, ThreadsSharingAScenesPrunedTapesGiveTheUnprunedBytes) {
+    const std::string path = std::string(SDFMARCH_SOURCE_DIR) + "/scenes/field.json";
+    const LoadedScene reference = LoadedScene::fromFile(path), shared = LoadedScene::fromFile(path);
+    ASSERT_TRUE(shared.prunedTapeStats().available);
+    RenderSettings s;
+    reference.applySettings(s);
+    s.width = 48;
+    s.height = 27;
+    Isa isa = Isa::SSE4;
+    for (Isa i : isasHere()) isa = i;  // the widest
+    if (isa == Isa::Scalar) GTEST_SKIP() << "no packet ISA here";
+    Framebuffer want(s.width, s.height, true);
+    s.pruneTapes = false;
+    render(reference, reference.camera(), s, want.target(), single(isa));
+    s.pruneTapes = true;
+    std::vector<Framebuffer> got;
+    for (int i = 0; i < 4; ++i) got.emplace_back(s.width, s.height, true);
+    std::vector<std::thread> threads;
+    for (int i = 0; i < 4; ++i)
+        threads.emplace_back([&, i] { render(shared, shared.camera(), s, got[std::size_t(i)].target(), single(isa)); });
+    for (std::thread& t : threads) t.join();
+    for (const Framebuffer& g : got) {
+        EXPECT_EQ(g.rgba8, want.rgba8);
+        EXPECT_EQ(g.steps, want.steps);
+    }
+    EXPECT_GT(shared.prunedTapeStats().cells, 0u);
 }
