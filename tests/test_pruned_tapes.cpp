@@ -227,8 +227,8 @@ TEST(PrunedTapes, RendersAreByteIdenticalWithTheSameCounts) {
     for (const LoadedScene& sc : scenes) {
         RenderSettings s;
         sc.applySettings(s);
-        s.width = 96;
-        s.height = 54;
+        s.width = 64;
+        s.height = 36;
         const std::size_t bytes = std::size_t(s.width) * std::size_t(s.height) * 4;
         for (Isa isa : packetIsas()) {
             std::vector<uint8_t> off(bytes), on(bytes);

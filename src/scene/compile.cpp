@@ -273,6 +273,15 @@ struct Compiler {
                 keep[c] = false;
                 continue;
             }
+            if (simple(n.children[c])) {
+                // One instruction: emitted here and taken back (no allocation:
+                // a large scene's cells are built from thousands of these).
+                into(n.children[c], xf, CSet + 1, 0, depth, pdepth);
+                const TapeInstr one[2] = {out.back(), end};
+                out.pop_back();
+                range[c] = tapeRange(one, boxLo, boxHi);
+                continue;
+            }
             Compiler sub(g, constId);
             sub.prune = true;
             sub.boxLo = boxLo;
