@@ -87,9 +87,13 @@ const RegionTape* RegionTapes::build(int level, int ix, int iy, int iz) const {
             auto t = std::make_unique<RegionTape>();
             Float3 lo, hi;
             cellBox(level, ix, iy, iz, lo, hi);
-            compilePrunedTapes(prog_, lo, hi, t->tape, t->distTape, parent ? &parent->kept : nullptr, &t->kept);
+            std::vector<TapeInstr> distTape;
+            compilePrunedTapes(prog_, lo, hi, t->tape, distTape, parent ? &parent->kept : nullptr, &t->kept);
+            // The map tape run without ids computes the distance-only tape's
+            // very operations (the interpreter drops the id selects): one tape
+            // serves both, at half the memory.
             t->mapCode = t->tape.data();
-            t->distCode = t->distTape.data();
+            t->distCode = t->mapCode;
             t->level = level;
             // Neighbouring cells often keep the same children: one copy of
             // each distinct tape (less memory, and more of it in cache).

@@ -20,9 +20,9 @@
 namespace sdfmarch::detail {
 
 struct RegionTape {
-    std::vector<TapeInstr> tape, distTape;
+    std::vector<TapeInstr> tape;  // the map tape; run without ids it is the distance tape too
     std::vector<uint64_t> kept;  // the combination children kept (compilePrunedTapes), for the cells inside
-    const TapeInstr* mapCode = nullptr;   // tape.data(), distTape.data(): read by the kernels
+    const TapeInstr* mapCode = nullptr;   // tape.data() (both): read by the kernels
     const TapeInstr* distCode = nullptr;
     int level = 0;  // the octree level of the cell it was built for
 };
@@ -42,8 +42,10 @@ public:
     static constexpr int kLeaves = 1 << kMaxLevel;
     // Scenes with fewer primitives run the full tape: a short tape gains less than the look-up costs.
     static constexpr std::size_t kMinPrimitives = 24;
-    // Cells stop being built past this many instructions in all (about 100 MB); coarser cells serve then.
-    static constexpr std::size_t kMaxInstructions = std::size_t(1) << 19;
+    // Cells stop being built past this many instructions in all (96 bytes
+    // each: about 100 MB); coarser cells serve then. field.json at 640x360
+    // needs some 1.3 million for every cell a frame touches.
+    static constexpr std::size_t kMaxInstructions = std::size_t(1) << 20;
 
     // Null when the scene is too small to gain, or has no finite part to grid.
     static std::shared_ptr<RegionTapes> forScene(const SceneProgram& prog);
