@@ -194,9 +194,15 @@ struct Compiler {
             value(i, xf, depth, pdepth);
             return;
         }
+        pushed(depth, comb, k, [&] { value(i, xf, depth + 1, pdepth); });
+    }
+
+    // A value that joins the accumulator through the stack: push, its code, pop with comb.
+    template <class Body>
+    void pushed(int depth, uint8_t comb, float k, Body body) {
         checkSlot(depth);
         emitOp(OpPush, uint8_t(depth));
-        value(i, xf, depth + 1, pdepth);
+        body();
         TapeInstr pop;
         pop.op = OpPop;
         pop.slot = uint8_t(depth);
@@ -336,15 +342,7 @@ struct Compiler {
             if (simple(child)) {
                 into(child, xf, comb, k, depth, pdepth);
             } else {
-                checkSlot(depth);
-                emitOp(OpPush, uint8_t(depth));
-                out.insert(out.end(), code[c].begin(), code[c].end());
-                TapeInstr pop;
-                pop.op = OpPop;
-                pop.slot = uint8_t(depth);
-                pop.comb = comb;
-                pop.k = k;
-                emit(pop);
+                pushed(depth, comb, k, [&] { out.insert(out.end(), code[c].begin(), code[c].end()); });
             }
             if (!sameId) acc = -1;
         }
