@@ -67,8 +67,7 @@ void RegionTapes::cellBox(int level, int ix, int iy, int iz, Float3& lo, Float3&
 }
 
 const RegionTape* RegionTapes::build(int level, int ix, int iy, int iz) const {
-    const std::size_t n = std::size_t(1) << level;
-    const std::size_t index = levelStart(level) + (std::size_t(ix) * n + std::size_t(iy)) * n + std::size_t(iz);
+    const std::size_t index = slotIndex(level, ix, iy, iz);
     if (const RegionTape* t = slots_[index].load(std::memory_order_acquire)) return t;
     // The parent first: the children it left out need no look here, which
     // makes a small cell cost about what its parent kept.
@@ -130,7 +129,6 @@ RegionTapeStats RegionTapes::stats() const {
     s.distinct = built_.size();
     s.instructions = instructions_;
     s.fullLength = prog_.tape.size();
-    s.capped = capped_;
     return s;
 }
 

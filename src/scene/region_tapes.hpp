@@ -33,7 +33,6 @@ struct RegionTapeStats {
     std::size_t distinct = 0;      // distinct tapes among them (cells with the same tape share one)
     std::size_t instructions = 0;  // map-tape instructions over the distinct tapes
     std::size_t fullLength = 0;    // the full map tape's
-    bool capped = false;           // the memory cap was reached (coarser cells serve the rest)
 };
 
 class RegionTapes {
@@ -64,18 +63,13 @@ public:
         }
         const int up = diff ? 32 - __builtin_clz(diff) : 0;  // levels above the leaves
         const int level = kMaxLevel - up;
-        const std::size_t n = std::size_t(1) << level;
-        const std::size_t index =
-            levelStart(level) + (std::size_t(cell[0] >> up) * n + std::size_t(cell[1] >> up)) * n + std::size_t(cell[2] >> up);
-        const RegionTape* t = slots_[index].load(std::memory_order_acquire);
+        const RegionTape* t = slots_[slotIndex(level, cell[0] >> up, cell[1] >> up, cell[2] >> up)].load(std::memory_order_acquire);
         return t ? t : build(level, cell[0] >> up, cell[1] >> up, cell[2] >> up);
     }
 
     // The tape of leaf (ix, iy, iz): leaf index floor((x - origin) * scale) on each axis.
     SDFMARCH_INLINE const RegionTape* leaf(int ix, int iy, int iz) const {
-        const std::size_t index = levelStart(kMaxLevel) +
-                                  (std::size_t(ix) * kLeaves + std::size_t(iy)) * kLeaves + std::size_t(iz);
-        const RegionTape* t = slots_[index].load(std::memory_order_acquire);
+        const RegionTape* t = slots_[slotIndex(kMaxLevel, ix, iy, iz)].load(std::memory_order_acquire);
         return t ? t : build(kMaxLevel, ix, iy, iz);
     }
     float origin(int axis) const { return origin_[axis]; }
@@ -88,6 +82,11 @@ public:
 
 private:
     static std::size_t levelStart(int level) { return ((std::size_t(1) << (3 * level)) - 1) / 7; }
+    // The slot of cell (ix, iy, iz) of a level: the levels one after another, each x-major.
+    SDFMARCH_INLINE static std::size_t slotIndex(int level, int ix, int iy, int iz) {
+        const std::size_t n = std::size_t(1) << level;
+        return levelStart(level) + (std::size_t(ix) * n + std::size_t(iy)) * n + std::size_t(iz);
+    }
     const RegionTape* build(int level, int ix, int iy, int iz) const;
 
     const SceneProgram& prog_;
