@@ -192,8 +192,6 @@ TEST(PrunedTapes, SameBitsAsTheFullTapeOnEveryIsa) {
                                              LoadedScene::fromString(mixedScene(), "mixed")};
     for (const LoadedScene& sc : scenes) {
         ASSERT_GE(sc.primitiveCount(), 24u) << sc.name();
-        const SceneBounds b = sc.bounds();
-        (void)b;
         std::mt19937 rng(3);
         std::uniform_real_distribution<float> cx(-9.5f, 9.5f), cy(-0.3f, 2.0f), wide(-40.0f, 40.0f);
         std::vector<float> x, y, z;
