@@ -184,6 +184,7 @@ struct RenderCase {
     MarchMode march = kDefaultMarch;
     bool shadowExit = true;  // RenderSettings::shadowEarlyExit (the default, on); off: the A/B row
     bool tileStart = false;  // RenderSettings::tileStart (the default, off); on: the A/B row
+    bool skipParts = true;   // RenderSettings::skipParts (the default, on); off: the A/B row
 
     std::string name() const {
         std::string n = std::string("render/") + sceneName(scene) + "/" + config + "/" + isaName(isa) + "/" +
@@ -192,6 +193,7 @@ struct RenderCase {
         if (march != kDefaultMarch) n += std::string("/march:") + marchModeName(march);
         if (!shadowExit) n += "/shadow-exit:off";
         if (tileStart) n += "/tile-start:on";
+        if (!skipParts) n += "/skip-parts:off";
         return n;
     }
     RenderSettings settings() const {
@@ -203,6 +205,7 @@ struct RenderCase {
         s.march = march;
         s.shadowEarlyExit = shadowExit;
         s.tileStart = tileStart;
+        s.skipParts = skipParts;
         return s;
     }
     RenderOptions options() const {
@@ -344,6 +347,8 @@ void BM_Render(benchmark::State& st, RenderCase rc) {
         if (last.stage[StageNormal].laneSlots) c["util_normal"] = last.laneUtilisation(StageNormal);
         if (last.stage[StageShadow].laneSlots) c["util_shadow"] = last.laneUtilisation(StageShadow);
         if (last.stage[StageAO].laneSlots) c["util_ao"] = last.laneUtilisation(StageAO);
+        if (last.partsEvaluated + last.partsSkipped)
+            c["parts_skipped"] = double(last.partsSkipped) / double(last.partsEvaluated + last.partsSkipped);
         c["speedup"] = scalarRef / per;
     } else {
         c["speedup"] = 1.0;
@@ -655,6 +660,22 @@ void registerAll() {
                 addRender(rc);
             }
 
+    // Skipped parts off (A/B against the default rows, which have it on): the
+    // same image and counts, every part evaluated at every primary step.
+    for (SceneId s : scenes)
+        for (Isa i : isas) {
+            if (i == Isa::Scalar) continue;
+            RenderCase rc{s, "everything", i, size, 1};
+            rc.skipParts = false;
+            addRender(rc);
+        }
+    for (int n : {1, 2}) {
+        if (n > cores) continue;
+        RenderCase rc{SceneId::Hero, "everything", bestIsa(), big, n};
+        rc.skipParts = false;
+        addRender(rc);
+    }
+
     // The shadow early exit off (A/B against the default rows above, which
     // have it on): the same image, more shadow samples.
     for (SceneId s : scenes)
@@ -703,7 +724,8 @@ void printUsage() {
         "  subsets        --benchmark_filter='render/hero/everything' , 'bare_field' , 'threads:2' , 'packets:|march:'\n"
         "  SDFMARCH_MAX_ISA=avx2 hides wider backends (and makes avx2 the default backend)\n"
         "Counters: ns_per_px, Mpx_s, steps_px, {normal,shadow,ao}_spp (field samples per pixel), samples_px,\n"
-        "  ns_per_sample, util_{primary,normal,shadow,ao} (lane utilisation, packet backends), speedup (over\n"
+        "  ns_per_sample, util_{primary,normal,shadow,ao} (lane utilisation, packet backends), parts_skipped\n"
+        "  (share of the primary march's packet part evaluations the gate left out, --skip-parts), speedup (over\n"
         "  scalar, same configuration, same run), thread_speedup (over 1 thread on the fastest core, timed\n"
         "  right before: ref_1thread_ms; ref_1thread_slowest_core_ms), efficiency (renderer field samples/s\n"
         "  over the bare field's, same scene and ISA).\n"

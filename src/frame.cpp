@@ -35,6 +35,8 @@ void RenderStats::add(const RenderStats& o) {
     pixels += o.pixels;
     raySamples += o.raySamples;
     primarySteps += o.primarySteps;
+    partsEvaluated += o.partsEvaluated;
+    partsSkipped += o.partsSkipped;
     for (int i = 0; i < StageCount; ++i) {
         stage[i].samples += o.stage[i].samples;
         stage[i].laneSlots += o.stage[i].laneSlots;

@@ -17,34 +17,48 @@ struct HeroScene {
     static constexpr const char* name = "hero";
     static Camera defaultCamera();  // out of line: no ISA-specific copy of it can exist
 
-    // The objects' distances, in id order; map and dist both come from here.
+    // The objects after the ground, in id order: exact distances (the blob a
+    // smooth union of two, which keeps it 1-Lipschitz), so each is a part a
+    // packet may skip where it is far (sdf.hpp).
+    static constexpr int skippableParts = 3;
     template <class T>
-    struct Parts {
-        T ground, blob, torus, capsule;
-    };
-    template <class T>
-    SDFMARCH_INLINE Parts<T> parts(const Vec3<T>& p) const {
-        return {sdPlaneY(p),
-                smin(sdSphere(p - Vec3<T>(Float3{0, 1, 0}), 1.0f),
-                     sdRoundBox(p - Vec3<T>(Float3{1.15f, 0.65f, 0.55f}), Float3{0.55f, 0.55f, 0.55f}, 0.1f), 0.3f),
-                sdTorusY(p - Vec3<T>(Float3{-2.1f, 0.3f, 0.9f}), 0.75f, 0.3f),
-                sdCapsule(p, Float3{2.2f, 0.35f, -1.6f}, Float3{1.4f, 1.6f, -2.3f}, 0.35f)};
+    SDFMARCH_INLINE T blob(const Vec3<T>& p) const {
+        return smin(sdSphere(p - Vec3<T>(Float3{0, 1, 0}), 1.0f),
+                    sdRoundBox(p - Vec3<T>(Float3{1.15f, 0.65f, 0.55f}), Float3{0.55f, 0.55f, 0.55f}, 0.1f), 0.3f);
     }
-
     template <class T>
-    SDFMARCH_INLINE Dist<T> map(const Vec3<T>& p) const {
-        const Parts<T> o = parts(p);
-        Dist<T> r{o.ground, T(0.0f)};
-        r = opU(r, Dist<T>{o.blob, T(1.0f)});
-        r = opU(r, Dist<T>{o.torus, T(2.0f)});
-        r = opU(r, Dist<T>{o.capsule, T(3.0f)});
+    SDFMARCH_INLINE T torus(const Vec3<T>& p) const {
+        return sdTorusY(p - Vec3<T>(Float3{-2.1f, 0.3f, 0.9f}), 0.75f, 0.3f);
+    }
+    template <class T>
+    SDFMARCH_INLINE T capsule(const Vec3<T>& p) const {
+        return sdCapsule(p, Float3{2.2f, 0.35f, -1.6f}, Float3{1.4f, 1.6f, -2.3f}, 0.35f);
+    }
+    template <class T, class Gate>
+    SDFMARCH_INLINE Dist<T> mapGated(const Vec3<T>& p, Gate& gate) const {
+        Dist<T> r{sdPlaneY(p), T(0.0f)};
+        r = opU(r, Dist<T>{gate(0, r.d, [&] { return blob(p); }), T(1.0f)});
+        r = opU(r, Dist<T>{gate(1, r.d, [&] { return torus(p); }), T(2.0f)});
+        r = opU(r, Dist<T>{gate(2, r.d, [&] { return capsule(p); }), T(3.0f)});
         return r;
     }
     // The distance alone (equal to map(p).d: the union's min without the ids).
+    template <class T, class Gate>
+    SDFMARCH_INLINE T distGated(const Vec3<T>& p, Gate& gate) const {
+        T d = sdPlaneY(p);
+        d = min(d, gate(0, d, [&] { return blob(p); }));
+        d = min(d, gate(1, d, [&] { return torus(p); }));
+        return min(d, gate(2, d, [&] { return capsule(p); }));
+    }
+    template <class T>
+    SDFMARCH_INLINE Dist<T> map(const Vec3<T>& p) const {
+        EveryPart every;
+        return mapGated(p, every);
+    }
     template <class T>
     SDFMARCH_INLINE T dist(const Vec3<T>& p) const {
-        const Parts<T> o = parts(p);
-        return min(min(min(o.ground, o.blob), o.torus), o.capsule);
+        EveryPart every;
+        return distGated(p, every);
     }
 
     template <class T>
@@ -107,16 +121,32 @@ struct RingsScene {
         d = min(d, sdCapsule(p, Float3{-1.0f, 0.25f, 1.732f}, Float3{-0.24f, 1.85f, 0.416f}, 0.03f));
         return min(d, sdCapsule(p, Float3{-1.0f, 0.25f, -1.732f}, Float3{-0.24f, 1.85f, -0.416f}, 0.03f));
     }
+    // The rings and the spokes, each a union of exact distances, are parts a
+    // packet may skip (sdf.hpp). (The grid has none: its spheres are near
+    // every ray that skims the ground, and the bookkeeping cost 3% there.)
+    static constexpr int skippableParts = 2;
+    template <class T, class Gate>
+    SDFMARCH_INLINE Dist<T> mapGated(const Vec3<T>& p, Gate& gate) const {
+        Dist<T> r{sdPlaneY(p), T(0.0f)};
+        r = opU(r, Dist<T>{gate(0, r.d, [&] { return rings(p); }), T(2.0f)});
+        r = opU(r, Dist<T>{gate(1, r.d, [&] { return spokes(p); }), T(3.0f)});
+        return r;
+    }
+    template <class T, class Gate>
+    SDFMARCH_INLINE T distGated(const Vec3<T>& p, Gate& gate) const {
+        T d = sdPlaneY(p);
+        d = min(d, gate(0, d, [&] { return rings(p); }));
+        return min(d, gate(1, d, [&] { return spokes(p); }));
+    }
     template <class T>
     SDFMARCH_INLINE Dist<T> map(const Vec3<T>& p) const {
-        Dist<T> r{sdPlaneY(p), T(0.0f)};
-        r = opU(r, Dist<T>{rings(p), T(2.0f)});
-        r = opU(r, Dist<T>{spokes(p), T(3.0f)});
-        return r;
+        EveryPart every;
+        return mapGated(p, every);
     }
     template <class T>
     SDFMARCH_INLINE T dist(const Vec3<T>& p) const {
-        return min(min(sdPlaneY(p), rings(p)), spokes(p));
+        EveryPart every;
+        return distGated(p, every);
     }
 
     template <class T>

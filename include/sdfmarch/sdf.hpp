@@ -40,6 +40,29 @@ struct HasDist : std::false_type {};
 template <class Scene, class T>
 struct HasDist<Scene, T, std::void_t<decltype(std::declval<const Scene&>().dist(std::declval<const Vec3<T>&>()))>>
     : std::true_type {};
+// Skippable parts (docs/bounds.md "Skipped parts"). A scene may declare
+//   static constexpr int skippableParts = N;
+//   template <class T, class Gate> Dist<T> mapGated(const Vec3<T>& p, Gate& gate) const;
+// where each of its N parts enters the union as gate(i, soFar, [&] { return part_i(p); }),
+// soFar being the union of what came before it, and write map as mapGated
+// with EveryPart, which evaluates every part (the scalar renderer, bounds, and
+// packets with the setting off); the built-in scenes write dist the same way
+// (a distGated). A part must be an exact
+// distance or a bound (1-Lipschitz: it changes no faster than the point
+// moves), so that the packet march's gate may skip it (give +inf) where that
+// proves it is farther than the union's result on every lane.
+struct EveryPart {
+    template <class T, class Part>
+    SDFMARCH_SDF_INLINE T operator()(int, const T&, Part&& part) const {
+        return part();
+    }
+};
+template <class Scene, class = void>
+struct SkippablePartsOf : std::integral_constant<int, 0> {};
+template <class Scene>
+struct SkippablePartsOf<Scene, std::void_t<decltype(Scene::skippableParts)>>
+    : std::integral_constant<int, Scene::skippableParts> {};
+
 // The lane type a scene is called with: ScalarLane for the scalar renderer's
 // float (see scalar_lane.hpp), the batch itself for packets.
 template <class T>

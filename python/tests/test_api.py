@@ -112,3 +112,15 @@ def test_default_camera_and_settings():
     base = sdfmarch.Settings(width=16, height=8, view="depth")
     r2 = sdfmarch.render("hero", None, base, width=20)  # keywords apply over the settings given
     assert r2.settings.view == "depth" and r2.rgba.shape == (8, 20, 4) and base.width == 16
+
+
+def test_skip_parts_by_name_same_image_fewer_part_evaluations():
+    on = sdfmarch.render("hero", width=64, height=36, aovs=True, isa="avx2", threads=1)
+    off = sdfmarch.render("hero", width=64, height=36, aovs=True, isa="avx2", threads=1, skip_parts="off")
+    assert np.array_equal(on.rgba, off.rgba) and np.array_equal(on.rgb, off.rgb)
+    for k, v in on.aovs.items():
+        assert np.array_equal(v, off.aovs[k]), k
+    assert off.stats.parts_evaluated == 0 and off.stats.parts_skipped == 0
+    assert on.stats.parts_skipped > 0.4 * (on.stats.parts_evaluated + on.stats.parts_skipped)
+    with pytest.raises(ValueError):
+        sdfmarch.render("hero", width=8, height=8, skip_parts="sometimes")

@@ -69,6 +69,15 @@ int main(int argc, char** argv) {
             std::printf("      %s vs scalar: %s\n", isaName(isa), rep.text().c_str());
             check(rep.withinBudget(), std::string(isaName(isa)) + " agrees with the scalar oracle within budget");
             if (isa == best) writeImage(outDir + "/consumer_packet.png", fp);
+            // The scene lists parts: the gate skips some, and changes no byte.
+            RenderSettings noSkip = s;
+            noSkip.skipParts = false;
+            Framebuffer fo(s.width, s.height, false, true, 1);
+            const RenderStats so = render(scene, cam, noSkip, fo.target(), isaOption(isa));
+            check(sp.partsSkipped > 0 && so.partsSkipped + so.partsEvaluated == 0 && fo.rgba8 == fp.rgba8 &&
+                      fo.rgb == fp.rgb && so.primarySteps == sp.primarySteps,
+                  std::string(isaName(isa)) + " skips parts (" + std::to_string(sp.partsSkipped) + " of " +
+                      std::to_string(sp.partsSkipped + sp.partsEvaluated) + ") with the same bytes as without");
         }
 
         // A built-in frame through the library's own entry point.

@@ -15,16 +15,25 @@ namespace consumer {
 
 struct TwoSpheres {
     // Big sphere centred on the camera axis (the centre ray hits it at t = 5), a small one beside it.
-    template <class T>
-    sdfmarch::Dist<T> map(const sdfmarch::Vec3<T>& p) const {
+    // The spheres are exact distances, so they are parts the packet march may skip where they are
+    // far (skippableParts, mapGated: sdfmarch/sdf.hpp); map is the union with every part.
+    static constexpr int skippableParts = 2;
+    template <class T, class Gate>
+    sdfmarch::Dist<T> mapGated(const sdfmarch::Vec3<T>& p, Gate& gate) const {
         using sdfmarch::Dist;
         using sdfmarch::Float3;
         using sdfmarch::Vec3;
         Dist<T> r{sdPlaneY(p), T(0.0f)};
-        r = opU(r, Dist<T>{sdSphere(p - Vec3<T>(Float3{0, 1, 0}), 1.0f), T(1.0f)});
+        r = opU(r, Dist<T>{gate(0, r.d, [&] { return sdSphere(p - Vec3<T>(Float3{0, 1, 0}), 1.0f); }), T(1.0f)});
         const Vec3<T> mirrored(abs(p.x), p.y, p.z);  // small spheres at x = +-1.8
-        r = opU(r, Dist<T>{sdSphere(mirrored - Vec3<T>(Float3{1.8f, 0.5f, 0.6f}), 0.5f), T(2.0f)});
+        r = opU(r, Dist<T>{gate(1, r.d, [&] { return sdSphere(mirrored - Vec3<T>(Float3{1.8f, 0.5f, 0.6f}), 0.5f); }),
+                           T(2.0f)});
         return r;
+    }
+    template <class T>
+    sdfmarch::Dist<T> map(const sdfmarch::Vec3<T>& p) const {
+        sdfmarch::EveryPart every;
+        return mapGated(p, every);
     }
 
     template <class T>

@@ -29,11 +29,52 @@ struct PacketKernel {
 
     static B count(const M& m) { return select(m, B(1.0f), B(0.0f)); }
 
+    // Skipped parts (sdf.hpp's gate, docs/bounds.md "Skipped parts"). For
+    // each of the scene's NP parts a lane keeps reach = d + t' from its last
+    // evaluation of the part (value d at ray parameter t'). The plain march's
+    // t only grows, and a 1-Lipschitz part changes by no more than the point
+    // moves, so at a later t the part is at least reach - t; the float slack
+    // (rounding of the points, of the parts, of reach itself, |rd| != 1) is
+    // the margin: the gate compares reach - (t * grow + margin).
+    static constexpr int NP = SkippablePartsOf<Scene>::value;
+    struct PartBounds {
+        B reach[NP > 0 ? NP : 1];
+        uint64_t evaluated = 0, skipped = 0;  // packet evaluations of a part made / left out
+        // Nothing known yet (new rays): every part is evaluated at their next sample.
+        SDFMARCH_INLINE void forget(const M& lanes) {
+            for (int i = 0; i < NP; ++i) reach[i] = select(lanes, B(-std::numeric_limits<float>::infinity()), reach[i]);
+        }
+    };
+    // The gate a packet's sample passes the scene's parts through: part i is
+    // skipped (+inf) when on every active lane its lower bound exceeds the
+    // union so far, so it can neither be the nearest nor tie with it; the
+    // union's value and first id are then those of the full evaluation.
+    struct PartGate {
+        PartBounds& pb;
+        const B t, far;  // far: t * grow + margin
+        const M active;
+        SDFMARCH_INLINE PartGate(PartBounds& bounds, const B& rayT, const B& farT, const M& live)
+            : pb(bounds), t(rayT), far(farT), active(live) {}
+        template <class Part>
+        SDFMARCH_INLINE B operator()(int i, const B& soFar, Part&& part) {
+            if (xsimd::all(((pb.reach[i] - far) > soFar) || !active)) {
+                ++pb.skipped;
+                return B(std::numeric_limits<float>::infinity());
+            }
+            ++pb.evaluated;
+            const B v = part();
+            pb.reach[i] = v + t;
+            return v;
+        }
+    };
+
     // State of the primary march of W lanes.
     struct MarchLanes {
         B t, steps, prevD, stepLen, omega;
+        PartBounds parts;
     };
     void startMarch(MarchLanes& m, const B& t0) const {
+        m.parts.forget(M(true));
         m.t = t0;
         m.steps = B(0.0f);
         m.prevD = m.stepLen = B(0.0f);
@@ -45,12 +86,21 @@ struct PacketKernel {
     // loop makes, so the compiler would reload and broadcast them each step).
     struct MarchConsts {
         B surfEps, tmax, maxSteps, recover, omegaMax;
+        B partGrow, partMargin;  // the gate's float slack (PartBounds)
         bool relaxed;
     };
     MarchConsts marchConsts() const {
+        // A sample point p = ro + rd t has |p|_1 <= |ro|_1 + 1.8 t; the slack
+        // allowed is 2^-14 (1 + |p|_1) twice (at the evaluation and now):
+        // thousands of ulps of the points' size (docs/bounds.md).
+        const float e = 1.0f / 16384.0f;
+        const Float3& ro = ctx.cam.ro;
+        const float roSize = std::fabs(ro.x) + std::fabs(ro.y) + std::fabs(ro.z);
         return {B(ctx.s.surfEps), B(ctx.s.tmax), B(float(ctx.s.maxSteps)), B(ctx.s.relaxRecover), B(ctx.s.relaxOmega),
-                ctx.s.march == MarchMode::Relaxed};
+                B(1.0f + 4.0f * e), B(2.0f * e * (1.0f + roSize)), ctx.s.march == MarchMode::Relaxed};
     }
+    // The gate is for the plain march of scenes with parts (the relaxed march can step back).
+    bool skipParts() const { return NP > 0 && ctx.s.skipParts && ctx.s.march == MarchMode::Plain; }
 
     // One sphere-tracing step on the active lanes (plain, or relaxed as in
     // scalar::marchRelaxed). Returns the lanes that hit now and, in `done`, the
@@ -58,10 +108,18 @@ struct PacketKernel {
     // `slots` counts the lanes evaluated.
     // Relaxed is a template parameter so that the plain march keeps none of the
     // relaxed state alive: with several packets in flight, registers are scarce.
-    template <bool Relaxed>
+    // Skip: pass the parts through the gate (plain march only, see skipParts).
+    template <bool Relaxed, bool Skip = false>
     SDFMARCH_INLINE M marchStep(const MarchConsts& c, MarchLanes& m, const Vec3<B>& ro, const Vec3<B>& rd,
                                 const M& active, M& done, B& id, uint64_t& slots) const {
-        Dist<B> h = scene.map(ro + rd * m.t);
+        static_assert(!(Skip && Relaxed), "the gate's bounds need a t that only grows");
+        Dist<B> h;
+        if constexpr (Skip && NP > 0) {
+            PartGate gate(m.parts, m.t, m.t * c.partGrow + c.partMargin, active);
+            h = scene.mapGated(ro + rd * m.t, gate);
+        } else {
+            h = scene.map(ro + rd * m.t);
+        }
         slots += W;
         m.steps = m.steps + count(active);
         M hit, go;

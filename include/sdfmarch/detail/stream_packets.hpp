@@ -85,7 +85,8 @@ struct StreamPackets : PacketKernel<Scene, Arch> {
 
     // The primary march as a stream: a lane whose ray is done takes the next
     // ray at once, so every step works on W live rays until the queue runs out.
-    template <bool Relaxed>
+    // Skip: the scene's parts go through the gate (PacketKernel::skipParts).
+    template <bool Relaxed, bool Skip>
     void marchStream(Rays& r) const {
         const Vec3<B> ro(ctx.cam.ro);
         const B omega0(ctx.s.march == MarchMode::Relaxed ? ctx.s.relaxOmega : 1.0f);
@@ -108,6 +109,7 @@ struct StreamPackets : PacketKernel<Scene, Arch> {
             m[p].t = L::expand(m[p].t, take, r.t0 + first);
             item[p] = L::expand(item[p], take, r.item + first);
             m[p].steps = select(fresh, B(0.0f), m[p].steps);
+            if constexpr (Skip) m[p].parts.forget(fresh);
             hitMask[p] = hitMask[p] && !fresh;
             if constexpr (Relaxed) {
                 m[p].prevD = select(fresh, B(0.0f), m[p].prevD);
@@ -122,7 +124,7 @@ struct StreamPackets : PacketKernel<Scene, Arch> {
             constexpr int p = decltype(pc)::value;
             M done;
             B id;
-            const M hit = this->template marchStep<Relaxed>(mc, m[p], ro, rd[p], active, done, id, slots);
+            const M hit = this->template marchStep<Relaxed, Skip>(mc, m[p], ro, rd[p], active, done, id, slots);
             hitId[p] = select(hit, id, hitId[p]);
             hitMask[p] = hitMask[p] || hit;
             return done;
@@ -134,6 +136,11 @@ struct StreamPackets : PacketKernel<Scene, Arch> {
         };
         F::runStream(r.n, refill, step, retire);
         stats.stage[StagePrimary].laneSlots += slots;
+        if constexpr (Skip)
+            F::forPackets([&](auto pc) SDFMARCH_LAMBDA_INLINE {
+                stats.partsEvaluated += m[decltype(pc)::value].parts.evaluated;
+                stats.partsSkipped += m[decltype(pc)::value].parts.skipped;
+            });
         Q::unlogMarch(r, logged);
     }
 
@@ -345,8 +352,9 @@ struct StreamPackets : PacketKernel<Scene, Arch> {
         Hits h;
         Q::allocate(blocks * W * ctx.s.aa * ctx.s.aa, r, h);
         generate(tile, r);
-        if (ctx.s.march == MarchMode::Relaxed) marchStream<true>(r);
-        else marchStream<false>(r);
+        if (ctx.s.march == MarchMode::Relaxed) marchStream<true, false>(r);
+        else if (this->skipParts()) marchStream<false, true>(r);
+        else marchStream<false, false>(r);
         Q::gatherHits(r, h);
         if (h.n) {
             surfaceStream(h);

@@ -1,0 +1,170 @@
+// Skipped parts (RenderSettings::skipParts; PartGate in packet_kernel.hpp):
+// the primary march leaves out a scene part that a Lipschitz bound proves is
+// farther than the union's result on every lane. The images, every AOV and
+// every count are byte for byte those of the march that evaluates every part,
+// on every ISA the CPU runs, for the scenes with parts (hero, rings) and the
+// one without (grid), from several cameras, with threads and tiles; the gate
+// really skips (the stats count it), and only where it may: stream packets,
+// plain march, a scene with parts, the setting on.
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "sdfmarch/sdfmarch.hpp"
+
+using namespace sdfmarch;
+
+namespace {
+
+template <class T>
+bool sameBytes(const std::vector<T>& a, const std::vector<T>& b) {
+    return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0);
+}
+
+struct Result {
+    Framebuffer fb;
+    RenderStats st;
+};
+
+Result render(SceneId id, const Camera& cam, Isa isa, bool skip, int threads = 1, int tile = 32,
+              PacketMode feed = PacketMode::Stream, MarchMode march = MarchMode::Plain, int w = 96, int h = 54) {
+    RenderSettings s;
+    s.width = w;
+    s.height = h;
+    s.skipParts = skip;
+    s.march = march;
+    RenderOptions o;
+    o.isaAuto = false;
+    o.isa = isa;
+    o.threads = threads;
+    o.tileSize = tile;
+    o.packets = feed;
+    Result r{Framebuffer(w, h, true), {}};
+    r.st = renderBuiltin(id, cam, s, r.fb.target(), o);
+    return r;
+}
+
+std::vector<Isa> packetIsas() {
+    std::vector<Isa> v;
+    for (Isa isa : {Isa::SSE4, Isa::AVX2, Isa::AVX512})
+        if (cpuHasIsa(isa)) v.push_back(isa);
+    return v;
+}
+
+// Byte for byte the same pixels, AOVs and counts.
+void expectSame(const Result& on, const Result& off, const std::string& what) {
+    ASSERT_TRUE(sameBytes(on.fb.rgba8, off.fb.rgba8)) << what << ": rgba8";
+    ASSERT_TRUE(sameBytes(on.fb.rgb, off.fb.rgb)) << what << ": rgb";
+    ASSERT_TRUE(sameBytes(on.fb.t, off.fb.t)) << what << ": t";
+    ASSERT_TRUE(sameBytes(on.fb.normal, off.fb.normal)) << what << ": normal";
+    ASSERT_TRUE(sameBytes(on.fb.id, off.fb.id)) << what << ": id";
+    ASSERT_TRUE(sameBytes(on.fb.steps, off.fb.steps)) << what << ": steps";
+    for (int s = 0; s < StageCount; ++s) {
+        ASSERT_TRUE(sameBytes(on.fb.samples[s], off.fb.samples[s])) << what << ": samples of stage " << s;
+        ASSERT_EQ(on.st.stage[s].samples, off.st.stage[s].samples) << what;
+        ASSERT_EQ(on.st.stage[s].laneSlots, off.st.stage[s].laneSlots) << what;
+    }
+    ASSERT_EQ(on.st.primarySteps, off.st.primarySteps) << what;
+}
+
+}  // namespace
+
+TEST(SkipParts, IsANamedSettingOnByDefault) {
+    RenderSettings s;
+    EXPECT_TRUE(s.skipParts);  // bit-identical, so on (issue rule: a skip that changes no bit is the default)
+    EXPECT_EQ(settingText(s, "skip-parts"), "on");
+    applySetting(s, "skip-parts", "off");
+    EXPECT_FALSE(s.skipParts);
+    EXPECT_EQ(settingText(s, "skip-parts"), "off");
+    applySetting(s, "skip-parts", "on");
+    EXPECT_TRUE(s.skipParts);
+    try {
+        applySetting(s, "skip-parts", "sometimes");
+        FAIL() << "accepted a bad value";
+    } catch (const std::invalid_argument& e) {
+        EXPECT_NE(std::string(e.what()).find("skip-parts"), std::string::npos) << e.what();
+    }
+}
+
+TEST(SkipParts, BitIdenticalOnEveryIsaSceneAndCamera) {
+    int compared = 0;
+    for (Isa isa : packetIsas())
+        for (SceneId id : {SceneId::Hero, SceneId::Rings, SceneId::Grid}) {
+            const Camera base = defaultCamera(id);
+            const std::vector<std::pair<std::string, Camera>> cams = {
+                {"default", base},
+                {"low, grazing", Camera::orbit(base.ta, 6.0f, 80.0f, 2.0f, 60.0f)},
+                {"from above", Camera::orbit(base.ta, 9.0f, -120.0f, 70.0f, 35.0f)},
+                {"inside the scene", Camera::lookAt({0.2f, 0.9f, 0.3f}, {2.0f, 0.5f, -1.5f}, {0, 1, 0}, 70.0f)},
+            };
+            for (const auto& [name, cam] : cams) {
+                const std::string what = std::string(isaName(isa)) + " " + sceneName(id) + " " + name;
+                const Result off = render(id, cam, isa, false), on = render(id, cam, isa, true);
+                expectSame(on, off, what);
+                if (id == SceneId::Grid) {
+                    EXPECT_EQ(on.st.partsEvaluated + on.st.partsSkipped, 0u) << what << ": the grid lists no parts";
+                } else {
+                    EXPECT_GT(on.st.partsEvaluated, 0u) << what;
+                }
+                EXPECT_EQ(off.st.partsEvaluated + off.st.partsSkipped, 0u) << what << ": the setting is off";
+                ++compared;
+            }
+        }
+    std::cout << "[ figures  ] " << compared << " renders compared with skipped parts on and off\n";
+    EXPECT_GT(compared, 0);
+}
+
+// Threads and tile sizes change which rays share a packet, and so what the
+// gate skips, but no byte.
+TEST(SkipParts, BitIdenticalForThreadsAndTiles) {
+    for (Isa isa : packetIsas())
+        for (SceneId id : {SceneId::Hero, SceneId::Rings}) {
+            const Camera cam = defaultCamera(id);
+            for (int threads : {1, 2})
+                for (int tile : {8, 32, 96}) {
+                    const Result on = render(id, cam, isa, true, threads, tile), off = render(id, cam, isa, false, threads, tile);
+                    expectSame(on, off, std::string(isaName(isa)) + " " + sceneName(id) + " threads " + std::to_string(threads) +
+                                            " tile " + std::to_string(tile));
+                }
+        }
+}
+
+// The gate's effect: on the hero about half the packet evaluations of the
+// three objects are left out (50-60% at 320x180; the ground is never a part),
+// and the figure is printed.
+TEST(SkipParts, TheGateSkipsOver40PercentOfTheHerosObjectEvaluations) {
+    for (Isa isa : packetIsas()) {
+        const Result r = render(SceneId::Hero, defaultCamera(SceneId::Hero), isa, true, 1, 32, PacketMode::Stream,
+                                MarchMode::Plain, 320, 180);
+        const double all = double(r.st.partsEvaluated + r.st.partsSkipped);
+        const double skipped = double(r.st.partsSkipped) / all;
+        std::cout << "[ figures  ] hero " << isaName(isa) << " 320x180: " << r.st.partsSkipped << " of " << all
+                  << " packet part evaluations skipped (" << 100.0 * skipped << "%)\n";
+        // every primary packet step passes each of the 3 parts through the gate
+        EXPECT_EQ(r.st.partsEvaluated + r.st.partsSkipped, 3u * (r.st.stage[StagePrimary].laneSlots / r.st.lanes))
+            << isaName(isa);
+        EXPECT_GT(skipped, 0.4) << isaName(isa);
+        EXPECT_LT(skipped, 1.0) << isaName(isa);
+    }
+}
+
+// Only the stream feed's plain march gates parts; elsewhere nothing is skipped
+// (and so nothing counted), and the pixels are the same as with the gate on.
+TEST(SkipParts, NotInThePlainFeedTheRelaxedMarchOrTheOracle) {
+    const Camera cam = defaultCamera(SceneId::Hero);
+    for (Isa isa : packetIsas()) {
+        const Result plainFeed = render(SceneId::Hero, cam, isa, true, 1, 32, PacketMode::Plain);
+        EXPECT_EQ(plainFeed.st.partsEvaluated + plainFeed.st.partsSkipped, 0u) << isaName(isa);
+        const Result stream = render(SceneId::Hero, cam, isa, true);
+        EXPECT_TRUE(sameBytes(plainFeed.fb.rgba8, stream.fb.rgba8)) << isaName(isa) << ": plain against stream feed";
+        const Result relaxedOn = render(SceneId::Hero, cam, isa, true, 1, 32, PacketMode::Stream, MarchMode::Relaxed);
+        const Result relaxedOff = render(SceneId::Hero, cam, isa, false, 1, 32, PacketMode::Stream, MarchMode::Relaxed);
+        EXPECT_EQ(relaxedOn.st.partsEvaluated + relaxedOn.st.partsSkipped, 0u) << isaName(isa);
+        expectSame(relaxedOn, relaxedOff, std::string(isaName(isa)) + " relaxed");
+    }
+    const Result oracle = render(SceneId::Hero, cam, Isa::Scalar, true);
+    EXPECT_EQ(oracle.st.partsEvaluated + oracle.st.partsSkipped, 0u);
+}
