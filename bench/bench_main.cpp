@@ -553,6 +553,49 @@ void BM_BareMarch(benchmark::State& st, SceneId scene, Isa isa) {
     st.counters["of_field"] = rate / fieldRate;
 }
 
+// A setting A/B in one loop: each iteration renders the case's frame with the
+// defaults (A) and then with one setting changed (B), so both sides see the
+// same moment of a shared machine's drifting speed; the row's time is A's, and
+// b_over_a is the median of the per-iteration ratios B/A (below 1: B faster).
+// same_bytes: 1 when the last pair of 8-bit images was byte-identical.
+void BM_SettingAB(benchmark::State& st, RenderCase rc, std::string setting, std::string value) {
+    std::vector<double> ratio, ta, tb;
+    RenderStats la, lb;
+    bool same = false;
+    try {
+        Frame a(rc), b(rc);
+        applySetting(b.s, setting, value);
+        a.render();  // first frames (pools, scratch, tables) out of the timing
+        b.render();
+        for (auto _ : st) {
+            const Clock::time_point t0 = Clock::now();
+            la = a.render();
+            const Clock::time_point t1 = Clock::now();
+            lb = b.render();
+            const Clock::time_point t2 = Clock::now();
+            const double da = seconds(t0, t1), db = seconds(t1, t2);
+            st.SetIterationTime(da);
+            ta.push_back(da);
+            tb.push_back(db);
+            ratio.push_back(db / da);
+        }
+        same = a.rgba == b.rgba;
+    } catch (const std::exception& e) {
+        fail(st, "ab " + rc.name() + " " + setting + "=" + value + ": " + e.what());
+        return;
+    }
+    auto median = [](std::vector<double> v) {
+        std::sort(v.begin(), v.end());
+        return v.empty() ? 0.0 : v[v.size() / 2];
+    };
+    st.counters["b_over_a"] = median(ratio);
+    st.counters["a_ms"] = median(ta) * 1e3;
+    st.counters["b_ms"] = median(tb) * 1e3;
+    st.counters["same_bytes"] = same ? 1 : 0;
+    st.counters["a_samples_px"] = la.totalSamples() / double(la.pixels);
+    st.counters["b_samples_px"] = lb.totalSamples() / double(lb.pixels);
+}
+
 // The first frame of the process, alone (run first, one iteration, one
 // repetition): thread pool start, scratch and framebuffer first touch, the
 // per-thread exit tables and queues allocated. The steady state is the
@@ -674,6 +717,25 @@ void registerAll() {
         RenderCase rc{SceneId::Hero, "everything", bestIsa(), big, n};
         rc.skipParts = false;
         addRender(rc);
+    }
+
+    // Setting A/Bs in one loop (BM_SettingAB): the ratio of two settings
+    // measured side by side, frame after frame, which a shared machine's
+    // drift cannot tilt the way it can two rows run a minute apart.
+    auto addAB = [](const RenderCase& rc, const char* setting, const char* value) {
+        const std::string name = "ab/" + rc.name().substr(std::string("render/").size()) + "/" + setting + ":" + value;
+        benchmark::RegisterBenchmark(name.c_str(), BM_SettingAB, rc, std::string(setting), std::string(value))
+            ->UseManualTime()
+            ->Unit(benchmark::kMillisecond);
+    };
+    for (SceneId s : scenes)
+        for (Isa i : isas)
+            if (i != Isa::Scalar) addAB({s, "everything", i, size, 1}, "skip-parts", "off");
+    for (SceneId s : scenes) addAB({s, "everything", bestIsa(), size, 1}, "shadow-early-exit", "off");
+    for (int n : {1, 2}) {
+        if (n > cores) continue;
+        for (const char* sv : {"skip-parts", "shadow-early-exit", "tile-start"})
+            addAB({SceneId::Hero, "everything", bestIsa(), big, n}, sv, std::string(sv) == "tile-start" ? "on" : "off");
     }
 
     // The shadow early exit off (A/B against the default rows above, which
