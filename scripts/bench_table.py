@@ -475,6 +475,7 @@ def markdown(ctx, res, errors, runs, json_name):
     L.append("scripts/bench.sh                                   # build, run, write docs/bench.md and docs/bench.png")
     L.append("BENCH_ARGS='--benchmark_min_time=2 --benchmark_repetitions=5' scripts/bench.sh   # longer, steadier")
     L.append("build/bench/sdfmarch_bench --benchmark_filter='render/hero/everything'          # one slice")
+    L.append("build/bench/sdfmarch_bench --benchmark_filter='^ab/'   # settings A/B'd frame by frame: b_over_a")
     L.append("```")
     L.append("")
     L.append("![ns per pixel and speedup per backend and stage](bench.png)")
