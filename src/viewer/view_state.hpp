@@ -40,7 +40,7 @@ struct ViewState {
 enum class Action {
     Diffuse, Specular, Shadows, AO, Fog, Gamma, Materials,  // the shading stages, on/off
     CycleView, CycleShadowMode, CycleNormals, CycleMarch, CycleIsa, CyclePackets, CycleThreads,
-    ToggleShadowExit, ToggleTileStart,  // the skips that bounds prove (docs/bounds.md)
+    ToggleShadowExit, ToggleTileStart, ToggleSkipParts,  // the skips that bounds prove (docs/bounds.md)
     ResetCamera, ToggleOverlay, ToggleHelp, ToggleLowRes, Screenshot, Quit,
 };
 
