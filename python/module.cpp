@@ -551,9 +551,9 @@ PYBIND11_MODULE(_core, m) {
         .def_property_readonly("primary_steps", [](const PyStats& s) { return s.st.primarySteps; })
         .def_property_readonly("steps_per_pixel", [](const PyStats& s) { return s.st.stepsPerPixel(); })
         .def_property_readonly("parts_evaluated", [](const PyStats& s) { return s.st.partsEvaluated; },
-                               "primary march: packet evaluations of the scene's skippable parts (skip_parts)")
+                               "primary march, normals and AO: packet evaluations of the scene's skippable parts (skip_parts)")
         .def_property_readonly("parts_skipped", [](const PyStats& s) { return s.st.partsSkipped; },
-                               "primary march: packet evaluations of parts the gate left out (skip_parts)")
+                               "primary march, normals and AO: packet evaluations of parts the gate left out (skip_parts)")
         .def_property_readonly("samples",
                                [](const PyStats& s) {
                                    py::dict d;

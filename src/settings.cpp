@@ -394,9 +394,9 @@ const std::vector<EnumSetting>& enumSettings() {
          [](RS& s, const std::string& v) { s.pruneTapes = parseOnOff("prune-tapes", v); },
          [](const RS& s) { return onOffText(s.pruneTapes); }},
         {"skip-parts",
-         "in the primary march, skip a part of the scene (hero, rings, or a scene of your own that lists parts) "
-         "that a bound proves is farther than the nearest surface on every lane of a packet (stream packets; "
-         "the image is bit-identical, only the time changes): on or off",
+         "in the primary march, normals and AO, skip a part of the scene (hero, rings, or a scene of your own "
+         "that lists parts) that a bound proves is farther than the nearest surface on every lane of a packet "
+         "(packets; the image is bit-identical, only the time changes): on or off",
          "on or off",
          [](RS& s, const std::string& v) { s.skipParts = parseOnOff("skip-parts", v); },
          [](const RS& s) { return onOffText(s.skipParts); }},

@@ -1,11 +1,11 @@
 // Skipped parts (RenderSettings::skipParts; PartGate in packet_kernel.hpp):
-// the primary march leaves out a scene part that a Lipschitz bound proves is
-// farther than the union's result on every lane. The images, every AOV and
+// the primary march and the hits' normals and AO leave out a scene part that
+// a Lipschitz bound proves is farther than the union's result on every lane. The images, every AOV and
 // every count are byte for byte those of the march that evaluates every part,
 // on every ISA the CPU runs, for the scenes with parts (hero, rings) and the
 // one without (grid), from several cameras, with threads and tiles; the gate
-// really skips (the stats count it), and only where it may: stream packets,
-// plain march, a scene with parts, the setting on.
+// really skips (the stats count it), and only where it may: a scene with
+// parts, the setting on, the primary march only in the stream feed's plain march.
 #include <gtest/gtest.h>
 
 #include <cstring>
@@ -60,6 +60,9 @@ void expectSame(const Result& on, const Result& off, const std::string& what) {
     ASSERT_TRUE(sameBytes(on.fb.rgb, off.fb.rgb)) << what << ": rgb";
     ASSERT_TRUE(sameBytes(on.fb.t, off.fb.t)) << what << ": t";
     ASSERT_TRUE(sameBytes(on.fb.normal, off.fb.normal)) << what << ": normal";
+    ASSERT_TRUE(sameBytes(on.fb.ao, off.fb.ao)) << what << ": ao";
+    ASSERT_TRUE(sameBytes(on.fb.shadow, off.fb.shadow)) << what << ": shadow";
+    ASSERT_TRUE(sameBytes(on.fb.albedo, off.fb.albedo)) << what << ": albedo";
     ASSERT_TRUE(sameBytes(on.fb.id, off.fb.id)) << what << ": id";
     ASSERT_TRUE(sameBytes(on.fb.steps, off.fb.steps)) << what << ": steps";
     for (int s = 0; s < StageCount; ++s) {
@@ -132,9 +135,13 @@ TEST(SkipParts, BitIdenticalForThreadsAndTiles) {
         }
 }
 
+// Packet field samples of a stage (lane slots over lanes).
+uint64_t packetSamples(const RenderStats& st, int stage) { return st.stage[stage].laneSlots / uint64_t(st.lanes); }
+
 // The gate's effect: on the hero about half the packet evaluations of the
-// three objects are left out (50-60% at 320x180; the ground is never a part),
-// and the figure is printed.
+// three objects are left out (the ground is never a part), and the figure is
+// printed. Every packet sample of the stream's plain march, of the normals
+// and of AO passes each of the 3 parts through the gate.
 TEST(SkipParts, TheGateSkipsOver40PercentOfTheHerosObjectEvaluations) {
     for (Isa isa : packetIsas()) {
         const Result r = render(SceneId::Hero, defaultCamera(SceneId::Hero), isa, true, 1, 32, PacketMode::Stream,
@@ -143,28 +150,56 @@ TEST(SkipParts, TheGateSkipsOver40PercentOfTheHerosObjectEvaluations) {
         const double skipped = double(r.st.partsSkipped) / all;
         std::cout << "[ figures  ] hero " << isaName(isa) << " 320x180: " << r.st.partsSkipped << " of " << all
                   << " packet part evaluations skipped (" << 100.0 * skipped << "%)\n";
-        // every primary packet step passes each of the 3 parts through the gate
-        EXPECT_EQ(r.st.partsEvaluated + r.st.partsSkipped, 3u * (r.st.stage[StagePrimary].laneSlots / r.st.lanes))
+        EXPECT_EQ(r.st.partsEvaluated + r.st.partsSkipped,
+                  3u * (packetSamples(r.st, StagePrimary) + packetSamples(r.st, StageNormal) + packetSamples(r.st, StageAO)))
             << isaName(isa);
         EXPECT_GT(skipped, 0.4) << isaName(isa);
         EXPECT_LT(skipped, 1.0) << isaName(isa);
     }
 }
 
-// Only the stream feed's plain march gates parts; elsewhere nothing is skipped
-// (and so nothing counted), and the pixels are the same as with the gate on.
-TEST(SkipParts, NotInThePlainFeedTheRelaxedMarchOrTheOracle) {
+// The primary march gates parts only in the stream feed's plain march (the
+// plain feed and the relaxed march gate just the hits' normals and AO), the
+// oracle never; the pixels are the same bytes every way.
+TEST(SkipParts, NotInThePlainFeedsOrRelaxedMarchOrTheOracle) {
     const Camera cam = defaultCamera(SceneId::Hero);
     for (Isa isa : packetIsas()) {
         const Result plainFeed = render(SceneId::Hero, cam, isa, true, 1, 32, PacketMode::Plain);
-        EXPECT_EQ(plainFeed.st.partsEvaluated + plainFeed.st.partsSkipped, 0u) << isaName(isa);
+        EXPECT_EQ(plainFeed.st.partsEvaluated + plainFeed.st.partsSkipped,
+                  3u * (packetSamples(plainFeed.st, StageNormal) + packetSamples(plainFeed.st, StageAO)))
+            << isaName(isa);
+        const Result plainOff = render(SceneId::Hero, cam, isa, false, 1, 32, PacketMode::Plain);
+        expectSame(plainFeed, plainOff, std::string(isaName(isa)) + " plain feed");
         const Result stream = render(SceneId::Hero, cam, isa, true);
         EXPECT_TRUE(sameBytes(plainFeed.fb.rgba8, stream.fb.rgba8)) << isaName(isa) << ": plain against stream feed";
         const Result relaxedOn = render(SceneId::Hero, cam, isa, true, 1, 32, PacketMode::Stream, MarchMode::Relaxed);
         const Result relaxedOff = render(SceneId::Hero, cam, isa, false, 1, 32, PacketMode::Stream, MarchMode::Relaxed);
-        EXPECT_EQ(relaxedOn.st.partsEvaluated + relaxedOn.st.partsSkipped, 0u) << isaName(isa);
+        EXPECT_EQ(relaxedOn.st.partsEvaluated + relaxedOn.st.partsSkipped,
+                  3u * (packetSamples(relaxedOn.st, StageNormal) + packetSamples(relaxedOn.st, StageAO)))
+            << isaName(isa);
         expectSame(relaxedOn, relaxedOff, std::string(isaName(isa)) + " relaxed");
     }
     const Result oracle = render(SceneId::Hero, cam, Isa::Scalar, true);
     EXPECT_EQ(oracle.st.partsEvaluated + oracle.st.partsSkipped, 0u);
+}
+
+// Central differences take 6 normal samples at other offsets: the same bytes too.
+TEST(SkipParts, BitIdenticalWithCentralNormals) {
+    for (Isa isa : packetIsas())
+        for (SceneId id : {SceneId::Hero, SceneId::Rings}) {
+            RenderSettings s;
+            s.width = 96;
+            s.height = 54;
+            s.normals = NormalMethod::Central;
+            RenderOptions o;
+            o.isaAuto = false;
+            o.isa = isa;
+            o.threads = 1;
+            Result on{Framebuffer(s.width, s.height, true), {}}, off{Framebuffer(s.width, s.height, true), {}};
+            on.st = renderBuiltin(id, defaultCamera(id), s, on.fb.target(), o);
+            s.skipParts = false;
+            off.st = renderBuiltin(id, defaultCamera(id), s, off.fb.target(), o);
+            expectSame(on, off, std::string(isaName(isa)) + " " + sceneName(id) + " central normals");
+            EXPECT_GT(on.st.partsSkipped, 0u);
+        }
 }

@@ -84,12 +84,13 @@ struct RenderSettings {
     // (docs/bounds.md). Off by default: cells are built on first use, which
     // costs a one-frame render more than the later frames gain.
     bool pruneTapes = false;
-    // Skipped parts (stream packets, plain march, scenes that list parts:
-    // the built-in hero and rings): a part of the scene's union that a
-    // Lipschitz bound from the lane's last evaluation of it proves is farther
-    // than the union's result on every lane of the packet is not evaluated.
-    // The distances, and so the image and every count, are bit-identical
-    // either way (docs/bounds.md).
+    // Skipped parts (packets, scenes that list parts: the built-in hero and
+    // rings): a part of the scene's union that a Lipschitz bound from the
+    // lane's last evaluation of it proves is farther than the union's result
+    // on every lane of the packet is not evaluated, in the primary march
+    // (stream packets, plain march) and in the hits' normals and AO. The
+    // distances, and so the image and every count, are bit-identical either
+    // way (docs/bounds.md).
     bool skipParts = true;
 
     // ambient occlusion (docs/renderer.md section 7)

@@ -80,9 +80,10 @@ struct RenderStats {
     uint64_t raySamples = 0;     // camera rays (pixels * aa * aa)
     uint64_t primarySteps = 0;
     StageStats stage[StageCount];
-    // The primary march's skippable parts (RenderSettings::skipParts): packet
-    // evaluations of a part made, and left out by the gate (both 0 for a scene
-    // without parts, the scalar renderer, or the setting off).
+    // Skippable parts (RenderSettings::skipParts): packet evaluations of a
+    // part made, and left out by the gate, in the primary march, normals and
+    // AO (both 0 for a scene without parts, the scalar renderer, or the
+    // setting off).
     uint64_t partsEvaluated = 0, partsSkipped = 0;
     double seconds = 0;          // wall time of the render call
     Isa isa = Isa::Scalar;

@@ -35,47 +35,77 @@ SDFMARCH_INLINE Vec3<T> normalizeOrUp(const Vec3<T>& n) {
     return {select(zero, T(0.0f), n.x * inv), select(zero, T(1.0f), n.y * inv), select(zero, T(0.0f), n.z * inv)};
 }
 
-// Tetrahedron normal: 4 field samples.
-template <class Scene, class T>
-SDFMARCH_INLINE Vec3<T> calcNormal(const Scene& scene, const Vec3<T>& p, float normalEps) {
+// The hit stages' field samples as f(q, s): s is a path length with |s - s'|
+// at least the distance between the samples q and q' of one hit's normal and
+// AO (a packet's part gate reads it, docs/bounds.md); SceneField ignores it.
+template <class Scene>
+struct SceneField {
+    const Scene& scene;
+    template <class T>
+    SDFMARCH_INLINE T operator()(const Vec3<T>& q, float) const {
+        return fieldDistance(scene, q);
+    }
+};
+
+// Tetrahedron normal: 4 field samples (2.83 e apart).
+template <class Field, class T>
+SDFMARCH_INLINE Vec3<T> calcNormalOf(Field&& f, const Vec3<T>& p, float normalEps) {
     const float e = 0.5773f * normalEps;
-    T d0 = fieldDistance(scene, p + Vec3<T>(Float3{e, -e, -e}));
-    T d1 = fieldDistance(scene, p + Vec3<T>(Float3{-e, -e, e}));
-    T d2 = fieldDistance(scene, p + Vec3<T>(Float3{-e, e, -e}));
-    T d3 = fieldDistance(scene, p + Vec3<T>(Float3{e, e, e}));
+    T d0 = f(p + Vec3<T>(Float3{e, -e, -e}), 0.0f);
+    T d1 = f(p + Vec3<T>(Float3{-e, -e, e}), 3.0f * e);
+    T d2 = f(p + Vec3<T>(Float3{-e, e, -e}), 6.0f * e);
+    T d3 = f(p + Vec3<T>(Float3{e, e, e}), 9.0f * e);
     Vec3<T> n(d0 - d1 - d2 + d3, -d0 - d1 + d2 + d3, -d0 + d1 - d2 + d3);
     return normalizeOrUp(n);
 }
+template <class Scene, class T>
+SDFMARCH_INLINE Vec3<T> calcNormal(const Scene& scene, const Vec3<T>& p, float normalEps) {
+    return calcNormalOf(SceneField<Scene>{scene}, p, normalEps);
+}
 
-// Central differences: 6 field samples.
+// Central differences: 6 field samples (at most 2 h apart).
+template <class Field, class T>
+SDFMARCH_INLINE Vec3<T> calcNormalCentralOf(Field&& f, const Vec3<T>& p, float h) {
+    const T xp = f(p + Vec3<T>(Float3{h, 0, 0}), 0.0f), xm = f(p - Vec3<T>(Float3{h, 0, 0}), 2.0f * h);
+    const T yp = f(p + Vec3<T>(Float3{0, h, 0}), 4.0f * h), ym = f(p - Vec3<T>(Float3{0, h, 0}), 6.0f * h);
+    const T zp = f(p + Vec3<T>(Float3{0, 0, h}), 8.0f * h), zm = f(p - Vec3<T>(Float3{0, 0, h}), 10.0f * h);
+    return normalizeOrUp(Vec3<T>(xp - xm, yp - ym, zp - zm));
+}
 template <class Scene, class T>
 SDFMARCH_INLINE Vec3<T> calcNormalCentral(const Scene& scene, const Vec3<T>& p, float h) {
-    T dx = fieldDistance(scene, p + Vec3<T>(Float3{h, 0, 0})) - fieldDistance(scene, p - Vec3<T>(Float3{h, 0, 0}));
-    T dy = fieldDistance(scene, p + Vec3<T>(Float3{0, h, 0})) - fieldDistance(scene, p - Vec3<T>(Float3{0, h, 0}));
-    T dz = fieldDistance(scene, p + Vec3<T>(Float3{0, 0, h})) - fieldDistance(scene, p - Vec3<T>(Float3{0, 0, h}));
-    return normalizeOrUp(Vec3<T>(dx, dy, dz));
+    return calcNormalCentralOf(SceneField<Scene>{scene}, p, h);
 }
 
 inline int normalSamples(const detail::FrameContext& ctx) { return ctx.s.normals == NormalMethod::Central ? 6 : 4; }
 
+template <class Field, class T>
+SDFMARCH_INLINE Vec3<T> surfaceNormalOf(Field&& f, const detail::FrameContext& ctx, const Vec3<T>& p) {
+    return ctx.s.normals == NormalMethod::Central ? calcNormalCentralOf(f, p, ctx.s.normalEps)
+                                                  : calcNormalOf(f, p, ctx.s.normalEps);
+}
 template <class Scene, class T>
 SDFMARCH_INLINE Vec3<T> surfaceNormal(const Scene& scene, const detail::FrameContext& ctx, const Vec3<T>& p) {
-    return ctx.s.normals == NormalMethod::Central ? calcNormalCentral(scene, p, ctx.s.normalEps)
-                                                  : calcNormal(scene, p, ctx.s.normalEps);
+    return surfaceNormalOf(SceneField<Scene>{scene}, ctx, p);
 }
 
 // Ambient occlusion: the shortfall of the field against the distance walked
-// along the normal, over aoSamples steps (docs/renderer.md section 7).
-template <class Scene, class T>
-SDFMARCH_INLINE T calcAO(const Scene& scene, const detail::FrameContext& ctx, const Vec3<T>& p, const Vec3<T>& n) {
+// along the normal, over aoSamples steps (docs/renderer.md section 7). Its
+// path lengths start at s0, past the normal's samples (12 normalEps covers both methods).
+template <class Field, class T>
+SDFMARCH_INLINE T calcAOOf(Field&& f, const detail::FrameContext& ctx, const Vec3<T>& p, const Vec3<T>& n) {
+    const float s0 = 12.0f * ctx.s.normalEps;
     T occ(0.0f);
     float sca = 1.0f;
     for (int i = 0; i < ctx.s.aoSamples; ++i) {
         float h = ctx.s.aoStart + ctx.aoStep * float(i);
-        occ += (T(h) - fieldDistance(scene, p + n * T(h))) * T(sca);
+        occ += (T(h) - f(p + n * T(h), s0 + h)) * T(sca);
         sca *= ctx.s.aoFalloff;
     }
     return clamp01(T(1.0f) - T(ctx.s.aoStrength) * occ);
+}
+template <class Scene, class T>
+SDFMARCH_INLINE T calcAO(const Scene& scene, const detail::FrameContext& ctx, const Vec3<T>& p, const Vec3<T>& n) {
+    return calcAOOf(SceneField<Scene>{scene}, ctx, p, n);
 }
 
 // Lighting of a hit (docs/renderer.md section 8.2), before fog and gamma. `alb` is the albedo in use.

@@ -3,6 +3,8 @@
 // both ways of feeding packets (plain_packets.hpp, stream_packets.hpp).
 #include <cstdint>
 #include <limits>
+#include <type_traits>
+#include <utility>
 
 #include "sdfmarch/detail/lane_ops.hpp"  // xsimd first, as the kernels expect batches
 #include "sdfmarch/detail/kernels.hpp"
@@ -53,6 +55,10 @@ struct PacketKernel {
         PartBounds& pb;
         const B t, far;  // far: t * grow + margin
         const M active;
+        // grow: |rd| != 1 and the rounding of t; kErr: a part's float error
+        // allowed at a point q, kErr (1 + |q|_1), twice over (docs/bounds.md).
+        static constexpr float kGrow = 1.0f + 1.0f / 4096.0f;
+        static constexpr float kErr = 1.0f / 16384.0f;
         SDFMARCH_INLINE PartGate(PartBounds& bounds, const B& rayT, const B& farT, const M& live)
             : pb(bounds), t(rayT), far(farT), active(live) {}
         template <class Part>
@@ -67,6 +73,14 @@ struct PacketKernel {
             return v;
         }
     };
+
+    // Whether the scene also writes its distance alone through the gate.
+    template <class S, class = void>
+    struct HasDistGated : std::false_type {};
+    template <class S>
+    struct HasDistGated<S, std::void_t<decltype(std::declval<const S&>().distGated(std::declval<const Vec3<B>&>(),
+                                                                                  std::declval<PartGate&>()))>>
+        : std::true_type {};
 
     // State of the primary march of W lanes.
     struct MarchLanes {
@@ -90,14 +104,12 @@ struct PacketKernel {
         bool relaxed;
     };
     MarchConsts marchConsts() const {
-        // A sample point p = ro + rd t has |p|_1 <= |ro|_1 + 1.8 t; the slack
-        // allowed is 2^-14 (1 + |p|_1) twice (at the evaluation and now):
-        // thousands of ulps of the points' size (docs/bounds.md).
-        const float e = 1.0f / 16384.0f;
+        // A sample point p = ro + rd t has |p|_1 <= |ro|_1 + 1.8 t, so twice
+        // kErr (1 + |p|_1) is within the margin plus the growth of t.
         const Float3& ro = ctx.cam.ro;
         const float roSize = std::fabs(ro.x) + std::fabs(ro.y) + std::fabs(ro.z);
         return {B(ctx.s.surfEps), B(ctx.s.tmax), B(float(ctx.s.maxSteps)), B(ctx.s.relaxRecover), B(ctx.s.relaxOmega),
-                B(1.0f + 4.0f * e), B(2.0f * e * (1.0f + roSize)), ctx.s.march == MarchMode::Relaxed};
+                B(PartGate::kGrow), B(2.0f * PartGate::kErr * (1.0f + roSize)), ctx.s.march == MarchMode::Relaxed};
     }
     // The gate is for the plain march of scenes with parts (the relaxed march can step back).
     bool skipParts() const { return NP > 0 && ctx.s.skipParts && ctx.s.march == MarchMode::Plain; }
@@ -208,16 +220,35 @@ struct PacketKernel {
     // Normal, albedo and ambient occlusion at hit points p (lanes of `hit`).
     SDFMARCH_INLINE void surface(const Vec3<B>& p, const B& id, Vec3<B>& n, Vec3<B>& alb, B& ao) const {
         const RenderSettings& s = ctx.s;
+        // With parts to skip, the hit's normal and AO samples pass the gate
+        // too, with one state per hit: kernels.hpp's path length s bounds how
+        // far apart two of them are, as t does along a ray. The samples lie
+        // within 1 of p, so |q|_1 <= |p|_1 + 1.
+        PartBounds pb;
+        pb.forget(M(true));
+        const B margin = B(2.0f * PartGate::kErr) * (B(2.0f) + abs(p.x) + abs(p.y) + abs(p.z));
+        auto gated = [&](const Vec3<B>& q, float sp) SDFMARCH_LAMBDA_INLINE {
+            if constexpr (NP > 0) {
+                PartGate gate(pb, B(sp), B(sp * PartGate::kGrow) + margin, M(true));
+                if constexpr (HasDistGated<Scene>::value) return scene.distGated(q, gate);
+                else return scene.mapGated(q, gate).d;  // a scene of its own may give mapGated alone
+            } else {
+                return fieldDistance(scene, q);
+            }
+        };
+        const bool skip = NP > 0 && ctx.s.skipParts;
         if (ctx.needNormal) {
-            n = surfaceNormal(scene, ctx, p);
+            n = skip ? surfaceNormalOf(gated, ctx, p) : surfaceNormal(scene, ctx, p);
             stats.stage[StageNormal].laneSlots += uint64_t(W) * uint64_t(normalSamples(ctx));
         }
         alb = s.stages.materials ? scene.albedoAt(p, id) : Vec3<B>(s.stages.lit() ? s.unlitAlbedo : Float3{1, 1, 1});
         ao = B(1.0f);
         if (ctx.needAO) {
-            ao = calcAO(scene, ctx, p, n);
+            ao = skip ? calcAOOf(gated, ctx, p, n) : calcAO(scene, ctx, p, n);
             stats.stage[StageAO].laneSlots += uint64_t(W) * uint64_t(s.aoSamples);
         }
+        stats.partsEvaluated += pb.evaluated;
+        stats.partsSkipped += pb.skipped;
     }
 
     SDFMARCH_INLINE Vec3<B> hitColor(const Vec3<B>& n, const Vec3<B>& rd, const Vec3<B>& alb, const B& sha, const B& ao, const B& t,
