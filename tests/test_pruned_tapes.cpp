@@ -16,18 +16,15 @@
 #include "sdfmarch/scene_file.hpp"
 #include "sdfmarch/sdfmarch.hpp"
 
+#include "render_support.hpp"
+
 using namespace sdfmarch;
+using rnd::packetIsas;
+using rnd::options;
 
 namespace {
 
 const std::string kScenes = std::string(SDFMARCH_SOURCE_DIR) + "/scenes/";
-
-std::vector<Isa> packetIsas() {
-    std::vector<Isa> v;
-    for (Isa isa : {Isa::SSE4, Isa::AVX2, Isa::AVX512})
-        if (cpuHasIsa(isa)) v.push_back(isa);
-    return v;
-}
 
 // A generated scene of every combination (sharp and smooth, nested), point
 // modifier and primitive, with several materials, well over the pruning
@@ -132,15 +129,6 @@ Samples sample(const LoadedScene& s, Isa isa, const std::vector<float>& x, const
 }
 bool sameBits(const std::vector<float>& a, const std::vector<float>& b) {
     return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(float)) == 0;
-}
-
-RenderOptions options(Isa isa, int threads = 1, int tileSize = 32) {
-    RenderOptions o;
-    o.isaAuto = false;
-    o.isa = isa;
-    o.threads = threads;
-    o.tileSize = tileSize;
-    return o;
 }
 
 void expectSameStats(const RenderStats& a, const RenderStats& b, const std::string& what) {

@@ -6,7 +6,6 @@
 // setting the CLI takes.
 #include <gtest/gtest.h>
 
-#include <cstring>
 #include <iostream>
 #include <string>
 #include <vector>
@@ -14,14 +13,12 @@
 #include "sdfmarch/sdfmarch.hpp"
 #include "sdfmarch/scene_file.hpp"
 
+#include "render_support.hpp"
+
 using namespace sdfmarch;
+using rnd::sameBytes;
 
 namespace {
-
-template <class T>
-bool sameBytes(const std::vector<T>& a, const std::vector<T>& b) {
-    return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0);
-}
 
 struct Result {
     Framebuffer fb;

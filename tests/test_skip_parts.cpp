@@ -1,28 +1,28 @@
 // Skipped parts (RenderSettings::skipParts; PartGate in packet_kernel.hpp):
 // the primary march and the hits' normals and AO leave out a scene part that
-// a Lipschitz bound proves is farther than the union's result on every lane. The images, every AOV and
-// every count are byte for byte those of the march that evaluates every part,
+// a Lipschitz bound proves is farther than the union's result on every lane.
+// The images, every AOV and every count are byte for byte those of the march
+// that evaluates every part,
 // on every ISA the CPU runs, for the scenes with parts (hero, rings) and the
 // one without (grid), from several cameras, with threads and tiles; the gate
 // really skips (the stats count it), and only where it may: a scene with
 // parts, the setting on, the primary march only in the stream feed's plain march.
 #include <gtest/gtest.h>
 
-#include <cstring>
 #include <iostream>
 #include <string>
 #include <vector>
 
 #include "sdfmarch/sdfmarch.hpp"
 
+#include "render_support.hpp"
+
 using namespace sdfmarch;
+using rnd::sameBytes;
+using rnd::options;
+using rnd::packetIsas;
 
 namespace {
-
-template <class T>
-bool sameBytes(const std::vector<T>& a, const std::vector<T>& b) {
-    return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0);
-}
 
 struct Result {
     Framebuffer fb;
@@ -36,22 +36,11 @@ Result render(SceneId id, const Camera& cam, Isa isa, bool skip, int threads = 1
     s.height = h;
     s.skipParts = skip;
     s.march = march;
-    RenderOptions o;
-    o.isaAuto = false;
-    o.isa = isa;
-    o.threads = threads;
-    o.tileSize = tile;
+    RenderOptions o = options(isa, threads, tile);
     o.packets = feed;
     Result r{Framebuffer(w, h, true), {}};
     r.st = renderBuiltin(id, cam, s, r.fb.target(), o);
     return r;
-}
-
-std::vector<Isa> packetIsas() {
-    std::vector<Isa> v;
-    for (Isa isa : {Isa::SSE4, Isa::AVX2, Isa::AVX512})
-        if (cpuHasIsa(isa)) v.push_back(isa);
-    return v;
 }
 
 // Byte for byte the same pixels, AOVs and counts.
@@ -191,10 +180,7 @@ TEST(SkipParts, BitIdenticalWithCentralNormals) {
             s.width = 96;
             s.height = 54;
             s.normals = NormalMethod::Central;
-            RenderOptions o;
-            o.isaAuto = false;
-            o.isa = isa;
-            o.threads = 1;
+            const RenderOptions o = options(isa);
             Result on{Framebuffer(s.width, s.height, true), {}}, off{Framebuffer(s.width, s.height, true), {}};
             on.st = renderBuiltin(id, defaultCamera(id), s, on.fb.target(), o);
             s.skipParts = false;

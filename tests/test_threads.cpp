@@ -15,7 +15,10 @@
 
 #include "sdfmarch/sdfmarch.hpp"
 
+#include "render_support.hpp"
+
 using namespace sdfmarch;
+using rnd::sameBytes;
 
 namespace {
 
@@ -36,11 +39,6 @@ RenderSettings frame(int w = 97, int h = 61, int aa = 2) {
     s.height = h;
     s.aa = aa;
     return s;
-}
-
-template <class T>
-bool sameBytes(const std::vector<T>& a, const std::vector<T>& b) {
-    return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0);
 }
 
 // Names the first buffer that differs, or returns "" when all are byte-identical.

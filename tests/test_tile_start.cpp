@@ -14,18 +14,13 @@
 
 #include "sdfmarch/sdfmarch.hpp"
 
+#include "render_support.hpp"
+
 using namespace sdfmarch;
+using rnd::packetIsas;
+using rnd::options;
 
 namespace {
-
-RenderOptions options(Isa isa, int threads = 1, int tileSize = 32) {
-    RenderOptions o;
-    o.isaAuto = false;
-    o.isa = isa;
-    o.threads = threads;
-    o.tileSize = tileSize;
-    return o;
-}
 
 RenderSettings settings(int w, int h, bool tileStart) {
     RenderSettings s;
@@ -33,13 +28,6 @@ RenderSettings settings(int w, int h, bool tileStart) {
     s.height = h;
     s.tileStart = tileStart;
     return s;
-}
-
-std::vector<Isa> packetIsas() {
-    std::vector<Isa> v;
-    for (Isa isa : {Isa::SSE4, Isa::AVX2, Isa::AVX512})
-        if (cpuHasIsa(isa)) v.push_back(isa);
-    return v;
 }
 
 }  // namespace
