@@ -47,10 +47,10 @@ struct HasDist<Scene, T, std::void_t<decltype(std::declval<const Scene&>().dist(
 // soFar being the union of what came before it, and write map as mapGated
 // with EveryPart, which evaluates every part (the scalar renderer, bounds, and
 // packets with the setting off); the built-in scenes write dist the same way
-// (a distGated). A part must be an exact
-// distance or a bound (1-Lipschitz: it changes no faster than the point
-// moves), so that the packet march's gate may skip it (give +inf) where that
-// proves it is farther than the union's result on every lane.
+// (a distGated). A part must be an exact distance or a bound (1-Lipschitz: it
+// changes no faster than the point moves), so that the packet march's gate
+// may skip it (give +inf) where that proves it is farther than the union's
+// result on every lane.
 struct EveryPart {
     template <class T, class Part>
     SDFMARCH_SDF_INLINE T operator()(int, const T&, Part&& part) const {
@@ -87,6 +87,21 @@ SDFMARCH_INLINE T fieldDistance(const Scene& scene, const Vec3<T>& p) {
     } else {
         return scene.map(p).d;
     }
+}
+
+// The distance alone through a gate (skippable parts): the scene's distGated
+// when it has one, else mapGated(p, gate).d (a scene of its own may give mapGated alone).
+template <class Scene, class T, class Gate, class = void>
+struct HasDistGated : std::false_type {};
+template <class Scene, class T, class Gate>
+struct HasDistGated<Scene, T, Gate,
+                    std::void_t<decltype(std::declval<const Scene&>().distGated(std::declval<const Vec3<T>&>(),
+                                                                                std::declval<Gate&>()))>>
+    : std::true_type {};
+template <class Scene, class T, class Gate>
+SDFMARCH_INLINE T gatedDistance(const Scene& scene, const Vec3<T>& p, Gate& gate) {
+    if constexpr (HasDistGated<Scene, T, Gate>::value) return scene.distGated(p, gate);
+    else return scene.mapGated(p, gate).d;
 }
 
 // scene.map(p) and scene.albedoAt(p, id), the scalar renderer's float through ScalarLane.

@@ -3,8 +3,6 @@
 // both ways of feeding packets (plain_packets.hpp, stream_packets.hpp).
 #include <cstdint>
 #include <limits>
-#include <type_traits>
-#include <utility>
 
 #include "sdfmarch/detail/lane_ops.hpp"  // xsimd first, as the kernels expect batches
 #include "sdfmarch/detail/kernels.hpp"
@@ -74,14 +72,6 @@ struct PacketKernel {
         }
     };
 
-    // Whether the scene also writes its distance alone through the gate.
-    template <class S, class = void>
-    struct HasDistGated : std::false_type {};
-    template <class S>
-    struct HasDistGated<S, std::void_t<decltype(std::declval<const S&>().distGated(std::declval<const Vec3<B>&>(),
-                                                                                  std::declval<PartGate&>()))>>
-        : std::true_type {};
-
     // State of the primary march of W lanes.
     struct MarchLanes {
         B t, steps, prevD, stepLen, omega;
@@ -111,7 +101,7 @@ struct PacketKernel {
         return {B(ctx.s.surfEps), B(ctx.s.tmax), B(float(ctx.s.maxSteps)), B(ctx.s.relaxRecover), B(ctx.s.relaxOmega),
                 B(PartGate::kGrow), B(2.0f * PartGate::kErr * (1.0f + roSize)), ctx.s.march == MarchMode::Relaxed};
     }
-    // The gate is for the plain march of scenes with parts (the relaxed march can step back).
+    // The march's gate is for the plain march of scenes with parts (the relaxed march can step back).
     bool skipParts() const { return NP > 0 && ctx.s.skipParts && ctx.s.march == MarchMode::Plain; }
 
     // One sphere-tracing step on the active lanes (plain, or relaxed as in
@@ -220,35 +210,37 @@ struct PacketKernel {
     // Normal, albedo and ambient occlusion at hit points p (lanes of `hit`).
     SDFMARCH_INLINE void surface(const Vec3<B>& p, const B& id, Vec3<B>& n, Vec3<B>& alb, B& ao) const {
         const RenderSettings& s = ctx.s;
-        // With parts to skip, the hit's normal and AO samples pass the gate
-        // too, with one state per hit: kernels.hpp's path length s bounds how
-        // far apart two of them are, as t does along a ray. The samples lie
-        // within 1 of p, so |q|_1 <= |p|_1 + 1.
-        PartBounds pb;
-        pb.forget(M(true));
-        const B margin = B(2.0f * PartGate::kErr) * (B(2.0f) + abs(p.x) + abs(p.y) + abs(p.z));
-        auto gated = [&](const Vec3<B>& q, float sp) SDFMARCH_LAMBDA_INLINE {
-            if constexpr (NP > 0) {
-                PartGate gate(pb, B(sp), B(sp * PartGate::kGrow) + margin, M(true));
-                if constexpr (HasDistGated<Scene>::value) return scene.distGated(q, gate);
-                else return scene.mapGated(q, gate).d;  // a scene of its own may give mapGated alone
-            } else {
-                return fieldDistance(scene, q);
+        auto stages = [&](auto&& field) SDFMARCH_LAMBDA_INLINE {
+            if (ctx.needNormal) {
+                n = surfaceNormalOf(field, ctx, p);
+                stats.stage[StageNormal].laneSlots += uint64_t(W) * uint64_t(normalSamples(ctx));
+            }
+            alb = s.stages.materials ? scene.albedoAt(p, id) : Vec3<B>(s.stages.lit() ? s.unlitAlbedo : Float3{1, 1, 1});
+            ao = B(1.0f);
+            if (ctx.needAO) {
+                ao = calcAOOf(field, ctx, p, n);
+                stats.stage[StageAO].laneSlots += uint64_t(W) * uint64_t(s.aoSamples);
             }
         };
-        const bool skip = NP > 0 && ctx.s.skipParts;
-        if (ctx.needNormal) {
-            n = skip ? surfaceNormalOf(gated, ctx, p) : surfaceNormal(scene, ctx, p);
-            stats.stage[StageNormal].laneSlots += uint64_t(W) * uint64_t(normalSamples(ctx));
+        if constexpr (NP > 0) {
+            // With parts to skip, the hit's normal and AO samples pass the gate
+            // too, with one state per hit: kernels.hpp's path length s bounds
+            // how far apart two of them are, as t does along a ray. The samples
+            // lie within 1 of p, so |q|_1 <= |p|_1 + 1.
+            if (s.skipParts) {
+                PartBounds pb;
+                pb.forget(M(true));
+                const B margin = B(2.0f * PartGate::kErr) * (B(2.0f) + abs(p.x) + abs(p.y) + abs(p.z));
+                stages([&](const Vec3<B>& q, float sp) SDFMARCH_LAMBDA_INLINE {
+                    PartGate gate(pb, B(sp), B(sp * PartGate::kGrow) + margin, M(true));
+                    return gatedDistance(scene, q, gate);
+                });
+                stats.partsEvaluated += pb.evaluated;
+                stats.partsSkipped += pb.skipped;
+                return;
+            }
         }
-        alb = s.stages.materials ? scene.albedoAt(p, id) : Vec3<B>(s.stages.lit() ? s.unlitAlbedo : Float3{1, 1, 1});
-        ao = B(1.0f);
-        if (ctx.needAO) {
-            ao = skip ? calcAOOf(gated, ctx, p, n) : calcAO(scene, ctx, p, n);
-            stats.stage[StageAO].laneSlots += uint64_t(W) * uint64_t(s.aoSamples);
-        }
-        stats.partsEvaluated += pb.evaluated;
-        stats.partsSkipped += pb.skipped;
+        stages(SceneField<Scene>{scene});
     }
 
     SDFMARCH_INLINE Vec3<B> hitColor(const Vec3<B>& n, const Vec3<B>& rd, const Vec3<B>& alb, const B& sha, const B& ao, const B& t,

@@ -352,9 +352,12 @@ struct StreamPackets : PacketKernel<Scene, Arch> {
         Hits h;
         Q::allocate(blocks * W * ctx.s.aa * ctx.s.aa, r, h);
         generate(tile, r);
+        // (the gated copy of the march is compiled only for scenes with parts)
         if (ctx.s.march == MarchMode::Relaxed) marchStream<true, false>(r);
-        else if (this->skipParts()) marchStream<false, true>(r);
-        else marchStream<false, false>(r);
+        else if constexpr (K::NP > 0) {
+            if (this->skipParts()) marchStream<false, true>(r);
+            else marchStream<false, false>(r);
+        } else marchStream<false, false>(r);
         Q::gatherHits(r, h);
         if (h.n) {
             surfaceStream(h);
