@@ -596,6 +596,47 @@ void BM_SettingAB(benchmark::State& st, RenderCase rc, std::string setting, std:
     st.counters["b_samples_px"] = lb.totalSamples() / double(lb.pixels);
 }
 
+// The shadow exit's cells kept from frame to frame (shadow_exit.hpp) against
+// worked out afresh: each iteration renders a frame with another light
+// (untimed; it empties every thread's cells), then the frame twice: the first
+// bounds its cells anew (B), the second finds them kept (A, the steady state).
+void BM_ExitCellsAB(benchmark::State& st, RenderCase rc) {
+    std::vector<double> ratio, ta, tb;
+    bool same = false;
+    try {
+        Frame a(rc), other(rc);
+        other.s.lightDir = {0.3f, 0.9f, -0.2f};
+        std::vector<uint8_t> fresh;
+        a.render();
+        for (auto _ : st) {
+            other.render();
+            const Clock::time_point t0 = Clock::now();
+            a.render();
+            const Clock::time_point t1 = Clock::now();
+            fresh = a.rgba;
+            a.render();
+            const Clock::time_point t2 = Clock::now();
+            const double db = seconds(t0, t1), da = seconds(t1, t2);
+            st.SetIterationTime(da);
+            ta.push_back(da);
+            tb.push_back(db);
+            ratio.push_back(db / da);
+        }
+        same = fresh == a.rgba;
+    } catch (const std::exception& e) {
+        fail(st, "ab " + rc.name() + " exit-cells: " + e.what());
+        return;
+    }
+    auto median = [](std::vector<double> v) {
+        std::sort(v.begin(), v.end());
+        return v.empty() ? 0.0 : v[v.size() / 2];
+    };
+    st.counters["b_over_a"] = median(ratio);
+    st.counters["a_ms"] = median(ta) * 1e3;
+    st.counters["b_ms"] = median(tb) * 1e3;
+    st.counters["same_bytes"] = same ? 1 : 0;
+}
+
 // The first frame of the process, alone (run first, one iteration, one
 // repetition): thread pool start, scratch and framebuffer first touch, the
 // per-thread exit tables and queues allocated. The steady state is the
@@ -736,6 +777,9 @@ void registerAll() {
         if (n > cores) continue;
         for (const char* sv : {"skip-parts", "shadow-early-exit", "tile-start"})
             addAB({SceneId::Hero, "everything", bestIsa(), big, n}, sv, std::string(sv) == "tile-start" ? "on" : "off");
+        const RenderCase rc{SceneId::Hero, "everything", bestIsa(), big, n};
+        const std::string name = "ab/" + rc.name().substr(std::string("render/").size()) + "/exit-cells:fresh";
+        benchmark::RegisterBenchmark(name.c_str(), BM_ExitCellsAB, rc)->UseManualTime()->Unit(benchmark::kMillisecond);
     }
 
     // The shadow early exit off (A/B against the default rows above, which

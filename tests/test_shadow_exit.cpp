@@ -143,3 +143,60 @@ TEST(ShadowEarlyExit, SceneFilesBitIdentical) {
         }
     }
 }
+
+// The exit's cells outlive a frame (shadow_exit.hpp, FrameCells::Key): a
+// thread keeps its rows while the scene object promises the same field and
+// the light and shadow settings are the same. A sequence of frames of one
+// loaded scene (moving camera, the light changing back and forth, hard and
+// soft) must give, frame by frame, the bytes and the per-pixel shadow sample
+// counts of the same frame rendered on a scene loaded anew (another field key,
+// so every row is worked out afresh).
+TEST(ShadowEarlyExit, RowsKeptAcrossFramesChangeNothing) {
+    const std::string dir = std::string(SDFMARCH_SOURCE_DIR) + "/scenes/";
+    struct Frame {
+        float dx;  // the camera moved sideways
+        Float3 light;
+        ShadowMode mode;
+    };
+    const Float3 l0 = RenderSettings().lightDir, l1{0.3f, 0.9f, -0.2f};
+    const Frame frames[] = {{0.0f, l0, ShadowMode::Soft},  {0.2f, l0, ShadowMode::Soft}, {0.4f, l1, ShadowMode::Soft},
+                            {0.4f, l0, ShadowMode::Soft},  {0.6f, l0, ShadowMode::Hard}, {0.6f, l0, ShadowMode::Soft},
+                            {-0.3f, l0, ShadowMode::Soft}};
+    for (const char* file : {"hero.json", "snowman.json"}) {
+        for (Isa isa : {Isa::SSE4, Isa::AVX2, Isa::AVX512}) {
+            if (!cpuHasIsa(isa)) continue;
+            RenderOptions o;
+            o.isaAuto = false;
+            o.isa = isa;
+            o.threads = 2;
+            auto renderFrame = [&](const LoadedScene& scene, const Frame& f, Framebuffer& fb) {
+                RenderSettings s;
+                scene.applySettings(s);
+                s.width = 96;
+                s.height = 64;
+                s.lightDir = f.light;
+                s.stages.shadows = f.mode;
+                Camera cam = scene.camera();
+                cam.ro.x += f.dx;
+                return render(scene, cam, s, fb.target(), o);
+            };
+            const LoadedScene kept = LoadedScene::fromFile(dir + file);
+            std::vector<Framebuffer> seq;
+            std::vector<RenderStats> seqStats;
+            for (const Frame& f : frames) {
+                seq.emplace_back(96, 64, true);
+                seqStats.push_back(renderFrame(kept, f, seq.back()));
+            }
+            for (std::size_t i = 0; i < seq.size(); ++i) {
+                const LoadedScene fresh = LoadedScene::fromFile(dir + file);
+                Framebuffer fb(96, 64, true);
+                const RenderStats st = renderFrame(fresh, frames[i], fb);
+                const std::string what = std::string(file) + " " + isaName(isa) + " frame " + std::to_string(i);
+                ASSERT_TRUE(sameBytes(seq[i].rgba8, fb.rgba8)) << what;
+                ASSERT_TRUE(sameBytes(seq[i].shadow, fb.shadow)) << what;
+                ASSERT_TRUE(seq[i].samples[StageShadow] == fb.samples[StageShadow]) << what << ": per-pixel shadow samples";
+                ASSERT_EQ(seqStats[i].stage[StageShadow].samples, st.stage[StageShadow].samples) << what;
+            }
+        }
+    }
+}

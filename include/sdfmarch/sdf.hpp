@@ -1,6 +1,9 @@
 #pragma once
 // Signed distance vocabulary (docs/renderer.md section 2; the whole list: docs/sdf-vocabulary.md),
 // one template for every lane type.
+#include <cstdint>
+#include <type_traits>
+
 #include "sdfmarch/interval.hpp"
 #include "sdfmarch/transform.hpp"
 #include "sdfmarch/vec3.hpp"
@@ -62,6 +65,22 @@ struct SkippablePartsOf : std::integral_constant<int, 0> {};
 template <class Scene>
 struct SkippablePartsOf<Scene, std::void_t<decltype(Scene::skippableParts)>>
     : std::integral_constant<int, Scene::skippableParts> {};
+
+// Which field a scene object is, for caches of bounds that outlive a frame
+// (the shadow exit's cells, docs/bounds.md): a scene may give
+//   uint64_t fieldKey() const;  // equal keys (of one scene type): the same field; 0: no promise
+// A scene type with no data members is one field; any other scene without a
+// fieldKey gets 0, and its bounds are worked out again every frame.
+template <class Scene, class = void>
+struct HasFieldKey : std::false_type {};
+template <class Scene>
+struct HasFieldKey<Scene, std::void_t<decltype(std::declval<const Scene&>().fieldKey())>> : std::true_type {};
+template <class Scene>
+SDFMARCH_INLINE uint64_t fieldKeyOf(const Scene& scene) {
+    if constexpr (HasFieldKey<Scene>::value) return uint64_t(scene.fieldKey());
+    else if constexpr (std::is_empty<Scene>::value) return 1;
+    else return 0;
+}
 
 // The lane type a scene is called with: ScalarLane for the scalar renderer's
 // float (see scalar_lane.hpp), the batch itself for packets.

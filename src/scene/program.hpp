@@ -117,6 +117,9 @@ struct SceneProgram {
     std::vector<TapeInstr> distTape;  // distance only
     SceneBounds bounds;
     std::size_t primitives = 0;
+    // Unique to this load (never 0, never reused): caches of derived data that
+    // outlive a frame (the shadow exit's cells) know the scene by it.
+    uint64_t serial = 0;
     // Tapes pruned to regions of space (region_tapes.cpp), for scenes whose
     // tape is long enough to gain from them; null otherwise.
     std::shared_ptr<RegionTapes> regions;

@@ -1,6 +1,7 @@
 // LoadedScene, its render entry points and the scene builder.
 #include "sdfmarch/scene_file.hpp"
 
+#include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -39,6 +40,8 @@ LoadedScene LoadedScene::fromString(const std::string& json, const std::string& 
     if (json.size() > kMaxFileBytes)
         throw SceneError(sourceName + ": the file is larger than " + std::to_string(kMaxFileBytes >> 20) + " MB");
     auto p = std::make_shared<detail::SceneProgram>();
+    static std::atomic<uint64_t> loads{0};
+    p->serial = ++loads;
     detail::loadProgram(json, sourceName, *p);
     if (p->name.empty()) p->name = stem(sourceName);
     try {

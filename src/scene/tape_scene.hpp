@@ -384,6 +384,9 @@ struct TapeScene {
     }
 #endif
 
+    // The same key, the same field (sdf.hpp, fieldKeyOf): the load's serial.
+    uint64_t fieldKey() const { return prog->serial; }
+
     // The scalar renderer calls with T = ScalarLane (scalar_lane.hpp): the tree walk.
     template <class T>
     SDFMARCH_INLINE Dist<T> map(const Vec3<T>& p) const {

@@ -100,16 +100,36 @@ inline Vec3<Interval> cellBox(const Cell& c) {
     return {Interval(float(c.ix) * s, float(c.ix + 1) * s), Interval(float(c.iy) * s, float(c.iy + 1) * s),
             Interval(float(c.iz) * s, float(c.iz + 1) * s)};
 }
-// The table of one frame on one thread, kept across the streams (tiles) the
-// thread renders: a cell's row is a function of the cell alone, so a cell seen
-// by several tiles is evaluated once. Lives in threadScratch slot 1:
+// The table of one thread, kept across the streams (tiles) the thread
+// renders, and across frames of the same field and settings (Key): a cell's
+// row is a function of the cell, the field and the light alone, so a cell seen
+// by several tiles, or again in the next frame, is evaluated once (steady
+// frames: hero 1280x720 -4%, docs/bounds.md). Lives in threadScratch slot 1:
 // header, open-addressing slots (-1: empty), cells, parents' shared counts,
 // rows (row 0: all -inf, for hits that get no exit).
 struct FrameCells {
+    // What the rows are a function of. Rows made for another frame serve
+    // this one when the scene object promises the same field (fieldKeyOf:
+    // key != 0 and the same scene type) and the light and shadow settings
+    // are the same bits: a cell's row depends on nothing else (not on the
+    // camera, which only picks the cells). Otherwise they serve their frame only.
+    struct Key {
+        uint64_t frameId;  // the frame the rows were made for (reuse within a frame)
+        uint64_t field;    // fieldKeyOf(scene); 0: none promised
+        const void* type;  // the scene type (and this ISA unit, which made the rows)
+        float lig[3], mint, tmax, k, hitEps, softStop;
+        int32_t hard, pieces;
+        bool sameField(const Key& o) const {
+            return field != 0 && field == o.field && type == o.type &&
+                   std::memcmp(lig, o.lig, sizeof(float) * 8) == 0 && hard == o.hard && pieces == o.pieces;
+        }
+    };
     struct Header {
-        uint64_t frameId;
+        Key key;
         int count, maxCells, slotsCap, pieces;
     };
+    static constexpr std::size_t kHeaderFloats = 32;
+    static_assert(sizeof(Header) <= kHeaderFloats * sizeof(float), "the header fits its floats");
     Header* h;
     int* slots;
     Cell* cells;
@@ -117,15 +137,15 @@ struct FrameCells {
     float* rows;
 
     static std::size_t floatsFor(int maxCells, int slotsCap, int pieces) {
-        return 16 + std::size_t(slotsCap) + std::size_t(maxCells) * (sizeof(Cell) / 4 + 1) +
+        return kHeaderFloats + std::size_t(slotsCap) + std::size_t(maxCells) * (sizeof(Cell) / 4 + 1) +
                (std::size_t(maxCells) + 1) * std::size_t(pieces) + 64;
     }
     void place(float* mem, int maxCells, int slotsCap, int pieces) {
         h = reinterpret_cast<Header*>(mem);
-        slots = reinterpret_cast<int*>(mem + 16);
-        cells = reinterpret_cast<Cell*>(mem + 16 + slotsCap);
-        shared = reinterpret_cast<int*>(mem + 16 + slotsCap + std::size_t(maxCells) * (sizeof(Cell) / 4));
-        rows = mem + 16 + slotsCap + std::size_t(maxCells) * (sizeof(Cell) / 4 + 1);
+        slots = reinterpret_cast<int*>(mem + kHeaderFloats);
+        cells = reinterpret_cast<Cell*>(mem + kHeaderFloats + slotsCap);
+        shared = reinterpret_cast<int*>(mem + kHeaderFloats + slotsCap + std::size_t(maxCells) * (sizeof(Cell) / 4));
+        rows = mem + kHeaderFloats + slotsCap + std::size_t(maxCells) * (sizeof(Cell) / 4 + 1);
         (void)pieces;
     }
     // The cell's row number (rows[(row + 1) * pieces ...]), inserting it when new.
@@ -147,6 +167,11 @@ struct FrameCells {
             k = (k + 1) & mask;
         }
     }
+};
+// One address per scene type and ISA unit (an inline variable of the unit's own namespace).
+template <class Scene>
+struct SceneTypeTag {
+    static inline const char tag = 0;
 };
 }  // namespace exit_detail
 
@@ -199,9 +224,10 @@ bool buildShadowExit(const Scene& scene, const FrameContext& ctx, const float* o
     if (x.pieces > ShadowExitTable::kMaxPieces) return false;
     const int P = x.pieces;
 
-    // rowOf: per stream (slot 2); the cells and their rows: per frame and
-    // thread (slot 1), reset when a new frame starts or when this stream's
-    // cells (at most 2 a hit: its cell and its parent) might not fit.
+    // rowOf: per stream (slot 2); the cells and their rows: per thread (slot
+    // 1), kept while they are rows of this field and these settings (Key),
+    // reset otherwise, or when this stream's cells (at most 2 a hit: its cell
+    // and its parent) might not fit.
     float* rowOf = detail::threadScratch(std::size_t(n) + 16, 2);
     const int wantCells = n * 2 + 16 > 8192 ? n * 2 + 16 : 8192;
     int slotsCap = 16;
@@ -209,12 +235,25 @@ bool buildShadowExit(const Scene& scene, const FrameContext& ctx, const float* o
     float* mem = detail::threadScratch(FrameCells::floatsFor(wantCells, slotsCap, P), 1);
     FrameCells fc;
     fc.h = reinterpret_cast<FrameCells::Header*>(mem);
-    const bool reuse = fc.h->frameId == ctx.frameId && fc.h->pieces == P && fc.h->count + 2 * n <= fc.h->maxCells;
+    FrameCells::Key key;
+    std::memset(&key, 0, sizeof key);
+    key.frameId = ctx.frameId;
+    key.field = fieldKeyOf(scene);
+    key.type = &SceneTypeTag<Scene>::tag;
+    key.lig[0] = ctx.lig.x, key.lig[1] = ctx.lig.y, key.lig[2] = ctx.lig.z;
+    key.mint = s.shadowMint, key.tmax = s.shadowTmax, key.k = s.shadowK;
+    key.hitEps = s.shadowHitEps, key.softStop = s.softStop;
+    key.hard = hard ? 1 : 0;
+    key.pieces = P;
+    // (A fresh scratch block is zeros: frame 0 and field 0 match nothing.)
+    const bool sameRows = fc.h->key.frameId == ctx.frameId || fc.h->key.sameField(key);
+    const bool reuse = sameRows && fc.h->pieces == P && fc.h->count + 2 * n <= fc.h->maxCells;
     if (reuse) {
         fc.place(mem, fc.h->maxCells, fc.h->slotsCap, P);
+        fc.h->key.frameId = ctx.frameId;
     } else {
         fc.place(mem, wantCells, slotsCap, P);
-        *fc.h = {ctx.frameId, 0, wantCells, slotsCap, P};
+        *fc.h = {key, 0, wantCells, slotsCap, P};
         for (int k = 0; k < slotsCap; ++k) fc.slots[k] = -1;
         for (int i = 0; i < P; ++i) fc.rows[i] = -std::numeric_limits<float>::infinity();
     }
