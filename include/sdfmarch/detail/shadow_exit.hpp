@@ -353,8 +353,24 @@ bool buildShadowExit(const Scene& scene, const FrameContext& ctx, const float* o
             for (int l = 1; l < W; ++l) std::memcpy(rowOf + e + l, rowOf + e, 4);
             continue;
         }
-        for (int l = 0; l < m; ++l)
-            if (has >> l & 1u) oneHit(e + l, l);
+        // Otherwise one look-up per distinct cell of the group (a group is
+        // mostly one or two cells, with misses and edges among them).
+        // (As floats: levels and indices are below 2^24, so exact.)
+        using I = xsimd::batch<int32_t, Arch>;
+        using F = xsimd::batch<float, Arch>;
+        const F gl = xsimd::batch_cast<float>(I::load_aligned(lvl)), gx = xsimd::batch_cast<float>(I::load_aligned(cix)),
+                gy = xsimd::batch_cast<float>(I::load_aligned(ciy)), gz = xsimd::batch_cast<float>(I::load_aligned(ciz));
+        unsigned todo = has;
+        while (todo) {
+            const int l = __builtin_ctz(todo);
+            const unsigned same = laneBits<Arch>((gl == F(float(lvl[l]))) && (gx == F(float(cix[l]))) &&
+                                                 (gy == F(float(ciy[l]))) && (gz == F(float(ciz[l])))) &
+                                  todo;
+            oneHit(e + l, l);
+            for (unsigned rest = same & ~(1u << l); rest; rest &= rest - 1u)
+                std::memcpy(rowOf + e + __builtin_ctz(rest), rowOf + e + l, 4);
+            todo &= ~same;
+        }
     }
     x.entries = entries;
     x.rowOf = rowOf;
