@@ -200,3 +200,42 @@ TEST(ShadowEarlyExit, RowsKeptAcrossFramesChangeNothing) {
         }
     }
 }
+
+// Which scene objects promise the same field (sdf.hpp's fieldKeyOf): a type
+// with no data members is one field (the built-in scenes), a type with data
+// members only through its own fieldKey(), and 0 promises nothing.
+namespace {
+struct NoState {
+    template <class T>
+    Dist<T> map(const Vec3<T>& p) const {
+        return {sdSphere(p, 1.0f), T(0.0f)};
+    }
+};
+struct WithState {
+    float radius = 1;
+    template <class T>
+    Dist<T> map(const Vec3<T>& p) const {
+        return {sdSphere(p, radius), T(0.0f)};
+    }
+};
+struct WithKey : WithState {
+    uint64_t fieldKey() const { return radius == 1.0f ? 11 : 12; }
+};
+}  // namespace
+
+TEST(ShadowEarlyExit, ScenesSayWhichFieldTheyAre) {
+    EXPECT_EQ(fieldKeyOf(NoState{}), 1u);
+    EXPECT_EQ(fieldKeyOf(HeroScene{}), 1u);
+    EXPECT_EQ(fieldKeyOf(WithState{}), 0u);  // rows worked out anew every frame
+    WithKey k;
+    EXPECT_EQ(fieldKeyOf(k), 11u);
+    k.radius = 2;
+    EXPECT_EQ(fieldKeyOf(k), 12u);
+    // Scene files: one key per load, never 0, a new one for the same file loaded again.
+    const std::string dir = std::string(SDFMARCH_SOURCE_DIR) + "/scenes/";
+    const LoadedScene a = LoadedScene::fromFile(dir + "hero.json"), b = LoadedScene::fromFile(dir + "hero.json");
+    EXPECT_NE(a.fieldKey(), 0u);
+    EXPECT_NE(a.fieldKey(), b.fieldKey());
+    const LoadedScene copy = a;
+    EXPECT_EQ(copy.fieldKey(), a.fieldKey());
+}

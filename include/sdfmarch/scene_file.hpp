@@ -61,6 +61,10 @@ public:
     std::size_t materialCount() const;
     SceneBounds bounds() const;
     std::string tapeListing() const;        // the tape, one instruction a line (for `sdfmarch scene check --tape`)
+    // Which field this is, for bounds kept from frame to frame (sdf.hpp's
+    // fieldKeyOf; the shadow exit's cells): unique to this load (copies share
+    // it, loading the file again gives a new one), never 0.
+    uint64_t fieldKey() const;
     // The tape pruned to the box [lo, hi] (docs/bounds.md, "Pruned tapes"):
     // at every point of the box it gives the same bits as the full tape.
     std::size_t prunedTapeLength(const Float3& lo, const Float3& hi) const;

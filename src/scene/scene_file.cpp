@@ -81,6 +81,7 @@ std::size_t LoadedScene::tapeLength() const { return p_->tape.size(); }
 std::size_t LoadedScene::materialCount() const { return p_->materials.size(); }
 SceneBounds LoadedScene::bounds() const { return p_->bounds; }
 std::string LoadedScene::tapeListing() const { return detail::tapeText(p_->tape); }
+uint64_t LoadedScene::fieldKey() const { return p_->serial; }
 
 namespace {
 std::vector<detail::TapeInstr> prunedTape(const detail::SceneProgram& g, const Float3& lo, const Float3& hi) {

@@ -104,7 +104,7 @@ inline Vec3<Interval> cellBox(const Cell& c) {
 // renders, and across frames of the same field and settings (Key): a cell's
 // row is a function of the cell, the field and the light alone, so a cell seen
 // by several tiles, or again in the next frame, is evaluated once (steady
-// frames: hero 1280x720 -4%, docs/bounds.md). Lives in threadScratch slot 1:
+// frames: hero 1280x720 -3 to -4%, docs/bounds.md). Lives in threadScratch slot 1:
 // header, open-addressing slots (-1: empty), cells, parents' shared counts,
 // rows (row 0: all -inf, for hits that get no exit).
 struct FrameCells {
