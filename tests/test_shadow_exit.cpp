@@ -201,9 +201,10 @@ TEST(ShadowEarlyExit, RowsKeptAcrossFramesChangeNothing) {
     }
 }
 
-// Which scene objects promise the same field (sdf.hpp's fieldKeyOf): a type
-// with no data members is one field (the built-in scenes), a type with data
-// members only through its own fieldKey(), and 0 promises nothing.
+// Which scene objects promise the same field (sdf.hpp's fieldKeyOf): only
+// those that say so with a fieldKey() (the built-in scenes, scene files); a
+// type without one, even with no data members (it may read a clock), gets 0:
+// its bounds are worked out anew every frame.
 namespace {
 struct NoState {
     template <class T>
@@ -224,9 +225,11 @@ struct WithKey : WithState {
 }  // namespace
 
 TEST(ShadowEarlyExit, ScenesSayWhichFieldTheyAre) {
-    EXPECT_EQ(fieldKeyOf(NoState{}), 1u);
+    EXPECT_EQ(fieldKeyOf(NoState{}), 0u);  // rows worked out anew every frame
+    EXPECT_EQ(fieldKeyOf(WithState{}), 0u);
     EXPECT_EQ(fieldKeyOf(HeroScene{}), 1u);
-    EXPECT_EQ(fieldKeyOf(WithState{}), 0u);  // rows worked out anew every frame
+    EXPECT_EQ(fieldKeyOf(RingsScene{}), 1u);
+    EXPECT_EQ(fieldKeyOf(SphereGridScene{}), 1u);
     WithKey k;
     EXPECT_EQ(fieldKeyOf(k), 11u);
     k.radius = 2;

@@ -16,6 +16,8 @@ namespace sdfmarch {
 struct HeroScene {
     static constexpr const char* name = "hero";
     static Camera defaultCamera();  // out of line: no ISA-specific copy of it can exist
+    // One fixed field (no state): bounds of it may be kept from frame to frame (sdf.hpp, fieldKeyOf).
+    uint64_t fieldKey() const { return 1; }
 
     // The objects after the ground, in id order: exact distances (the blob a
     // smooth union of two, which keeps it 1-Lipschitz), so each is a part a
@@ -77,6 +79,8 @@ struct HeroScene {
 struct SphereGridScene {
     static constexpr const char* name = "grid";
     static Camera defaultCamera();
+    // One fixed field (no state): bounds of it may be kept from frame to frame (sdf.hpp, fieldKeyOf).
+    uint64_t fieldKey() const { return 1; }
 
     template <class T>
     SDFMARCH_INLINE T spheres(const Vec3<T>& p) const {
@@ -105,6 +109,8 @@ struct SphereGridScene {
 struct RingsScene {
     static constexpr const char* name = "rings";
     static Camera defaultCamera();
+    // One fixed field (no state): bounds of it may be kept from frame to frame (sdf.hpp, fieldKeyOf).
+    uint64_t fieldKey() const { return 1; }
 
     template <class T>
     SDFMARCH_INLINE T rings(const Vec3<T>& p) const {

@@ -69,8 +69,9 @@ struct SkippablePartsOf<Scene, std::void_t<decltype(Scene::skippableParts)>>
 // Which field a scene object is, for caches of bounds that outlive a frame
 // (the shadow exit's cells, docs/bounds.md): a scene may give
 //   uint64_t fieldKey() const;  // equal keys (of one scene type): the same field; 0: no promise
-// A scene type with no data members is one field; any other scene without a
-// fieldKey gets 0, and its bounds are worked out again every frame.
+// A scene without one gets 0, and its bounds are worked out again every
+// frame (even a type with no data members may read state elsewhere, an
+// animation's clock say). The built-in scenes give 1; scene files their load's serial.
 template <class Scene, class = void>
 struct HasFieldKey : std::false_type {};
 template <class Scene>
@@ -78,7 +79,6 @@ struct HasFieldKey<Scene, std::void_t<decltype(std::declval<const Scene&>().fiel
 template <class Scene>
 SDFMARCH_INLINE uint64_t fieldKeyOf(const Scene& scene) {
     if constexpr (HasFieldKey<Scene>::value) return uint64_t(scene.fieldKey());
-    else if constexpr (std::is_empty<Scene>::value) return 1;
     else return 0;
 }
 

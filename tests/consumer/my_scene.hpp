@@ -18,6 +18,8 @@ struct TwoSpheres {
     // The spheres are exact distances, so they are parts the packet march may skip where they are
     // far (skippableParts, mapGated: sdfmarch/sdf.hpp); map is the union with every part.
     static constexpr int skippableParts = 2;
+    // A fixed field (no state, no clock): the shadow exit may keep its bounds from frame to frame (sdf.hpp).
+    uint64_t fieldKey() const { return 1; }
     template <class T, class Gate>
     sdfmarch::Dist<T> mapGated(const sdfmarch::Vec3<T>& p, Gate& gate) const {
         using sdfmarch::Dist;
