@@ -24,6 +24,7 @@
 #include <stdexcept>
 #include <string>
 #include <thread>
+#include <utility>
 #include <vector>
 
 #include "bare_field.hpp"
@@ -558,6 +559,20 @@ void BM_BareMarch(benchmark::State& st, SceneId scene, Isa isa) {
 // same moment of a shared machine's drifting speed; the row's time is A's, and
 // b_over_a is the median of the per-iteration ratios B/A (below 1: B faster).
 // same_bytes: 1 when the last pair of 8-bit images was byte-identical.
+// The counters of an A/B row: medians of the per-frame ratios B / A and of
+// each side's frame time, and whether the two images were the same bytes.
+void setABCounters(benchmark::State& st, std::vector<double> ratio, std::vector<double> ta, std::vector<double> tb,
+                   bool same) {
+    auto median = [](std::vector<double>& v) {
+        std::sort(v.begin(), v.end());
+        return v.empty() ? 0.0 : v[v.size() / 2];
+    };
+    st.counters["b_over_a"] = median(ratio);
+    st.counters["a_ms"] = median(ta) * 1e3;
+    st.counters["b_ms"] = median(tb) * 1e3;
+    st.counters["same_bytes"] = same ? 1 : 0;
+}
+
 void BM_SettingAB(benchmark::State& st, RenderCase rc, std::string setting, std::string value) {
     std::vector<double> ratio, ta, tb;
     RenderStats la, lb;
@@ -584,14 +599,7 @@ void BM_SettingAB(benchmark::State& st, RenderCase rc, std::string setting, std:
         fail(st, "ab " + rc.name() + " " + setting + "=" + value + ": " + e.what());
         return;
     }
-    auto median = [](std::vector<double> v) {
-        std::sort(v.begin(), v.end());
-        return v.empty() ? 0.0 : v[v.size() / 2];
-    };
-    st.counters["b_over_a"] = median(ratio);
-    st.counters["a_ms"] = median(ta) * 1e3;
-    st.counters["b_ms"] = median(tb) * 1e3;
-    st.counters["same_bytes"] = same ? 1 : 0;
+    setABCounters(st, std::move(ratio), std::move(ta), std::move(tb), same);
     st.counters["a_samples_px"] = la.totalSamples() / double(la.pixels);
     st.counters["b_samples_px"] = lb.totalSamples() / double(lb.pixels);
 }
@@ -627,14 +635,7 @@ void BM_ExitCellsAB(benchmark::State& st, RenderCase rc) {
         fail(st, "ab " + rc.name() + " exit-cells: " + e.what());
         return;
     }
-    auto median = [](std::vector<double> v) {
-        std::sort(v.begin(), v.end());
-        return v.empty() ? 0.0 : v[v.size() / 2];
-    };
-    st.counters["b_over_a"] = median(ratio);
-    st.counters["a_ms"] = median(ta) * 1e3;
-    st.counters["b_ms"] = median(tb) * 1e3;
-    st.counters["same_bytes"] = same ? 1 : 0;
+    setABCounters(st, std::move(ratio), std::move(ta), std::move(tb), same);
 }
 
 // The first frame of the process, alone (run first, one iteration, one

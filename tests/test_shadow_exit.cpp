@@ -163,12 +163,8 @@ TEST(ShadowEarlyExit, RowsKeptAcrossFramesChangeNothing) {
                             {0.4f, l0, ShadowMode::Soft},  {0.6f, l0, ShadowMode::Hard}, {0.6f, l0, ShadowMode::Soft},
                             {-0.3f, l0, ShadowMode::Soft}};
     for (const char* file : {"hero.json", "snowman.json"}) {
-        for (Isa isa : {Isa::SSE4, Isa::AVX2, Isa::AVX512}) {
-            if (!cpuHasIsa(isa)) continue;
-            RenderOptions o;
-            o.isaAuto = false;
-            o.isa = isa;
-            o.threads = 2;
+        for (Isa isa : rnd::packetIsas()) {
+            const RenderOptions o = rnd::options(isa, 2);
             auto renderFrame = [&](const LoadedScene& scene, const Frame& f, Framebuffer& fb) {
                 RenderSettings s;
                 scene.applySettings(s);

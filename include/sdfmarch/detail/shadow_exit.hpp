@@ -33,6 +33,7 @@
 // Memory: per-thread scratch (threadScratch slot 1); no std containers, as in
 // every kernel unit.
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
 #include <cstring>
 #include <limits>
@@ -119,14 +120,17 @@ struct FrameCells {
         const void* type;  // the scene type (and this ISA unit, which made the rows)
         float lig[3], mint, tmax, k, hitEps, softStop;
         int32_t hard, pieces;
-        bool sameField(const Key& o) const {
+        // The rows' frame, or the same field and the same bits of the light and settings.
+        bool sameRows(const Key& o) const {
+            if (frameId == o.frameId) return pieces == o.pieces;
             return field != 0 && field == o.field && type == o.type &&
                    std::memcmp(lig, o.lig, sizeof(float) * 8) == 0 && hard == o.hard && pieces == o.pieces;
         }
     };
+    static_assert(offsetof(Key, softStop) == offsetof(Key, lig) + 7 * sizeof(float), "sameRows compares 8 floats");
     struct Header {
         Key key;
-        int count, maxCells, slotsCap, pieces;
+        int count, maxCells, slotsCap;
     };
     static constexpr std::size_t kHeaderFloats = 32;
     static_assert(sizeof(Header) <= kHeaderFloats * sizeof(float), "the header fits its floats");
@@ -179,10 +183,10 @@ struct SceneTypeTag {
 // index (ix, iy, iz) = floor(o / side) (exact: scaling by a power of two). A
 // hit gets no cell (so no exit) if the index leaves 24 bits or the cell's
 // float corners would not hold o (o * inv underflowing, say). Bit l of the
-// result: hit l has a cell; `uniform`: every hit has one, the same.
+// result: hit l has a cell.
 template <class Arch>
 inline unsigned cellsOfLanes(const float* pt, const float* ox, const float* oy, const float* oz, float cellPerT,
-                             int32_t* level, int32_t* ix, int32_t* iy, int32_t* iz, bool& uniform) {
+                             int32_t* level, int32_t* ix, int32_t* iy, int32_t* iz) {
     using B = xsimd::batch<float, Arch>;
     using I = xsimd::batch<int32_t, Arch>;
     const B size = B::load_unaligned(pt) * B(cellPerT);
@@ -200,12 +204,7 @@ inline unsigned cellsOfLanes(const float* pt, const float* ox, const float* oy, 
     axis(oy, iy);
     axis(oz, iz);
     lv.store_aligned(level);
-    const unsigned bits = laneBits<Arch>(ok);
-    // The common case: neighbouring hits of the queue (a pixel block) in one cell.
-    uniform = bits == (1u << B::size) - 1u &&
-              xsimd::all((lv == I(level[0])) && (I::load_aligned(ix) == I(ix[0])) && (I::load_aligned(iy) == I(iy[0])) &&
-                         (I::load_aligned(iz) == I(iz[0])));
-    return bits;
+    return laneBits<Arch>(ok);
 }
 
 // Fills `x` for the n hits with shadow origins (ox, oy, oz) at primary
@@ -246,14 +245,13 @@ bool buildShadowExit(const Scene& scene, const FrameContext& ctx, const float* o
     key.hard = hard ? 1 : 0;
     key.pieces = P;
     // (A fresh scratch block is zeros: frame 0 and field 0 match nothing.)
-    const bool sameRows = fc.h->key.frameId == ctx.frameId || fc.h->key.sameField(key);
-    const bool reuse = sameRows && fc.h->pieces == P && fc.h->count + 2 * n <= fc.h->maxCells;
+    const bool reuse = fc.h->key.sameRows(key) && fc.h->count + 2 * n <= fc.h->maxCells;
     if (reuse) {
         fc.place(mem, fc.h->maxCells, fc.h->slotsCap, P);
         fc.h->key.frameId = ctx.frameId;
     } else {
         fc.place(mem, wantCells, slotsCap, P);
-        *fc.h = {key, 0, wantCells, slotsCap, P};
+        *fc.h = {key, 0, wantCells, slotsCap};
         for (int k = 0; k < slotsCap; ++k) fc.slots[k] = -1;
         for (int i = 0; i < P; ++i) fc.rows[i] = -std::numeric_limits<float>::infinity();
     }
@@ -282,7 +280,6 @@ bool buildShadowExit(const Scene& scene, const FrameContext& ctx, const float* o
     constexpr int W = int(xsimd::batch<float, Arch>::size);
     alignas(64) int32_t lvl[W], cix[W], ciy[W], ciz[W];
     unsigned has = 0;
-    bool uniform = false;
     // One hit (queue position e, lane l of its group): its cell's row, the row
     // worked out when the cell is new.
     auto oneHit = [&](int e, int l) {
@@ -338,24 +335,17 @@ bool buildShadowExit(const Scene& scene, const FrameContext& ctx, const float* o
         const int m = n - e < W ? n - e : W;
         for (int l = 0; l < m; ++l) std::memcpy(rowOf + e + l, &noExit, 4);
         if (m == W) {
-            has = cellsOfLanes<Arch>(pt + e, ox + e, oy + e, oz + e, cellPerT, lvl, cix, ciy, ciz, uniform);
+            has = cellsOfLanes<Arch>(pt + e, ox + e, oy + e, oz + e, cellPerT, lvl, cix, ciy, ciz);
         } else {  // the last, partial group: padded with its first hit, the padding's bits dropped
             alignas(64) float pad[4][W];
             const float* src[4] = {pt, ox, oy, oz};
             for (int a = 0; a < 4; ++a)
                 for (int l = 0; l < W; ++l) pad[a][l] = src[a][e + (l < m ? l : 0)];
-            has = cellsOfLanes<Arch>(pad[0], pad[1], pad[2], pad[3], cellPerT, lvl, cix, ciy, ciz, uniform) &
-                  ((1u << m) - 1u);
-            uniform = false;
+            has = cellsOfLanes<Arch>(pad[0], pad[1], pad[2], pad[3], cellPerT, lvl, cix, ciy, ciz) & ((1u << m) - 1u);
         }
-        if (uniform) {  // one look-up for the group
-            oneHit(e, 0);
-            for (int l = 1; l < W; ++l) std::memcpy(rowOf + e + l, rowOf + e, 4);
-            continue;
-        }
-        // Otherwise one look-up per distinct cell of the group (a group is
-        // mostly one or two cells, with misses and edges among them).
-        // (As floats: levels and indices are below 2^24, so exact.)
+        // One look-up per distinct cell of the group: neighbouring hits of the
+        // queue (a pixel block) mostly share one, misses and edges aside.
+        // (Compared as floats: levels and indices are below 2^24, so exact.)
         using I = xsimd::batch<int32_t, Arch>;
         using F = xsimd::batch<float, Arch>;
         const F gl = xsimd::batch_cast<float>(I::load_aligned(lvl)), gx = xsimd::batch_cast<float>(I::load_aligned(cix)),
