@@ -172,6 +172,55 @@ TEST(PrunedTapes, ABoxNearOneObjectKeepsAFewPrimitives) {
     EXPECT_FALSE(LoadedScene::fromFile(kScenes + "hero.json").prunedTapeStats().available);
 }
 
+// A union nested in unions prunes against the whole chain's bound, not only
+// its siblings': min is associative, so a leaf above the nearest surface
+// everywhere in the box never decides the outer result either. Here the inner
+// union's nearest sphere would win among its siblings, yet the outer sphere
+// (and then the plane) is nearer everywhere in the box: the inner union goes
+// entirely, and a leaf of a deeper union goes while its siblings stay. The
+// bits at points in the box stay those of the full tape.
+TEST(PrunedTapes, NestedUnionsPruneAgainstTheWholeChain) {
+    const std::string text = R"({"sdfmarch": 1, "name": "chain",
+      "materials": {"a": {"type": "solid", "color": [0.6, 0.1, 0.1]}, "b": {"type": "solid", "color": [0.1, 0.1, 0.6]}},
+      "scene": {"type": "union", "children": [
+        {"type": "translate", "offset": [0, 0, 0], "material": "a", "child": {"type": "sphere", "radius": 1}},
+        {"type": "translate", "offset": [0, 0, 0], "material": "b", "child": {"type": "union", "children": [
+          {"type": "translate", "offset": [3, 0, 0], "child": {"type": "sphere", "radius": 1}},
+          {"type": "translate", "offset": [6, 0, 0], "child": {"type": "sphere", "radius": 1}}]}},
+        {"type": "union", "children": [
+          {"type": "translate", "offset": [0, 1.5, 0], "material": "b", "child": {"type": "sphere", "radius": 0.4}},
+          {"type": "union", "children": [
+            {"type": "translate", "offset": [0, -1.5, 0], "material": "a", "child": {"type": "box", "half-size": [0.3, 0.3, 0.3]}},
+            {"type": "translate", "offset": [0, 5, 0], "material": "b", "child": {"type": "sphere", "radius": 0.5}}]}]}]}})";
+    const LoadedScene sc = LoadedScene::fromString(text, "chain");
+    const std::size_t full = sc.tapeLength();
+    // Inside the first sphere: its distance is at most -0.65 there, every other leaf at least 0.4.
+    const std::string inside = sc.prunedTapeListing({-0.2f, -0.2f, -0.2f}, {0.2f, 0.2f, 0.2f});
+    EXPECT_EQ(sc.prunedTapeLength({-0.2f, -0.2f, -0.2f}, {0.2f, 0.2f, 0.2f}), 2u) << inside;  // the sphere and the end
+    // Between the first sphere and the box below it (both within 0.2 of every point): those two stay;
+    // the box's sibling in the deepest union (4.4 away), the sphere at y = 1.5 (2 away) and the
+    // spheres at x = 3, 6 go: the sphere, a push, the box, its pop and the end.
+    const Float3 lo{-0.1f, -1.15f, -0.1f}, hi{0.1f, -1.05f, 0.1f};
+    const std::string between = sc.prunedTapeListing(lo, hi);
+    std::cout << "[ figures  ] chain: full tape " << full << " instructions, inside the first sphere 2, between it and the box "
+              << sc.prunedTapeLength(lo, hi) << "\n";
+    EXPECT_EQ(full, 13u);
+    EXPECT_EQ(sc.prunedTapeLength(lo, hi), 5u) << between;
+    EXPECT_NE(between.find("box at p - (0, -1.5, 0)"), std::string::npos) << between;
+    std::mt19937 rng(5);
+    std::vector<float> x, y, z;
+    for (const auto& box : {std::pair<Float3, Float3>{{-0.2f, -0.2f, -0.2f}, {0.2f, 0.2f, 0.2f}}, std::pair<Float3, Float3>{lo, hi}}) {
+        std::uniform_real_distribution<float> ux(box.first.x, box.second.x), uy(box.first.y, box.second.y),
+            uz(box.first.z, box.second.z);
+        for (int i = 0; i < 256; ++i) x.push_back(ux(rng)), y.push_back(uy(rng)), z.push_back(uz(rng));
+    }
+    for (Isa isa : packetIsas()) {
+        const Samples f = sample(sc, isa, x, y, z, false), p = sample(sc, isa, x, y, z, true);
+        EXPECT_TRUE(sameBits(f.d, p.d)) << isaName(isa);
+        EXPECT_TRUE(sameBits(f.id, p.id)) << isaName(isa);
+    }
+}
+
 // Packets of points clustered in small boxes (so each packet takes a deep
 // cell's tape) and scattered (coarse cells, and points outside the octree):
 // pruned and full tapes give the same bits on every ISA.

@@ -69,6 +69,14 @@ struct Compiler {
     // index; the others are left out unexamined), and the set this compile keeps.
     const std::vector<uint64_t>* parentKept = nullptr;
     std::vector<uint64_t>* kept = nullptr;
+    // Pruning a union nested in unions (through translations only): an upper
+    // bound, over the region, of the enclosing fold's result. min is
+    // associative, so a child that stays above it everywhere never decides the
+    // outer result either, wherever it sits in the chain.
+    float unionBound = std::numeric_limits<float>::infinity();
+    // The ranges of one-instruction children, by node index (each node has one
+    // path, so one frame and one box per compile; shared with sub-compiles).
+    std::vector<TapeRange>* simpleRanges = nullptr;
     static bool has(const std::vector<uint64_t>& bits, int i) { return (bits[std::size_t(i) >> 6] >> (i & 63)) & 1u; }
 
     Compiler(const SceneProgram& prog, std::vector<int>& ids) : g(prog), constId(ids) {}
@@ -216,6 +224,16 @@ struct Compiler {
         const TreeNode& n = node(i);
         if (isRigidOrScale(n.kind)) return value(n.children[0], compose(xf, n), depth, pdepth);
         if (isPrimitive(n.kind)) return emitPrim(n, xf, CSet + 1, 0);
+        // The enclosing union's bound holds for this node's value only while the
+        // node is a union in the same units; anything else starts afresh.
+        struct BoundScope {
+            float& b;
+            const float saved;
+            BoundScope(float& bound, bool keep) : b(bound), saved(bound) {
+                if (!keep) b = std::numeric_limits<float>::infinity();
+            }
+            ~BoundScope() { b = saved; }
+        } scope(unionBound, n.kind == NodeKind::Union && xf.translateOnly());
         const bool pointOp = n.kind == NodeKind::Mirror || n.kind == NodeKind::Repeat || n.kind == NodeKind::RepeatLimited;
         if ((isCombination(n.kind) && !xf.translateOnly()) || (pointOp && !xf.identity())) return materialise(i, xf, depth, pdepth);
         if (isCombination(n.kind)) {
@@ -267,6 +285,39 @@ struct Compiler {
     // below (intersection, subtraction's cutters) the result everywhere leaves
     // the result and the first child reaching it, whose id wins ties, as they
     // were. The kept children's code is the code the full compile emits.
+    // The range over the region of a one-instruction child: the instruction is
+    // emitted here and taken back (no allocation: a large scene's cells are
+    // built from thousands of these).
+    TapeRange simpleRange(int i, const Xf& xf, int depth, int pdepth) {
+        if (simpleRanges && (*simpleRanges)[std::size_t(i)].lo == (*simpleRanges)[std::size_t(i)].lo)
+            return (*simpleRanges)[std::size_t(i)];
+        TapeInstr end;
+        end.op = OpEnd;
+        into(i, xf, CSet + 1, 0, depth, pdepth);
+        const TapeInstr one[2] = {out.back(), end};
+        out.pop_back();
+        const TapeRange r = tapeRange(one, boxLo, boxHi);
+        if (simpleRanges) (*simpleRanges)[std::size_t(i)] = r;
+        return r;
+    }
+
+    // An upper bound over the region of a subtree's value, from its
+    // one-instruction children through nested unions (infinity where that is
+    // all it can say: other subtrees would need their own compile).
+    float unionUpperBound(int i, Xf xf, int depth, int pdepth) {
+        if (simple(i)) return simpleRange(i, xf, depth, pdepth).hi;
+        const TreeNode* n = &node(i);
+        while (isRigidOrScale(n->kind)) {
+            xf = compose(xf, *n);
+            n = &node(n->children[0]);
+        }
+        float m = std::numeric_limits<float>::infinity();
+        if (n->kind != NodeKind::Union || !xf.translateOnly()) return m;
+        for (int c : n->children)
+            if (!parentKept || has(*parentKept, c)) m = std::fmin(m, unionUpperBound(c, xf, depth + 1, pdepth));
+        return m;
+    }
+
     void prunedCombination(const TreeNode& n, const Xf& xf, int depth, int pdepth) {
         const std::size_t count = n.children.size();
         std::vector<std::vector<TapeInstr>> code(count);
@@ -274,18 +325,23 @@ struct Compiler {
         TapeInstr end;
         end.op = OpEnd;
         std::vector<bool> keep(count, true);
+        // A union's result is at most this everywhere: the enclosing unions'
+        // bound and what its children's one-instruction leaves promise, so the
+        // unions among its children prune against all of it.
+        float bound = std::numeric_limits<float>::infinity();
+        if (n.kind == NodeKind::Union) {
+            bound = unionBound;
+            for (std::size_t c = 0; c < count; ++c)
+                if (!parentKept || has(*parentKept, n.children[c]))
+                    bound = std::fmin(bound, unionUpperBound(n.children[c], xf, c == 0 ? depth : depth + 1, pdepth));
+        }
         for (std::size_t c = 0; c < count; ++c) {
             if (parentKept && !has(*parentKept, n.children[c])) {  // dominated in the larger region already
                 keep[c] = false;
                 continue;
             }
             if (simple(n.children[c])) {
-                // One instruction: emitted here and taken back (no allocation:
-                // a large scene's cells are built from thousands of these).
-                into(n.children[c], xf, CSet + 1, 0, depth, pdepth);
-                const TapeInstr one[2] = {out.back(), end};
-                out.pop_back();
-                range[c] = tapeRange(one, boxLo, boxHi);
+                range[c] = simpleRange(n.children[c], xf, depth, pdepth);
                 continue;
             }
             Compiler sub(g, constId);
@@ -294,8 +350,16 @@ struct Compiler {
             sub.boxHi = boxHi;
             sub.parentKept = parentKept;
             sub.kept = kept;
+            sub.unionBound = bound;
+            sub.simpleRanges = simpleRanges;
             // The first child's code sits at this depth in the full compile, the others one deeper (after a push).
             sub.into(n.children[c], xf, CSet + 1, 0, c == 0 ? depth : depth + 1, pdepth);
+            if (sub.out.empty()) {
+                // A union every child of which stays above the enclosing bound:
+                // it never decides the fold either.
+                range[c] = {std::numeric_limits<float>::infinity(), std::numeric_limits<float>::infinity()};
+                continue;
+            }
             sub.out.push_back(end);
             range[c] = tapeRange(sub.out.data(), boxLo, boxHi);
             sub.out.pop_back();
@@ -304,7 +368,7 @@ struct Compiler {
         // The values that fold: the children's, negated for subtraction's
         // cutters. Children left out by the larger region take no part.
         if (n.kind == NodeKind::Union) {
-            float m = std::numeric_limits<float>::infinity();  // the result is at most this everywhere
+            float m = bound;  // the result (and the enclosing unions') is at most this everywhere
             for (std::size_t c = 0; c < count; ++c)
                 if (keep[c]) m = std::fmin(m, range[c].hi);
             for (std::size_t c = 0; c < count; ++c) keep[c] = keep[c] && !(range[c].lo > m);
@@ -363,7 +427,10 @@ struct Compiler {
         emit(in);
         const Float3 lo = boxLo, hi = boxHi;
         if (prune) tapePointBox(in, boxLo, boxHi);
+        const float outerBound = unionBound;  // the value below is in the subtree's units
+        unionBound = std::numeric_limits<float>::infinity();
         value(i, Xf{}, depth, pdepth + 1);
+        unionBound = outerBound;
         boxLo = lo, boxHi = hi;
         if (xf.S != 1.0f) emitOp(OpScaleD, 0, xf.S);
         emitOp(OpPointRestore, uint8_t(pdepth));
@@ -438,6 +505,8 @@ void compilePrunedTapes(const SceneProgram& prog, const Float3& lo, const Float3
     c.parentKept = parentKept;
     if (kept) kept->assign((prog.nodes.size() + 63) / 64, 0);
     c.kept = kept;
+    std::vector<TapeRange> simpleRanges(prog.nodes.size(), TapeRange{std::nanf(""), std::nanf("")});
+    c.simpleRanges = &simpleRanges;
     c.value(prog.root, Xf{}, 0, 0);
     finish(c, tape, distTape);
 }
