@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <iostream>
 #include <random>
 #include <string>
 #include <vector>
@@ -241,6 +242,43 @@ TEST(Bounds, SkyAboveTheHeroIsProvenEmpty) {
     EXPECT_LT(b.hi, 6.5f);
     const Interval g = fieldBounds(HeroScene{}, Float3{-1, -0.1f, -1}, Float3{1, 0.1f, 1});
     EXPECT_LT(g.lo, 0.0f);  // the box crosses the ground
+}
+
+// Far from a small primitive, a box's bound stays close to the nearest
+// distance in it where the formula compares or divides a value with itself:
+// the octahedron's branches (the hull of permuted components bounded its edge
+// distance by 0 everywhere) and the ellipsoid's quotient k0 (k0 - 1) / k1
+// (under a third of the distance). Boxes 0.5 to 2 wide at distances 2 to 12,
+// in every direction, against the least of 512 points' values; and every
+// point's value inside the bound.
+TEST(Bounds, FarBoxesStayCloseForTheOctahedronAndTheEllipsoid) {
+    std::mt19937 rng(17);
+    std::uniform_real_distribution<float> u(-1.0f, 1.0f), dist(2.0f, 12.0f), size(0.25f, 1.0f), unit(0.0f, 1.0f);
+    const Float3 radii{0.35f, 0.2f, 0.3f};
+    float worstOcta = 1e9f, worstEllipsoid = 1e9f;
+    for (int k = 0; k < 300; ++k) {
+        Float3 dir{u(rng), u(rng), u(rng)};
+        const float n = std::sqrt(dir.x * dir.x + dir.y * dir.y + dir.z * dir.z);
+        if (n < 0.1f) continue;
+        const float D = dist(rng), h = size(rng);
+        const Float3 c{dir.x / n * D, dir.y / n * D, dir.z / n * D};
+        const Vec3<Interval> box(Interval(c.x - h, c.x + h), Interval(c.y - h, c.y + h), Interval(c.z - h, c.z + h));
+        const Interval bo = sdOctahedron(box, 0.4f), be = sdEllipsoid(box, radii);
+        float mo = 1e9f, me = 1e9f;
+        for (int i = 0; i < 512; ++i) {
+            const Vec3<float> q(c.x - h + 2 * h * unit(rng), c.y - h + 2 * h * unit(rng), c.z - h + 2 * h * unit(rng));
+            const float vo = sdOctahedron(q, 0.4f), ve = sdEllipsoid(q, radii);
+            ASSERT_TRUE(bo.contains(vo)) << "octahedron " << vo << " outside [" << bo.lo << ", " << bo.hi << "]";
+            ASSERT_TRUE(be.contains(ve)) << "ellipsoid " << ve << " outside [" << be.lo << ", " << be.hi << "]";
+            mo = std::fmin(mo, vo), me = std::fmin(me, ve);
+        }
+        worstOcta = std::fmin(worstOcta, bo.lo / mo);
+        worstEllipsoid = std::fmin(worstEllipsoid, be.lo / me);
+    }
+    std::cout << "[ figures  ] far boxes: lower bound / least sampled value at worst: octahedron " << worstOcta
+              << ", ellipsoid " << worstEllipsoid << "\n";
+    EXPECT_GT(worstOcta, 0.4f);
+    EXPECT_GT(worstEllipsoid, 0.4f);
 }
 
 // Scene files: the tape run on intervals (fieldBounds(LoadedScene, ...)) bounds

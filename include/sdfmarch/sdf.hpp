@@ -245,6 +245,30 @@ SDFMARCH_INLINE T sdOctahedron(const Vec3<T>& p0, float s) {
     const auto mx = T(3.0f) * p.x < m;
     const auto my = T(3.0f) * p.y < m;
     const auto mz = T(3.0f) * p.z < m;
+    if constexpr (std::is_same<T, Interval>::value) {
+        // Bounds: a box leaves the branches undecided, and the hull of the
+        // permuted components below forgets that they go together (it bounds
+        // the edge distance by 0 everywhere). Each branch's edge on its own,
+        // the same operations on the same values as the lanes' branch.
+        const auto edgeOf = [&](const T& a, const T& b, const T& c) {
+            const T kk = clamp(T(0.5f) * (c - b + S), 0.0f, s);
+            return length(Vec3<T>(a, b - S + kk, c - kk));
+        };
+        // 3a < m compares a with itself: as 2a < b + c - s the box often
+        // decides it. The lanes compute 3a and m with four roundings, so the
+        // rewritten test decides only outside a margin of 2^-18 of the terms.
+        const auto branch = [&](const IntervalMask& lanes, const T& a, const T& b, const T& c) {
+            if (lanes.decided()) return lanes;
+            const T lhs = T(2.0f) * a, rhs = b + c - S;
+            const float margin = 0x1p-18f * (3.0f * a.hi + b.hi + c.hi + s);  // a, b, c >= 0 here
+            if (lhs.hi + margin < rhs.lo) return IntervalMask(true);
+            if (lhs.lo > rhs.hi + margin) return IntervalMask(false);
+            return lanes;
+        };
+        const IntervalMask bx = branch(mx, p.x, p.y, p.z), by = branch(my, p.y, p.z, p.x), bz = branch(mz, p.z, p.x, p.y);
+        return select(bx, edgeOf(p.x, p.y, p.z),
+                      select(by, edgeOf(p.y, p.z, p.x), select(bz, edgeOf(p.z, p.x, p.y), m * T(0.57735027f))));
+    }
     // q = p.xyz where mx, else p.yzx where my, else p.zxy
     const T qx = select(mx, p.x, select(my, p.y, p.z));
     const T qy = select(mx, p.y, select(my, p.z, p.x));
@@ -270,6 +294,24 @@ SDFMARCH_INLINE T sdEllipsoid(const Vec3<T>& p, const Float3& r) {
     const Vec3<T> q2(q.x / T(r.x), q.y / T(r.y), q.z / T(r.z));
     const T k0 = length(q), k1 = length(q2);
     const float rmin = std::fmin(r.x, std::fmin(r.y, r.z));
+    if constexpr (std::is_same<T, Interval>::value) {
+        // Bounds: k0 and k1 are lengths of one point scaled two ways, and the
+        // interval quotient forgets that (far from a small ellipsoid it gave
+        // under a third of the distance). At every point k0 / k1 lies in
+        // [rmin, rmax] (each term of k0^2 is r_i^2 times k1^2's), so outside
+        // (k0 >= 1) the value lies in (k0 - 1) * [rmin, rmax], up to the
+        // lanes' few roundings of k0, k1 and the quotient (downD and upD
+        // widen by 2^-16 of the value, far more).
+        Interval f = k0 * (k0 - T(1.0f)) / k1;
+        if (k0.lo >= 1.0f) {
+            const float rmax = std::fmax(r.x, std::fmax(r.y, r.z));
+            const float lo = interval_detail::downD((double(k0.lo) - 1.0) * double(rmin));
+            const float hi = interval_detail::upD((double(k0.hi) - 1.0) * double(rmax));
+            f = Interval(interval_detail::fmax2(f.lo, interval_detail::fmin2(lo, f.hi)),
+                         interval_detail::fmin2(f.hi, interval_detail::fmax2(hi, f.lo)));
+        }
+        return select(k1 > T(0.0f), f, T(-rmin));
+    }
     return select(k1 > T(0.0f), k0 * (k0 - T(1.0f)) / k1, T(-rmin));
 }
 
