@@ -281,6 +281,66 @@ TEST(Bounds, FarBoxesStayCloseForTheOctahedronAndTheEllipsoid) {
     EXPECT_GT(worstEllipsoid, 0.4f);
 }
 
+// A scene file's rotated primitives: the interval map of a box through a
+// rotation is the hull of the turned box, whose nearest point may lie far
+// nearer the primitive than any point of the box; the tape raises such a
+// bound to the distance from the box to a ball holding the primitive. Every
+// rotated (and scaled) primitive kind, boxes 0.1 to 2 wide from inside the
+// ball out to 6 units away: every backend's value at 24 points inside the
+// bound, and boxes 2 wide 3.5 to 6 units away (clear of the primitive) bounded below by at least a
+// third of the least sampled value.
+TEST(Bounds, RotatedPrimitivesOfSceneFiles) {
+    const char* prims[] = {
+        R"({"type": "sphere", "radius": 0.35})",
+        R"({"type": "box", "half-size": [0.3, 0.25, 0.3]})",
+        R"({"type": "round-box", "half-size": [0.3, 0.2, 0.25], "radius": 0.05})",
+        R"({"type": "box-frame", "half-size": [0.3, 0.3, 0.3], "edge": 0.04})",
+        R"({"type": "torus", "major-radius": 0.3, "minor-radius": 0.08})",
+        R"({"type": "cylinder", "half-height": 0.3, "radius": 0.2})",
+        R"({"type": "capsule", "a": [0, -0.2, 0], "b": [0.1, 0.25, 0], "radius": 0.1})",
+        R"({"type": "cone", "half-height": 0.3, "radius-bottom": 0.3, "radius-top": 0.05})",
+        R"({"type": "octahedron", "size": 0.4})",
+        R"({"type": "ellipsoid", "radii": [0.35, 0.2, 0.3]})"};
+    std::vector<Isa> isas{Isa::Scalar};
+    for (Isa i : {Isa::SSE4, Isa::AVX2, Isa::AVX512})
+        if (cpuHasIsa(i)) isas.push_back(i);
+    std::mt19937 rng(23);
+    std::uniform_real_distribution<float> u(-1.0f, 1.0f), unit(0.0f, 1.0f);
+    float worst = 1e9f;
+    for (const char* prim : prims)
+        for (const char* scale : {"1", "1.7"}) {
+            const std::string text = std::string(R"({"sdfmarch": 1, "name": "turned", "scene": {"type": "translate", "offset": [0.4, 0.9, -0.3], "child": {"type": "rotate", "euler": [31, 47, -12], "child": {"type": "scale", "factor": )") +
+                                     scale + R"(, "child": )" + prim + "}}}}";
+            const LoadedScene scene = LoadedScene::fromString(text, "turned");
+            for (int bi = 0; bi < 120; ++bi) {
+                const bool far = bi % 2 == 0;
+                Float3 dir{u(rng), u(rng), u(rng)};
+                const float n = std::sqrt(dir.x * dir.x + dir.y * dir.y + dir.z * dir.z) + 1e-6f;
+                const float D = far ? 3.5f + 2.5f * unit(rng) : 1.5f * unit(rng), h = far ? 1.0f : 0.05f + 0.45f * unit(rng);
+                const Float3 c{0.4f + dir.x / n * D, 0.9f + dir.y / n * D, -0.3f + dir.z / n * D};
+                const FieldRange r = fieldBounds(scene, {c.x - h, c.y - h, c.z - h}, {c.x + h, c.y + h, c.z + h});
+                std::vector<float> x, y, z;
+                for (int k = 0; k < 24; ++k)
+                    x.push_back(c.x - h + 2 * h * unit(rng)), y.push_back(c.y - h + 2 * h * unit(rng)),
+                        z.push_back(c.z - h + 2 * h * unit(rng));
+                std::vector<float> d(x.size()), id(x.size()), dist(x.size());
+                float least = 1e9f;
+                for (Isa isa : isas) {
+                    sampleField(scene, isa, x.data(), y.data(), z.data(), x.size(), d.data(), id.data(), dist.data());
+                    for (std::size_t k = 0; k < x.size(); ++k) {
+                        ASSERT_TRUE(d[k] >= r.lower && d[k] <= r.upper && dist[k] >= r.lower && dist[k] <= r.upper)
+                            << prim << " scale " << scale << " " << isaName(isa) << " at (" << x[k] << "," << y[k] << ","
+                            << z[k] << ") = " << d[k] << " outside [" << r.lower << ", " << r.upper << "]";
+                        least = std::fmin(least, d[k]);
+                    }
+                }
+                if (far) worst = std::fmin(worst, r.lower / least);
+            }
+        }
+    std::cout << "[ figures  ] rotated primitives, far boxes: lower bound / least sampled value at worst " << worst << "\n";
+    EXPECT_GT(worst, 0.33f);
+}
+
 // Scene files: the tape run on intervals (fieldBounds(LoadedScene, ...)) bounds
 // what every backend computes, the tree walk of the scalar oracle and the
 // packets' tapes (map and distance-only), for each scene of scenes/.

@@ -89,6 +89,66 @@ SDFMARCH_INLINE T primitive(int kind, const Vec3<T>& q, const float* a) {
     }
 }
 
+// Bounds of a rotated primitive: the interval map of a box through a rotation
+// is the axis-aligned hull of the turned box, up to sqrt(3) times as wide, so
+// the formula on it sees points nearer the primitive than any in the box. An
+// exact distance is never below |q| - r where a ball of radius r around the
+// primitive's centre holds it (outside: the ball's points are at least that
+// far; inside: leaving the ball leaves the shape), and |q| is the world
+// distance to the centre over the scale. The ellipsoid is not exact, but its
+// k0 (k0 - 1) / k1 is at least (|q| - rmax) * rmin / rmax outside that ball
+// (k0 >= |q| / rmax, k0 / k1 >= rmin). The ball: its radius, the factor and
+// whether it holds only outside; none for a plane.
+struct PrimBall {
+    float radius, factor;
+    bool outsideOnly;
+};
+SDFMARCH_INLINE PrimBall primBall(int kind, const float* a) {
+    using namespace detail;
+    const auto len = [](float x, float y, float z) { return std::sqrt(x * x + y * y + z * z); };
+    switch (kind) {
+        case TSphere: return {a[0], 1.0f, false};
+        case TBox:
+        case TRoundBox:  // the half size includes the rounding
+        case TBoxFrame: return {len(a[0], a[1], a[2]), 1.0f, false};
+        case TTorus: return {a[0] + a[1], 1.0f, false};
+        case TCylinder: return {len(a[0], a[1], 0.0f), 1.0f, false};
+        case TCapsule:
+            return {std::fmax(len(a[0], a[1], a[2]), len(a[0] + a[3], a[1] + a[4], a[2] + a[5])) + a[7], 1.0f, false};
+        case TCone: return {len(a[0], std::fmax(a[1], a[2]), 0.0f), 1.0f, false};
+        case TOctahedron: return {a[0], 1.0f, false};
+        case TEllipsoid: {
+            const float rmax = std::fmax(a[0], std::fmax(a[1], a[2])), rmin = std::fmin(a[0], std::fmin(a[1], a[2]));
+            return {rmax, rmin / rmax, true};
+        }
+        default: return {std::numeric_limits<float>::infinity(), 0.0f, true};
+    }
+}
+
+// The bound v of a rotated primitive (in world units) raised to the ball's:
+// the distance from the world box P to the centre t, less the ball's radius
+// times the scale (times the factor), less a margin of 2^-16 of the distances
+// for the lanes' roundings (of p - t, the map, the formula, the scale: each a
+// few floats).
+SDFMARCH_INLINE Interval ballFloor(const Interval& v, int kind, const Vec3<Interval>& P, const detail::TapeInstr* in) {
+    const PrimBall ball = primBall(kind, in->a);
+    if (!(ball.radius < std::numeric_limits<float>::infinity())) return v;
+    const Interval* axes[3] = {&P.x, &P.y, &P.z};
+    double near2 = 0.0, far2 = 0.0;
+    for (int k = 0; k < 3; ++k) {
+        const double lo = double(axes[k]->lo) - double(in->t[k]), hi = double(axes[k]->hi) - double(in->t[k]);
+        const double n = lo > 0.0 ? lo : (hi < 0.0 ? -hi : 0.0), f = std::fmax(std::fabs(lo), std::fabs(hi));
+        near2 += n * n;
+        far2 += f * f;
+    }
+    const double R = double(ball.radius) * double(in->post), margin = 0x1p-16 * (std::sqrt(far2) + R);
+    const double outside = std::sqrt(near2) - R;
+    if (ball.outsideOnly && !(outside > margin)) return v;
+    const float floorValue = interval_detail::downD(outside * double(ball.factor) - margin);
+    if (!(floorValue > v.lo)) return v;  // NaN (unbounded boxes) too
+    return Interval(interval_detail::fmin2(floorValue, v.hi), v.hi);
+}
+
 // The point a primitive instruction sees: as is, minus an offset, or through an affine map.
 template <int V, class T>
 SDFMARCH_INLINE Vec3<T> primPoint(const Vec3<T>& P, const detail::TapeInstr* in) {
@@ -178,6 +238,8 @@ SDFMARCH_TAPE_FN void run(const detail::TapeInstr* code, const Vec3<T>& p0, T& o
     prim_##K##_##V##_##C : {                                                      \
         T v = primitive<T>(K, primPoint<V>(P, in), in->a);                         \
         if constexpr (V == 2) v = v * T(in->post);                                 \
+        if constexpr (V == 2 && std::is_same<T, Interval>::value)                  \
+            v = ballFloor(v, K, P, in);                                            \
         primJoin<WithId, C>(D, I, v, in);                                          \
         SDFMARCH_TAPE_NEXT();                                                      \
     }
