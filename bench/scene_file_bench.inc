@@ -3,8 +3,9 @@
 //        file is one of scenes/{hero,grid,rings}.json) is timed in the same benchmark,
 //        alternating with the file: counters ns_per_px, compiled_ns_per_px, vs_compiled;
 //        first_frame_ms: the first frame alone, before the timed ones
-//   .../prune-tapes:on   the same with pruned tapes (scenes that have them, field.json):
-//        pruned_cells, pruned_mean_length (instructions, of the distinct cell tapes)
+//        (scenes with pruned tapes, field.json, run them, the default: pruned_cells,
+//        pruned_mean_length, instructions, of the distinct cell tapes)
+//   .../prune-tapes:off   the same on the full tape
 //   bare_tape/<file>/<isa>    the tape's map on the bare-field points of its compiled twin:
 //        samples_per_s, compiled_samples_per_s, vs_compiled (time ratio)
 // --scene-file=path adds scene_file/ cases for any file (no twin: no ratio).
@@ -115,10 +116,12 @@ void registerSceneFiles() {
             if (i == Isa::Scalar && f.find("field.json") != std::string::npos) continue;  // minutes a frame
             const std::string name = "scene_file/" + shortName(f) + "/" + isaName(i) + "/" + std::to_string(size.w) +
                                      "x" + std::to_string(size.h) + "/threads:1";
-            benchmark::RegisterBenchmark(name.c_str(), BM_SceneFile, f, i, false)->UseManualTime()->Unit(benchmark::kMillisecond);
-            // Pruned tapes (off by default): the scenes that have them.
-            if (LoadedScene::fromFile(f).prunedTapeStats().available)
-                benchmark::RegisterBenchmark((name + "/prune-tapes:on").c_str(), BM_SceneFile, f, i, true)
+            // Pruned tapes are the default where a scene has them (field.json): its
+            // default row prunes, and /prune-tapes:off runs the full tape beside it.
+            const bool prunable = LoadedScene::fromFile(f).prunedTapeStats().available;
+            benchmark::RegisterBenchmark(name.c_str(), BM_SceneFile, f, i, prunable)->UseManualTime()->Unit(benchmark::kMillisecond);
+            if (prunable)
+                benchmark::RegisterBenchmark((name + "/prune-tapes:off").c_str(), BM_SceneFile, f, i, false)
                     ->UseManualTime()
                     ->Unit(benchmark::kMillisecond);
         }

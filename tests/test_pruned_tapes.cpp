@@ -141,9 +141,10 @@ void expectSameStats(const RenderStats& a, const RenderStats& b, const std::stri
 
 }  // namespace
 
-TEST(PrunedTapes, OffByDefaultAndANamedSetting) {
-    EXPECT_FALSE(RenderSettings().pruneTapes);
+TEST(PrunedTapes, OnByDefaultAndANamedSetting) {
+    EXPECT_TRUE(RenderSettings().pruneTapes);
     RenderSettings s;
+    EXPECT_EQ(settingText(s, "prune-tapes"), "on");
     applySetting(s, "prune-tapes", "off");
     EXPECT_FALSE(s.pruneTapes);
     EXPECT_EQ(settingText(s, "prune-tapes"), "off");

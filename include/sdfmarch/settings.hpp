@@ -81,9 +81,10 @@ struct RenderSettings {
     // hold its points, with the union, intersection and subtraction children
     // that bounds prove cannot decide the value there left out. The distances,
     // and so the image and every count, are bit-identical either way
-    // (docs/bounds.md). Off by default: cells are built on first use, which
-    // costs a one-frame render more than the later frames gain.
-    bool pruneTapes = false;
+    // (docs/bounds.md). On by default: cells are built on first use and kept
+    // with the loaded scene (capped near 100 MB); even a one-frame render of
+    // field.json is faster with them.
+    bool pruneTapes = true;
     // Skipped parts (packets, scenes that list parts: the built-in hero and
     // rings): a part of the scene's union that a Lipschitz bound from the
     // lane's last evaluation of it proves is farther than the union's result
