@@ -277,19 +277,11 @@ struct Compiler {
         emitOp(n.kind == NodeKind::Round ? OpRoundD : OpOnionD, 0, n.f[0] * xf.S);
     }
 
-    // A sharp combination for the region: each child's code is compiled on
-    // its own (pruned in turn) and run on the region's intervals; a child whose
-    // range proves it never decides the fold anywhere in the region is left
-    // out. Why that keeps every bit (docs/bounds.md, "Pruned tapes"): min and
-    // max are exact, so dropping values that are strictly above (union) or
-    // below (intersection, subtraction's cutters) the result everywhere leaves
-    // the result and the first child reaching it, whose id wins ties, as they
-    // were. The kept children's code is the code the full compile emits.
     // The range over the region of a one-instruction child: the instruction is
     // emitted here and taken back (no allocation: a large scene's cells are
     // built from thousands of these).
     TapeRange simpleRange(int i, const Xf& xf, int depth, int pdepth) {
-        if (simpleRanges && (*simpleRanges)[std::size_t(i)].lo == (*simpleRanges)[std::size_t(i)].lo)
+        if (simpleRanges && (*simpleRanges)[std::size_t(i)].lo == (*simpleRanges)[std::size_t(i)].lo)  // NaN: not yet
             return (*simpleRanges)[std::size_t(i)];
         TapeInstr end;
         end.op = OpEnd;
@@ -318,6 +310,14 @@ struct Compiler {
         return m;
     }
 
+    // A sharp combination for the region: each child's code is compiled on
+    // its own (pruned in turn) and run on the region's intervals; a child whose
+    // range proves it never decides the fold anywhere in the region is left
+    // out. Why that keeps every bit (docs/bounds.md, "Pruned tapes"): min and
+    // max are exact, so dropping values that are strictly above (union) or
+    // below (intersection, subtraction's cutters) the result everywhere leaves
+    // the result and the first child reaching it, whose id wins ties, as they
+    // were. The kept children's code is the code the full compile emits.
     void prunedCombination(const TreeNode& n, const Xf& xf, int depth, int pdepth) {
         const std::size_t count = n.children.size();
         std::vector<std::vector<TapeInstr>> code(count);
