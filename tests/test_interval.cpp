@@ -16,6 +16,7 @@
 #include "sdfmarch/materials.hpp"
 #include "sdfmarch/scenes.hpp"
 #include "sdfmarch/scene_file.hpp"
+#include "primitive_nodes.hpp"
 #include "vocab_lanes.hpp"
 
 namespace {
@@ -290,24 +291,13 @@ TEST(Bounds, FarBoxesStayCloseForTheOctahedronAndTheEllipsoid) {
 // bound, and boxes 2 wide 3.5 to 6 units away (clear of the primitive) bounded below by at least a
 // third of the least sampled value.
 TEST(Bounds, RotatedPrimitivesOfSceneFiles) {
-    const char* prims[] = {
-        R"({"type": "sphere", "radius": 0.35})",
-        R"({"type": "box", "half-size": [0.3, 0.25, 0.3]})",
-        R"({"type": "round-box", "half-size": [0.3, 0.2, 0.25], "radius": 0.05})",
-        R"({"type": "box-frame", "half-size": [0.3, 0.3, 0.3], "edge": 0.04})",
-        R"({"type": "torus", "major-radius": 0.3, "minor-radius": 0.08})",
-        R"({"type": "cylinder", "half-height": 0.3, "radius": 0.2})",
-        R"({"type": "capsule", "a": [0, -0.2, 0], "b": [0.1, 0.25, 0], "radius": 0.1})",
-        R"({"type": "cone", "half-height": 0.3, "radius-bottom": 0.3, "radius-top": 0.05})",
-        R"({"type": "octahedron", "size": 0.4})",
-        R"({"type": "ellipsoid", "radii": [0.35, 0.2, 0.3]})"};
     std::vector<Isa> isas{Isa::Scalar};
     for (Isa i : {Isa::SSE4, Isa::AVX2, Isa::AVX512})
         if (cpuHasIsa(i)) isas.push_back(i);
     std::mt19937 rng(23);
     std::uniform_real_distribution<float> u(-1.0f, 1.0f), unit(0.0f, 1.0f);
     float worst = 1e9f;
-    for (const char* prim : prims)
+    for (const char* prim : test_scenes::kPrimitiveNodes)
         for (const char* scale : {"1", "1.7"}) {
             const std::string text = std::string(R"({"sdfmarch": 1, "name": "turned", "scene": {"type": "translate", "offset": [0.4, 0.9, -0.3], "child": {"type": "rotate", "euler": [31, 47, -12], "child": {"type": "scale", "factor": )") +
                                      scale + R"(, "child": )" + prim + "}}}}";

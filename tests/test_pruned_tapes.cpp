@@ -16,6 +16,7 @@
 #include "sdfmarch/scene_file.hpp"
 #include "sdfmarch/sdfmarch.hpp"
 
+#include "primitive_nodes.hpp"
 #include "render_support.hpp"
 
 using namespace sdfmarch;
@@ -32,19 +33,8 @@ const std::string kScenes = std::string(SDFMARCH_SOURCE_DIR) + "/scenes/";
 std::string mixedScene() {
     std::mt19937 rng(11);
     std::uniform_real_distribution<float> u(0.0f, 1.0f);
-    const char* prims[] = {
-        R"({"type": "sphere", "radius": 0.35})",
-        R"({"type": "box", "half-size": [0.3, 0.25, 0.3]})",
-        R"({"type": "round-box", "half-size": [0.3, 0.2, 0.25], "radius": 0.05})",
-        R"({"type": "box-frame", "half-size": [0.3, 0.3, 0.3], "edge": 0.04})",
-        R"({"type": "torus", "major-radius": 0.3, "minor-radius": 0.08})",
-        R"({"type": "cylinder", "half-height": 0.3, "radius": 0.2})",
-        R"({"type": "capsule", "a": [0, -0.2, 0], "b": [0.1, 0.25, 0], "radius": 0.1})",
-        R"({"type": "cone", "half-height": 0.3, "radius-bottom": 0.3, "radius-top": 0.05})",
-        R"({"type": "octahedron", "size": 0.4})",
-        R"({"type": "ellipsoid", "radii": [0.35, 0.2, 0.3]})"};
     const char* mats[] = {"red", "blue", "pal", "stripes"};
-    auto prim = [&](int k) { return std::string(prims[k % 10]); };
+    auto prim = [&](int k) { return std::string(test_scenes::kPrimitiveNodes[k % test_scenes::kPrimitiveKinds]); };
     auto at = [&](float x, float y, float z, const std::string& child, const char* mat) {
         char b[160];
         std::snprintf(b, sizeof b, R"({"type": "translate", "offset": [%.3f, %.3f, %.3f], "material": "%s", "child": )", x,

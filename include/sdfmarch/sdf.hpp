@@ -294,6 +294,7 @@ SDFMARCH_INLINE T sdEllipsoid(const Vec3<T>& p, const Float3& r) {
     const Vec3<T> q2(q.x / T(r.x), q.y / T(r.y), q.z / T(r.z));
     const T k0 = length(q), k1 = length(q2);
     const float rmin = std::fmin(r.x, std::fmin(r.y, r.z));
+    T f = k0 * (k0 - T(1.0f)) / k1;
     if constexpr (std::is_same<T, Interval>::value) {
         // Bounds: k0 and k1 are lengths of one point scaled two ways, and the
         // interval quotient forgets that (far from a small ellipsoid it gave
@@ -302,17 +303,13 @@ SDFMARCH_INLINE T sdEllipsoid(const Vec3<T>& p, const Float3& r) {
         // (k0 >= 1) the value lies in (k0 - 1) * [rmin, rmax], up to the
         // lanes' few roundings of k0, k1 and the quotient (downD and upD
         // widen by 2^-16 of the value, far more).
-        Interval f = k0 * (k0 - T(1.0f)) / k1;
         if (k0.lo >= 1.0f) {
             const float rmax = std::fmax(r.x, std::fmax(r.y, r.z));
-            const float lo = interval_detail::downD((double(k0.lo) - 1.0) * double(rmin));
-            const float hi = interval_detail::upD((double(k0.hi) - 1.0) * double(rmax));
-            f = Interval(interval_detail::fmax2(f.lo, interval_detail::fmin2(lo, f.hi)),
-                         interval_detail::fmin2(f.hi, interval_detail::fmax2(hi, f.lo)));
+            f = intersect(f, Interval(interval_detail::downD((double(k0.lo) - 1.0) * double(rmin)),
+                                      interval_detail::upD((double(k0.hi) - 1.0) * double(rmax))));
         }
-        return select(k1 > T(0.0f), f, T(-rmin));
     }
-    return select(k1 > T(0.0f), k0 * (k0 - T(1.0f)) / k1, T(-rmin));
+    return select(k1 > T(0.0f), f, T(-rmin));
 }
 
 // Combinations of two distances.

@@ -427,10 +427,7 @@ struct Compiler {
         emit(in);
         const Float3 lo = boxLo, hi = boxHi;
         if (prune) tapePointBox(in, boxLo, boxHi);
-        const float outerBound = unionBound;  // the value below is in the subtree's units
-        unionBound = std::numeric_limits<float>::infinity();
-        value(i, Xf{}, depth, pdepth + 1);
-        unionBound = outerBound;
+        value(i, Xf{}, depth, pdepth + 1);  // (value() has set unionBound afresh: not a union in these units)
         boxLo = lo, boxHi = hi;
         if (xf.S != 1.0f) emitOp(OpScaleD, 0, xf.S);
         emitOp(OpPointRestore, uint8_t(pdepth));

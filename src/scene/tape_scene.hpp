@@ -145,8 +145,7 @@ SDFMARCH_INLINE Interval ballFloor(const Interval& v, int kind, const Vec3<Inter
     const double outside = std::sqrt(near2) - R;
     if (ball.outsideOnly && !(outside > margin)) return v;
     const float floorValue = interval_detail::downD(outside * double(ball.factor) - margin);
-    if (!(floorValue > v.lo)) return v;  // NaN (unbounded boxes) too
-    return Interval(interval_detail::fmin2(floorValue, v.hi), v.hi);
+    return intersect(v, Interval(floorValue, std::numeric_limits<float>::infinity()));  // -inf for unbounded boxes
 }
 
 // The point a primitive instruction sees: as is, minus an offset, or through an affine map.
