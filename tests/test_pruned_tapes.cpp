@@ -230,6 +230,15 @@ TEST(PrunedTapes, SameBitsAsTheFullTapeOnEveryIsa) {
             for (int l = 0; l < 16; ++l) x.push_back(px + o(rng)), y.push_back(py + o(rng)), z.push_back(pz + o(rng));
         }
         for (int i = 0; i < 4000; ++i) x.push_back(wide(rng)), y.push_back(wide(rng) * 0.2f), z.push_back(wide(rng));
+        // Packets far outside the octree's root (it is 4x the objects' extent
+        // wide): the outer octree's cells, some beyond even it.
+        std::uniform_real_distribution<float> dir(-1.0f, 1.0f), far(60.0f, 400.0f), spread(-0.5f, 0.5f);
+        for (int c = 0; c < 600; ++c) {
+            float dx = dir(rng), dy = 0.3f + 0.7f * std::fabs(dir(rng)), dz = dir(rng);
+            const float len = far(rng) / std::sqrt(dx * dx + dy * dy + dz * dz);
+            for (int l = 0; l < 16; ++l)
+                x.push_back(dx * len + spread(rng)), y.push_back(dy * len + spread(rng)), z.push_back(dz * len + spread(rng));
+        }
         for (Isa isa : packetIsas()) {
             const Samples full = sample(sc, isa, x, y, z, false), pruned = sample(sc, isa, x, y, z, true);
             EXPECT_TRUE(sameBits(full.d, pruned.d)) << sc.name() << " " << isaName(isa);
@@ -239,8 +248,10 @@ TEST(PrunedTapes, SameBitsAsTheFullTapeOnEveryIsa) {
         const LoadedScene::PrunedTapeStats st = sc.prunedTapeStats();
         std::cout << "[ figures  ] " << sc.name() << ": " << st.cells << " cells, " << st.distinct
                   << " distinct tapes, mean length " << (st.distinct ? double(st.instructions) / double(st.distinct) : 0.0)
-                  << " of " << st.fullLength << "\n";
+                  << " of " << st.fullLength << " (" << st.outerCells << " cells of the outer octree)\n";
         EXPECT_GT(st.cells, 100u) << sc.name();
+        EXPECT_GT(st.outerCells, 10u) << sc.name();
+        EXPECT_LT(st.outerCells, st.cells) << sc.name();
         EXPECT_LE(st.distinct, st.cells) << sc.name();
         EXPECT_LT(st.instructions, st.distinct * st.fullLength / 2) << sc.name();  // cells are much shorter on average
     }

@@ -78,6 +78,7 @@ public:
         std::size_t distinct = 0;      // distinct tapes among them (equal ones are shared)
         std::size_t instructions = 0;  // over the distinct tapes
         std::size_t fullLength = 0;    // the full tape's
+        std::size_t outerCells = 0;    // of the cells, those of the coarse octree around the first (points far out)
     };
     PrunedTapeStats prunedTapeStats() const;
 

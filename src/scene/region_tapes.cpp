@@ -30,16 +30,24 @@ std::shared_ptr<RegionTapes> RegionTapes::forScene(const SceneProgram& prog) {
     if (!finiteCoreBounds(prog, lo, hi)) return nullptr;
     // A cube on the finite parts' centre, four times their largest extent on
     // a side: a camera looking at the scene from a few sizes away has its rays
-    // inside it from the start (points outside run the full tape).
+    // inside it from the start. Packets with a point outside take the outer
+    // octree's cells (8x as wide, from 8 times coarser leaves: rays that leave
+    // the scene, shadow rays rising to the sky); beyond it, the full tape.
     const float extent = std::max({hi.x - lo.x, hi.y - lo.y, hi.z - lo.z, 1e-3f});
     const float size = 4.0f * extent;
     const Float3 centre{0.5f * (lo.x + hi.x), 0.5f * (lo.y + hi.y), 0.5f * (lo.z + hi.z)};
-    return std::make_shared<RegionTapes>(
+    auto r = std::make_shared<RegionTapes>(
         prog, Float3{centre.x - 0.5f * size, centre.y - 0.5f * size, centre.z - 0.5f * size}, size);
+    const float outer = kOuterScale * size;
+    r->outer_ = std::make_unique<RegionTapes>(
+        prog, Float3{centre.x - 0.5f * outer, centre.y - 0.5f * outer, centre.z - 0.5f * outer}, outer,
+        kMaxInstructions / 4);
+    r->outerPtr_ = r->outer_.get();
+    return r;
 }
 
-RegionTapes::RegionTapes(const SceneProgram& prog, const Float3& origin, float size)
-    : prog_(prog), size_(size), scale_(float(kLeaves) / size) {
+RegionTapes::RegionTapes(const SceneProgram& prog, const Float3& origin, float size, std::size_t maxInstructions)
+    : prog_(prog), size_(size), scale_(float(kLeaves) / size), maxInstructions_(maxInstructions) {
     origin_[0] = origin.x;
     origin_[1] = origin.y;
     origin_[2] = origin.z;
@@ -109,7 +117,7 @@ const RegionTape* RegionTapes::build(int level, int ix, int iy, int iz) const {
             ++cells_;
             byHash_.emplace(h, t.get());
             instructions_ += t->tape.size();
-            if (instructions_ > kMaxInstructions) capped_ = true;
+            if (instructions_ > maxInstructions_) capped_ = true;
             const RegionTape* r = t.get();
             built_.push_back(std::move(t));
             slots_[index].store(r, std::memory_order_release);
@@ -129,6 +137,13 @@ RegionTapeStats RegionTapes::stats() const {
     s.distinct = built_.size();
     s.instructions = instructions_;
     s.fullLength = prog_.tape.size();
+    if (outer_) {
+        const RegionTapeStats o = outer_->stats();
+        s.cells += o.cells;
+        s.distinct += o.distinct;
+        s.instructions += o.instructions;
+        s.outerCells = o.cells;
+    }
     return s;
 }
 

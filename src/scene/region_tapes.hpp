@@ -33,6 +33,7 @@ struct RegionTapeStats {
     std::size_t distinct = 0;      // distinct tapes among them (cells with the same tape share one)
     std::size_t instructions = 0;  // map-tape instructions over the distinct tapes
     std::size_t fullLength = 0;    // the full map tape's
+    std::size_t outerCells = 0;    // of the cells, those of the outer octree (included above)
 };
 
 class RegionTapes {
@@ -42,13 +43,14 @@ public:
     // Scenes with fewer primitives run the full tape: a short tape gains less than the look-up costs.
     static constexpr std::size_t kMinPrimitives = 24;
     // Cells stop being built past this many instructions in all (96 bytes
-    // each: about 100 MB); coarser cells serve then. field.json at 640x360
-    // needs some 1.3 million for every cell a frame touches.
+    // each: about 100 MB, and a quarter of it for the outer octree); coarser
+    // cells serve then. field.json at 640x360 needs some 0.5 million.
     static constexpr std::size_t kMaxInstructions = std::size_t(1) << 20;
 
     // Null when the scene is too small to gain, or has no finite part to grid.
     static std::shared_ptr<RegionTapes> forScene(const SceneProgram& prog);
-    RegionTapes(const SceneProgram& prog, const Float3& origin, float size);
+    RegionTapes(const SceneProgram& prog, const Float3& origin, float size,
+                std::size_t maxInstructions = kMaxInstructions);
 
     // The tape for points inside [lo, hi] (per axis): the deepest cell that
     // holds the box, or null when the box leaves the octree's root cube.
@@ -72,6 +74,11 @@ public:
         const RegionTape* t = slots_[slotIndex(kMaxLevel, ix, iy, iz)].load(std::memory_order_acquire);
         return t ? t : build(kMaxLevel, ix, iy, iz);
     }
+    // A coarser octree on the same centre, kOuterScale times as wide, for
+    // packets with a point outside this one's root (rays leaving the scene,
+    // shadow rays rising to the sky); null on the outer octree itself.
+    static constexpr float kOuterScale = 8.0f;
+    const RegionTapes* outer() const { return outerPtr_; }
     float origin(int axis) const { return origin_[axis]; }
     float scale() const { return scale_; }
 
@@ -98,7 +105,10 @@ private:
     mutable std::vector<std::unique_ptr<RegionTape>> built_;
     mutable std::size_t instructions_ = 0, cells_ = 0;
     mutable std::unordered_multimap<uint64_t, const RegionTape*> byHash_;
+    const std::size_t maxInstructions_;
     mutable bool capped_ = false;
+    std::unique_ptr<RegionTapes> outer_;
+    const RegionTapes* outerPtr_ = nullptr;  // outer_.get(): the kernels read a plain pointer
 };
 
 }  // namespace sdfmarch::detail

@@ -108,6 +108,7 @@ LoadedScene::PrunedTapeStats LoadedScene::prunedTapeStats() const {
     r.distinct = s.distinct;
     r.instructions = s.instructions;
     r.fullLength = s.fullLength;
+    r.outerCells = s.outerCells;
     return r;
 }
 

@@ -379,8 +379,8 @@ struct TapeScene {
 
 #if defined(SDFMARCH_ARCH)
     // A packet on the region tapes: either the tape of the smallest cell that
-    // holds all its points (the full tape when a lane is outside the octree or
-    // NaN), or, when its lanes lie in at most W/2 leaf cells, each leaf's
+    // holds all its points (of the outer octree when a lane is outside the
+    // first; the full tape when a lane is outside both or NaN), or, when its lanes lie in at most W/2 leaf cells, each leaf's
     // tape for its lanes: whichever runs fewer instructions. Every lane's
     // value comes from a tape valid at its point, so it has the full tape's bits.
     template <bool WithId, class T>
@@ -390,13 +390,21 @@ struct TapeScene {
         constexpr unsigned W = unsigned(T::size);
         constexpr int kMaxGroups = int(W / 2);   // leaves a packet may split into
         constexpr std::size_t kRunCost = 4;      // a tape run's own cost, in instructions
-        const RegionTapes& R = *regions;
         const T sum = p.x + p.y + p.z;  // NaN in any lane (inf - inf too: then the full tape, safely)
         float lo[3], hi[3];
         laneMinMax(p.x, lo[0], hi[0]);
         laneMinMax(p.y, lo[1], hi[1]);
         laneMinMax(p.z, lo[2], hi[2]);
-        const RegionTape* common = all(sum == sum) ? R.find(lo, hi) : nullptr;  // xsimd::all, by argument lookup
+        const RegionTapes* octree = regions;
+        const RegionTape* common = nullptr;
+        if (all(sum == sum)) {  // xsimd::all, by argument lookup
+            common = octree->find(lo, hi);
+            if (!common && octree->outer()) {
+                octree = octree->outer();
+                common = octree->find(lo, hi);
+            }
+        }
+        const RegionTapes& R = *octree;
         if (!common) {
             tape::run<WithId>(WithId ? mapCode : distCode, p, d, id);
             return;
