@@ -74,6 +74,7 @@ void BM_SceneFile(benchmark::State& st, std::string path, Isa isa, bool prune) {
         if (prune) {
             const LoadedScene::PrunedTapeStats ps = scene.prunedTapeStats();
             st.counters["pruned_cells"] = double(ps.cells);
+            st.counters["pruned_outer_cells"] = double(ps.outerCells);
             st.counters["pruned_mean_length"] = ps.distinct ? double(ps.instructions) / double(ps.distinct) : 0.0;
         }
         if (hasTwin) {
