@@ -44,7 +44,7 @@ public:
     static constexpr std::size_t kMinPrimitives = 24;
     // Cells stop being built past this many instructions in all (96 bytes
     // each: about 100 MB, and a quarter of it for the outer octree); coarser
-    // cells serve then. field.json at 640x360 needs some 0.5 million.
+    // cells serve then. field.json at 640x360 needs some 220,000 (9,900 cells).
     static constexpr std::size_t kMaxInstructions = std::size_t(1) << 20;
 
     // Null when the scene is too small to gain, or has no finite part to grid.

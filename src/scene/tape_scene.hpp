@@ -380,9 +380,10 @@ struct TapeScene {
 #if defined(SDFMARCH_ARCH)
     // A packet on the region tapes: either the tape of the smallest cell that
     // holds all its points (of the outer octree when a lane is outside the
-    // first; the full tape when a lane is outside both or NaN), or, when its lanes lie in at most W/2 leaf cells, each leaf's
-    // tape for its lanes: whichever runs fewer instructions. Every lane's
-    // value comes from a tape valid at its point, so it has the full tape's bits.
+    // first; the full tape when a lane is outside both or NaN), or, when its
+    // lanes lie in at most W/2 leaf cells, each leaf's tape for its lanes:
+    // whichever runs fewer instructions. Every lane's value comes from a tape
+    // valid at its point, so it has the full tape's bits.
     template <bool WithId, class T>
     SDFMARCH_INLINE void runRegions(const Vec3<T>& p, T& d, T& id) const {
         using M = typename T::batch_bool_type;
