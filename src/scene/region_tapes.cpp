@@ -36,12 +36,12 @@ std::shared_ptr<RegionTapes> RegionTapes::forScene(const SceneProgram& prog) {
     const float extent = std::max({hi.x - lo.x, hi.y - lo.y, hi.z - lo.z, 1e-3f});
     const float size = 4.0f * extent;
     const Float3 centre{0.5f * (lo.x + hi.x), 0.5f * (lo.y + hi.y), 0.5f * (lo.z + hi.z)};
-    auto r = std::make_shared<RegionTapes>(
-        prog, Float3{centre.x - 0.5f * size, centre.y - 0.5f * size, centre.z - 0.5f * size}, size);
+    auto corner = [&](float side) {
+        return Float3{centre.x - 0.5f * side, centre.y - 0.5f * side, centre.z - 0.5f * side};
+    };
+    auto r = std::make_shared<RegionTapes>(prog, corner(size), size);
     const float outer = kOuterScale * size;
-    r->outer_ = std::make_unique<RegionTapes>(
-        prog, Float3{centre.x - 0.5f * outer, centre.y - 0.5f * outer, centre.z - 0.5f * outer}, outer,
-        kMaxInstructions / 4);
+    r->outer_ = std::make_unique<RegionTapes>(prog, corner(outer), outer, kMaxInstructions / 4);
     r->outerPtr_ = r->outer_.get();
     return r;
 }
