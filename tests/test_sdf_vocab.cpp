@@ -694,5 +694,58 @@ TEST_P(VocabLanes, EveryFunctionAgreesWithFloat) {
     std::cout << "[ figures  ] " << isaName(isa) << ": " << K << " outputs x " << n << " points\n";
 }
 
+// Packets raise to a power with their own log2 and exp2 (detail/lane_ops.hpp),
+// the scalar oracle with std::pow: gamma and specular must agree to float
+// rounding, and to the 8-bit level almost everywhere.
+TEST_P(VocabLanes, PowPositiveAgreesWithStdPow) {
+    const Isa isa = GetParam();
+    if (!cpuHasIsa(isa)) GTEST_SKIP() << "ISA " << isaName(isa) << " is not available here:\n" << cpuIsaReport();
+    using PowFn = void (*)(const float*, float, std::size_t, float*);
+    const PowFn fn = isa == Isa::SSE4 ? vocab_lanes::powSse4 : isa == Isa::AVX2 ? vocab_lanes::powAvx2 : vocab_lanes::powAvx512;
+    struct Range {
+        float lo, hi, e, maxRel;
+        int maxLevelChanges;
+    };
+    // gamma 1/2.2 on colours, specular powers on cosines
+    // (measured: at most 3.6e-7, 6.2e-7, 1.9e-6, 3.1e-6, 8.3e-6, 2.3e-7 apart, and 2, 0, 0, 1, 0, 0 level changes)
+    const Range ranges[] = {{1e-3f, 1.2f, 1.0f / 2.2f, 1e-6f, 8}, {1e-6f, 1e-3f, 1.0f / 2.2f, 1.5e-6f, 4},
+                            {0.5f, 1.0f, 32.0f, 4e-6f, 4},         {0.0f, 1.0f, 16.0f, 6e-6f, 4},
+                            {0.9f, 1.0f, 1000.0f, 2e-5f, 4},       {1.0f, 100.0f, 1.0f / 2.2f, 1e-6f, 0}};
+    std::mt19937 rng(7);
+    const std::size_t n = 1u << 18;
+    std::vector<float> x(n), out(n);
+    for (const Range& r : ranges) {
+        std::uniform_real_distribution<float> u(r.lo, r.hi);
+        for (float& v : x) v = u(rng);
+        fn(x.data(), r.e, n, out.data());
+        double worst = 0;
+        int changes = 0;
+        auto level = [](float c) { return int(std::min(std::max(c, 0.0f), 1.0f) * 255.0f + 0.5f); };
+        for (std::size_t i = 0; i < n; ++i) {
+            const double ref = std::pow(double(x[i]), double(r.e));
+            if (ref > 1e-30) worst = std::max(worst, std::fabs(out[i] - ref) / ref);
+            changes += level(out[i]) != level(std::pow(x[i], r.e));
+        }
+        EXPECT_LT(worst, r.maxRel) << isaName(isa) << " x^" << r.e << " on [" << r.lo << ", " << r.hi << "]";
+        EXPECT_LE(changes, r.maxLevelChanges) << isaName(isa) << " x^" << r.e << " on [" << r.lo << ", " << r.hi << "]";
+        std::cout << "[ figures  ] " << isaName(isa) << " x^" << r.e << " on [" << r.lo << ", " << r.hi
+                  << "]: largest relative difference " << worst << ", 8-bit level changes " << changes << " of " << n << "\n";
+    }
+    // the edges: 0 and NaN give 0, below FLT_MIN and huge inputs stay finite, 1 gives 1
+    alignas(64) float edge[16] = {0.0f, std::nanf(""), 1e-40f, 1.0f, 3e38f, 1e-30f, 0.25f, 4.0f,
+                                  0.0f, 0.0f,          0.0f,   0.0f, 0.0f, 0.0f,  0.0f,  0.0f};
+    alignas(64) float got[16];
+    for (float e : {1.0f / 2.2f, 32.0f}) {
+        fn(edge, e, 16, got);
+        EXPECT_EQ(got[0], 0.0f);
+        EXPECT_EQ(got[1], 0.0f);
+        EXPECT_TRUE(std::isfinite(got[2]) && got[2] >= 0.0f && got[2] < 1e-15f) << got[2];
+        EXPECT_NEAR(got[3], 1.0f, 1e-6f);
+        EXPECT_TRUE(std::isfinite(got[4]) && got[4] > 1e17f) << got[4];
+        EXPECT_NEAR(got[6], std::pow(0.25f, e), 1e-6f * std::pow(0.25f, e));
+        EXPECT_NEAR(got[7], std::pow(4.0f, e), 1e-6f * std::pow(4.0f, e));
+    }
+}
+
 INSTANTIATE_TEST_SUITE_P(Isas, VocabLanes, ::testing::Values(Isa::SSE4, Isa::AVX2, Isa::AVX512),
                          [](const ::testing::TestParamInfo<Isa>& p) { return std::string(isaName(p.param)); });

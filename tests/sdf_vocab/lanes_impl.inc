@@ -1,8 +1,9 @@
 // One ISA's evaluation of vocab_cases.hpp on packets; the including unit
 // defines VOCAB_LANES_FN (the function's name) and VOCAB_LANES_ARCH (the xsimd
-// architecture its flags allow).
+// architecture its flags allow), and VOCAB_LANES_POW_FN (powPositive on packets).
 #include <xsimd/xsimd.hpp>
 
+#include "sdfmarch/detail/lane_ops.hpp"  // powPositive's batch version
 #include "sdfmarch/materials.hpp"
 #include "sdfmarch/sdf.hpp"
 #include "vocab_lanes.hpp"
@@ -27,6 +28,12 @@ void VOCAB_LANES_FN(const sdfmarch::Mat3& inv, const float* x, const float* y, c
             ++k;
         });
     }
+}
+
+void VOCAB_LANES_POW_FN(const float* x, float e, std::size_t n, float* out) {
+    using Lane = xsimd::batch<float, VOCAB_LANES_ARCH>;
+    constexpr std::size_t W = Lane::size;
+    for (std::size_t i = 0; i + W <= n; i += W) sdfmarch::powPositive(Lane::load_unaligned(x + i), Lane(e)).store_unaligned(out + i);
 }
 
 }  // namespace vocab_lanes

@@ -4,8 +4,53 @@
 #include <cstdint>
 
 #include "sdfmarch/detail/packet_arch.hpp"
+#include "sdfmarch/lanes.hpp"  // PowPositiveOf
 
 SDFMARCH_KERNEL_BEGIN
+
+// x^e for x >= 0 on a batch (lanes.hpp's powPositive): 2^(e log2 x), with
+// x = 2^k m, m in [sqrt(1/2), sqrt(2)), log2 m = f P(f) for f = m - 1 (P of
+// degree 8), and 2^y = 2^n 2^r for n = y rounded to an integer, 2^r a polynomial of degree 6
+// on [-1/2, 1/2] (both fitted for relative error: 2.6e-8 and 1.9e-9). Against
+// std::pow (double reference, 3.2 million random x): x^(1/2.2) on [1e-3,
+// 1.2] at most 3.6e-7 apart, 6 rounding changes of an 8-bit level (xsimd's
+// exp(e log x): 3.0e-7, 7); x^32 on [0.5, 1] 1.7e-6, 0 (xsimd 1.3e-6, 3).
+// x = 0 or NaN gives 0, x below FLT_MIN is taken as FLT_MIN, and 2^y is kept
+// in [2^-126, 2^127] (those results round to the same 8-bit levels).
+template <class Arch>
+struct PowPositiveOf<xsimd::batch<float, Arch>> {
+    using B = xsimd::batch<float, Arch>;
+    using I = xsimd::batch<int32_t, Arch>;
+    static SDFMARCH_INLINE B log2(const B& x) {
+        const I bits = xsimd::bitwise_cast<I>(xsimd::max(x, B(1.17549435e-38f))) + I(0x3f800000 - 0x3f3504f3);
+        const B k = xsimd::batch_cast<float>((bits >> 23) - I(127));
+        const B f = xsimd::bitwise_cast<B>((bits & I(0x007fffff)) + I(0x3f3504f3)) - B(1.0f);
+        B p = B(1.260338196e-01f);
+        p = xsimd::fma(p, f, B(-2.073772119e-01f));
+        p = xsimd::fma(p, f, B(2.156922316e-01f));
+        p = xsimd::fma(p, f, B(-2.389278691e-01f));
+        p = xsimd::fma(p, f, B(2.879168058e-01f));
+        p = xsimd::fma(p, f, B(-3.607044568e-01f));
+        p = xsimd::fma(p, f, B(4.809106479e-01f));
+        p = xsimd::fma(p, f, B(-7.213473379e-01f));
+        p = xsimd::fma(p, f, B(1.442695004e+00f));
+        return xsimd::fma(f, p, k);
+    }
+    static SDFMARCH_INLINE B exp2(const B& y0) {
+        const B y = xsimd::min(xsimd::max(y0, B(-126.0f)), B(127.0f));
+        const B n = xsimd::nearbyint(y), r = y - n;
+        B p = B(1.534697024e-04f);
+        p = xsimd::fma(p, r, B(1.339994166e-03f));
+        p = xsimd::fma(p, r, B(9.618484661e-03f));
+        p = xsimd::fma(p, r, B(5.550328744e-02f));
+        p = xsimd::fma(p, r, B(2.402264693e-01f));
+        p = xsimd::fma(p, r, B(6.931472058e-01f));
+        p = xsimd::fma(p, r, B(1.000000001e+00f));
+        return p * xsimd::bitwise_cast<B>((xsimd::batch_cast<int32_t>(n) + I(127)) << 23);
+    }
+    static SDFMARCH_INLINE B apply(const B& x, const B& e) { return xsimd::select(x > B(0.0f), exp2(log2(x) * e), B(0.0f)); }
+};
+
 namespace packet {
 
 // One bit per lane of a mask.
