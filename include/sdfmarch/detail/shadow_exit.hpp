@@ -280,22 +280,17 @@ bool buildShadowExit(const Scene& scene, const FrameContext& ctx, const float* o
     constexpr int W = int(xsimd::batch<float, Arch>::size);
     alignas(64) int32_t lvl[W], cix[W], ciy[W], ciz[W];
     unsigned has = 0;
-    // One hit (queue position e, lane l of its group): its cell's row, the row
-    // worked out when the cell is new.
-    auto oneHit = [&](int e, int l) {
+    // The row offset of lane l's cell, the row worked out when the cell is new.
+    auto rowOfLane = [&](int l) -> int32_t {
         const int level = lvl[l];
         const Cell c{level, cix[l], ciy[l], ciz[l], 0};
-        if (lastRow >= 0 && c == last) {
-            std::memcpy(rowOf + e, &lastRow, 4);
-            return;
-        }
+        if (lastRow >= 0 && c == last) return lastRow;
         bool fresh;
         const int row = fc.find(c, fresh);
         const int32_t offset = (row + 1) * P;  // rows <= n, pieces <= 64
-        std::memcpy(rowOf + e, &offset, 4);
         last = c;
         lastRow = offset;
-        if (!fresh) return;
+        if (!fresh) return offset;
         float* out = entries + std::size_t(row + 1) * std::size_t(P);
         // The parent: its far pieces, once for all its cells.
         const Cell pc{level + pshift, c.ix >> pshift, c.iy >> pshift, c.iz >> pshift, 1};
@@ -329,11 +324,10 @@ bool buildShadowExit(const Scene& scene, const FrameContext& ctx, const float* o
             --i;
         }
         for (; i >= 0; --i) out[i] = minusInf;
+        return offset;
     };
     for (int e = 0; e < n; e += W) {
-        const int32_t noExit = 0;  // row 0: -inf, nothing proven
         const int m = n - e < W ? n - e : W;
-        for (int l = 0; l < m; ++l) std::memcpy(rowOf + e + l, &noExit, 4);
         if (m == W) {
             has = cellsOfLanes<Arch>(pt + e, ox + e, oy + e, oz + e, cellPerT, lvl, cix, ciy, ciz);
         } else {  // the last, partial group: padded with its first hit, the padding's bits dropped
@@ -350,16 +344,22 @@ bool buildShadowExit(const Scene& scene, const FrameContext& ctx, const float* o
         using F = xsimd::batch<float, Arch>;
         const F gl = xsimd::batch_cast<float>(I::load_aligned(lvl)), gx = xsimd::batch_cast<float>(I::load_aligned(cix)),
                 gy = xsimd::batch_cast<float>(I::load_aligned(ciy)), gz = xsimd::batch_cast<float>(I::load_aligned(ciz));
+        // The rows' int32 bits as lanes: 0 (the row of -inf: nothing proven) for a hit with no cell.
+        F rows = xsimd::bitwise_cast<F>(I(0));
         unsigned todo = has;
         while (todo) {
             const int l = __builtin_ctz(todo);
-            const unsigned same = laneBits<Arch>((gl == F(float(lvl[l]))) && (gx == F(float(cix[l]))) &&
-                                                 (gy == F(float(ciy[l]))) && (gz == F(float(ciz[l])))) &
-                                  todo;
-            oneHit(e + l, l);
-            for (unsigned rest = same & ~(1u << l); rest; rest &= rest - 1u)
-                std::memcpy(rowOf + e + __builtin_ctz(rest), rowOf + e + l, 4);
-            todo &= ~same;
+            const auto same = (gl == F(float(lvl[l]))) && (gx == F(float(cix[l]))) && (gy == F(float(ciy[l]))) &&
+                              (gz == F(float(ciz[l]))) && LaneOps<Arch>::fromBits(todo);
+            rows = xsimd::select(same, xsimd::bitwise_cast<F>(I(rowOfLane(l))), rows);
+            todo &= ~laneBits<Arch>(same);
+        }
+        if (m == W) {
+            rows.store_unaligned(rowOf + e);
+        } else {
+            alignas(64) float r[W];
+            rows.store_aligned(r);
+            std::memcpy(rowOf + e, r, std::size_t(m) * 4);
         }
     }
     x.entries = entries;
