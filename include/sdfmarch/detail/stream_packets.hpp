@@ -290,8 +290,9 @@ struct StreamPackets : PacketKernel<Scene, Arch> {
     }
 
     // Pixels in the order the rays were generated: block, sample, lane.
-    void writePixels(const Tile& tile, const Rays& r, const Hits& h, const RenderTarget& target) const {
+    void writePixels(const Tile& tile, Rays& r, const Hits& h, const RenderTarget& target) const {
         if (!wantsRecords(target)) return writeColours(tile, r, h, target);
+        Q::indexHits(r, h);
         const int spp = ctx.s.aa * ctx.s.aa;
         const unsigned ns = this->normalCount(), nao = this->aoCount();
         int base = 0;  // stream index of the block's first ray

@@ -44,7 +44,7 @@ struct StreamQueues {
     struct Rays {
         int n = 0;
         SDFMARCH_RAY_ARRAYS(SDFMARCH_QUEUE_FIELD)
-        int* hitOf;  // index in the hit queue, -1 for a miss
+        int* hitOf;  // index in the hit queue, -1 for a miss (set by indexHits, for records only)
     };
     // Dense queue of hits: what shading needs, copied out of the rays once.
     struct Hits {
@@ -125,17 +125,22 @@ struct StreamQueues {
             n += __builtin_popcount(bits);
         }
         h.n = n;
-        for (int i = 0; i < r.n; ++i) r.hitOf[i] = -1;
-        for (int e = 0; e < n; ++e) {  // h.item held the ray's index; from here on, the hit's own
-            h.ray[e] = int(h.item[e]);
-            r.hitOf[h.ray[e]] = e;
-            h.item[e] = float(e);
+        // h.item held the ray's index; from here on, the hit's own (a packet
+        // at a time: the lanes past n are padding, whatever they hold).
+        for (int e = 0; e < n; e += W) {
+            xsimd::batch_cast<int32_t>(B::load_aligned(h.item + e)).store_unaligned(h.ray + e);
+            (B(float(e)) + lanes).store_aligned(h.item + e);
         }
         // Pad the last packet with copies of the first hit so full loads stay finite.
         for (int k = n; n && k < int(roundUp(std::size_t(n))); ++k) {
             h.ray[k] = h.ray[0];
             SDFMARCH_HIT_FROM_RAY(SDFMARCH_HIT_PAD)
         }
+    }
+    // r.hitOf from the hit queue (only the per-sample records read it).
+    static void indexHits(Rays& r, const Hits& h) {
+        for (int i = 0; i < r.n; ++i) r.hitOf[i] = -1;
+        for (int e = 0; e < h.n; ++e) r.hitOf[h.ray[e]] = e;
     }
 #undef SDFMARCH_HIT_FROM_RAY
 #undef SDFMARCH_HIT_ARRAY
