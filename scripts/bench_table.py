@@ -469,6 +469,8 @@ def markdown(ctx, res, errors, runs, json_name):
                         "render / march"], rows, ["l", "l"] + ["r"] * 8))
         L.append("")
 
+    L.extend(extra_sections(runs))
+
     L.append("## Reproducing")
     L.append("")
     L.append("```sh")
@@ -481,6 +483,101 @@ def markdown(ctx, res, errors, runs, json_name):
     L.append("![ns per pixel and speedup per backend and stage](bench.png)")
     L.append("")
     return "\n".join(L)
+
+
+STEADY_RE = re.compile(r"^render/hero/everything/([^/]+)/(\d+)x(\d+)/threads:(\d+)(?:/(.+))?$")
+AB_RE = re.compile(r"^ab/([^/]+)/([^/]+)/([^/]+)/(\d+x\d+)/threads:(\d+)/(.+)$")
+FILE_RE = re.compile(r"^scene_file/([^/]+)/([^/]+)/(\d+x\d+)/threads:(\d+)(?:/(.+))?$")
+
+
+def extra_sections(runs):
+    """The rows outside the matrix: the steady state at the big size, the
+    settings A/B'd frame by frame, and scene files (fastest repetition each)."""
+    best = OrderedDict((n, min(rs, key=lambda r: float(r["real_time"]))) for n, rs in runs.items())
+    L = []
+    cold = next((f for n, f in best.items() if n.startswith("cold_frame/")), None)
+    steady = {}
+    for n, f in best.items():
+        m = STEADY_RE.match(n)
+        if m and m.group(5) not in ("packets:plain", "march:relaxed"):
+            isa, w, h, t, variant = m.groups()
+            steady[(isa, int(w), int(h), int(t), variant or "")] = f
+    big = max(((k[1], k[2]) for k in steady), key=lambda z: z[0] * z[1], default=None)
+    if big and any(k[3] > 1 and (k[1], k[2]) == big for k in steady):
+        isa = next(k[0] for k in steady if (k[1], k[2]) == big and k[3] > 1)
+        counts = sorted({k[3] for k in steady if (k[1], k[2]) == big and k[0] == isa})
+        variants = [""] + sorted({k[4] for k in steady if (k[1], k[2]) == big and k[0] == isa and k[4]})
+        L.append(f"## Steady state at {big[0]}x{big[1]}")
+        L.append("")
+        L.append(f"Hero, every stage, {isa}: frames rendered back to back in one process, ms a frame (frames per "
+                 "second; for more than one thread, the speedup over one thread on the fastest core, timed just "
+                 "before). Each setting row changes one setting from the defaults.")
+        L.append("")
+        rows = []
+        for v in variants:
+            row = [v or "defaults"]
+            for t in counts:
+                f = steady.get((isa, big[0], big[1], t, v))
+                if f is None:
+                    row.append("–")
+                    continue
+                cell = f"{fmt(ms(f))} ({fmt(1000.0 / ms(f))} fps"
+                sp = counter(f, "thread_speedup")
+                cell += f"; {sp:.2f}x)" if t > 1 and sp else ")"
+                row.append(cell)
+            row.append(fmt(counter(steady.get((isa, big[0], big[1], counts[0], v)), "samples_px"), 2))
+            rows.append(row)
+        L.append(table(["setting"] + [f"{t} thread{'s' if t > 1 else ''}" for t in counts] + ["field samples / px"], rows))
+        L.append("")
+        if cold:
+            L.append(f"The first frame of the process alone (thread pool start, first touch of the scratch "
+                     f"memory and framebuffer): {fmt(counter(cold, 'frame_ms'))} ms.")
+            L.append("")
+    ab = []
+    for n, f in best.items():
+        m = AB_RE.match(n)
+        if m:
+            scene, config, isa, size, t, setting = m.groups()
+            same = counter(f, "same_bytes")
+            ab.append([f"`{setting}`", scene, isa, size, t, fmt(counter(f, "b_over_a"), 3),
+                       "same bytes" if same else ("differ" if same is not None else "–")])
+    if ab:
+        L.append("## Settings A/B, frame by frame")
+        L.append("")
+        L.append("The default frame (A) and the frame with one setting changed (B), rendered alternately in one "
+                 "loop; B / A is the median of the per-frame ratios (above 1: the setting's default is faster).")
+        L.append("")
+        L.append(table(["B", "scene", "backend", "size", "threads", "B / A", "images"], ab,
+                       ["l", "l", "l", "l", "r", "r", "l"]))
+        L.append("")
+    files = OrderedDict()
+    for n, f in best.items():
+        m = FILE_RE.match(n)
+        if m:
+            name, isa, size, t, variant = m.groups()
+            files[(name, isa, size, t, variant or "")] = f
+    if files:
+        L.append("## Scene files")
+        L.append("")
+        L.append("`scenes/*.json` through the tape interpreter, every stage, one thread: ns per pixel, the speedup "
+                 "over the scalar oracle on the same file (where measured), and for pruned tapes (the default) "
+                 "the full tape's time over the pruned one's, and the first frame (which builds the pruned cells).")
+        L.append("")
+        rows = []
+        for (name, isa, size, t, variant), f in files.items():
+            if variant:
+                continue
+            scal = files.get((name, "scalar", size, t, ""))
+            full = files.get((name, isa, size, t, "prune-tapes:off"))
+            sp = ms(scal) / ms(f) if scal and isa != "scalar" else None
+            rows.append([name, isa, size, fmt(counter(f, "ns_per_px")), fmt(sp, 2, "x") if sp else "–",
+                         fmt(counter(f, "samples_px"), 2),
+                         fmt(ms(full) / ms(f), 2, "x") if full else "–",
+                         fmt(counter(f, "first_frame_ms")) + " ms" if counter(f, "first_frame_ms") else "–"])
+        L.append(table(["file", "backend", "size", "ns / px", "over scalar", "field samples / px",
+                        "full tape / pruned", "first frame"], rows, ["l", "l", "l"] + ["r"] * 5))
+        L.append("")
+    return L
 
 
 def plot(res, png):
