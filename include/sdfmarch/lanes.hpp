@@ -33,8 +33,18 @@ inline bool all(bool m) { return m; }
 // here and about 1.4x as fast: they divide, it does not).
 inline float powPositive(float x, float e) { return std::pow(x, e); }
 template <class T, class = void>
+struct IsXsimdBatch : std::false_type {};
+template <class T>
+struct IsXsimdBatch<T, std::void_t<typename T::arch_type, typename T::register_type>> : std::true_type {};
+template <class T, class = void>
 struct PowPositiveOf {
-    static T apply(const T& x, const T& e) { return select(x > T(0.0f), exp(log(x) * e), T(0.0f)); }
+    static T apply(const T& x, const T& e) {
+        // Two definitions of one batch's pow in one program would break the
+        // one-definition rule: the batch version must be in sight.
+        static_assert(!IsXsimdBatch<T>::value,
+                      "powPositive on xsimd batches needs sdfmarch/detail/lane_ops.hpp (the packet headers) included");
+        return select(x > T(0.0f), exp(log(x) * e), T(0.0f));
+    }
 };
 template <class T>
 inline T powPositive(const T& x, const T& e) {
