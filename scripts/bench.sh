@@ -2,7 +2,7 @@
 # Set up a Debian 12 machine, build Release, run the benchmark suite and write
 # docs/bench.md (tables) and docs/bench.png (plot) from its JSON output.
 #
-#   scripts/bench.sh                                   # default: 3 repetitions, about a minute on 2 cores
+#   scripts/bench.sh                                   # default: 3 repetitions, about 4 minutes on 2 cores
 #   BENCH_ARGS='--benchmark_min_time=2 --benchmark_repetitions=5' scripts/bench.sh   # longer, steadier
 #   scripts/bench.sh --benchmark_filter='render/hero'  # extra arguments go to sdfmarch_bench
 #
