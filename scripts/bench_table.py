@@ -57,6 +57,7 @@ def load(path):
 
 class Results:
     def __init__(self, figures):
+        self.figures = figures  # every benchmark's fastest repetition, by name
         self.render = {}    # (scene, config, isa, w, h, threads) -> figures, default packets and march
         self.variant = {}   # (scene, config, isa, w, h, threads, packets, march) -> figures, other modes
         self.bare = {}      # (scene, isa) -> figures
@@ -469,7 +470,7 @@ def markdown(ctx, res, errors, runs, json_name):
                         "render / march"], rows, ["l", "l"] + ["r"] * 8))
         L.append("")
 
-    L.extend(extra_sections(runs))
+    L.extend(extra_sections(res.figures))
 
     L.append("## Reproducing")
     L.append("")
@@ -490,10 +491,9 @@ AB_RE = re.compile(r"^ab/([^/]+)/([^/]+)/([^/]+)/(\d+x\d+)/threads:(\d+)/(.+)$")
 FILE_RE = re.compile(r"^scene_file/([^/]+)/([^/]+)/(\d+x\d+)/threads:(\d+)(?:/(.+))?$")
 
 
-def extra_sections(runs):
+def extra_sections(best):
     """The rows outside the matrix: the steady state at the big size, the
-    settings A/B'd frame by frame, and scene files (fastest repetition each)."""
-    best = OrderedDict((n, min(rs, key=lambda r: float(r["real_time"]))) for n, rs in runs.items())
+    settings A/B'd frame by frame, and scene files (best: name -> fastest repetition)."""
     L = []
     cold = next((f for n, f in best.items() if n.startswith("cold_frame/")), None)
     steady = {}

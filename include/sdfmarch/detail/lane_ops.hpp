@@ -2,6 +2,7 @@
 // Lane operations of one ISA: a mask as bits, bits as a mask, and moving lanes
 // without a round trip through memory (expand, compress, branch-free append).
 #include <cstdint>
+#include <limits>
 
 #include "sdfmarch/detail/packet_arch.hpp"
 #include "sdfmarch/lanes.hpp"  // PowPositiveOf
@@ -22,7 +23,7 @@ struct PowPositiveOf<xsimd::batch<float, Arch>> {
     using B = xsimd::batch<float, Arch>;
     using I = xsimd::batch<int32_t, Arch>;
     static SDFMARCH_INLINE B log2(const B& x) {
-        const I bits = xsimd::bitwise_cast<I>(xsimd::max(x, B(1.17549435e-38f))) + I(0x3f800000 - 0x3f3504f3);
+        const I bits = xsimd::bitwise_cast<I>(xsimd::max(x, B(std::numeric_limits<float>::min()))) + I(0x3f800000 - 0x3f3504f3);
         const B k = xsimd::batch_cast<float>((bits >> 23) - I(127));
         const B f = xsimd::bitwise_cast<B>((bits & I(0x007fffff)) + I(0x3f3504f3)) - B(1.0f);
         B p = B(1.260338196e-01f);
