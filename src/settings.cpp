@@ -400,6 +400,13 @@ const std::vector<EnumSetting>& enumSettings() {
          "on or off",
          [](RS& s, const std::string& v) { s.skipParts = parseOnOff("skip-parts", v); },
          [](const RS& s) { return onOffText(s.skipParts); }},
+        {"lane-refill",
+         "stream packets: refill each lane as soon as its ray is done (on), or a packet only once all its lanes "
+         "are done (off: a packet's rays stay neighbours, so the bounds over its points prove more; faster, with "
+         "fewer lanes busy; the image is bit-identical): on or off",
+         "on or off",
+         [](RS& s, const std::string& v) { s.laneRefill = parseOnOff("lane-refill", v); },
+         [](const RS& s) { return onOffText(s.laneRefill); }},
     };
     return rows;
 }

@@ -200,6 +200,20 @@ std::vector<Case> cases() {
         add("mode_relaxed_rings" + feed, relaxed, defaultCamera(SceneId::Rings), SceneId::Rings, pm);
         add("mode_relaxed_grazing" + feed, relaxed, Camera::orbit({0, 0.05f, 0}, 8, 35, 1, 45), SceneId::Hero, pm);
     }
+    // Stream lanes refilled one by one (RenderSettings::laneRefill; the default refills a packet whole).
+    {
+        RenderSettings s = base();
+        s.laneRefill = true;
+        add("mode_lane_refill_hero", s, Camera::heroDefault(), SceneId::Hero);
+        add("mode_lane_refill_grid", s, defaultCamera(SceneId::Grid), SceneId::Grid);
+        s.stages.shadows = ShadowMode::Hard;
+        s.aa = 2;
+        add("mode_lane_refill_rings_hard_aa2", s, defaultCamera(SceneId::Rings), SceneId::Rings);
+        RenderSettings r = base();
+        r.laneRefill = true;
+        r.march = MarchMode::Relaxed;
+        add("mode_lane_refill_relaxed", r, Camera::heroDefault(), SceneId::Hero);
+    }
     add("mode_plain_all", base(), Camera::heroDefault(), SceneId::Hero, PacketMode::Plain);
     add("mode_plain_37x23_aa2", [] { RenderSettings s = base(37, 23); s.aa = 2; return s; }(), Camera::heroDefault(),
         SceneId::Hero, PacketMode::Plain);

@@ -324,7 +324,7 @@ TEST_F(Viewer, EachStageKeyChangesExactlyThatStage) {
 }
 
 TEST_F(Viewer, ModeKeysCycleViewShadowsNormalsIsaPacketsThreads) {
-    const RunResult r = script("0 state\n1 key V\n2 key S\n3 key N\n4 key P\n5 key T\n6 key M\n6 key E\n6 key B\n6 key K\n7 state\n"
+    const RunResult r = script("0 state\n1 key V\n2 key S\n3 key N\n4 key P\n5 key T\n6 key M\n6 key E\n6 key B\n6 key K\n6 key F\n7 state\n"
                                "8 key V\n9 key V\n10 key S\n11 state\n12 key V\n13 key S\n14 key I\n15 state\n");
     ASSERT_EQ(r.code, 0) << r.err;
     const std::vector<std::string> st = linesWith(r.out, "state: ");
@@ -353,6 +353,8 @@ TEST_F(Viewer, ModeKeysCycleViewShadowsNormalsIsaPacketsThreads) {
     EXPECT_EQ(b.at("--tile-start"), "on");
     EXPECT_EQ(a.at("--skip-parts"), "on");
     EXPECT_EQ(b.at("--skip-parts"), "off");
+    EXPECT_EQ(a.at("--lane-refill"), "off");
+    EXPECT_EQ(b.at("--lane-refill"), "on");
     EXPECT_EQ(a.at("--isa"), isaName(bestIsa()));
     // I: the next ISA this CPU runs, wrapping to scalar after the widest.
     Isa next = bestIsa();

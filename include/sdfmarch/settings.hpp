@@ -93,6 +93,15 @@ struct RenderSettings {
     // distances, and so the image and every count, are bit-identical either
     // way (docs/bounds.md).
     bool skipParts = true;
+    // Lane refill (stream packets): a lane whose ray (or shadow ray) is done
+    // takes the next one at once (on), or a packet takes W new ones only when
+    // all its lanes are done (off, the default). Off keeps a packet's points
+    // together (one block of pixels, the hits of one block), so the skipped
+    // parts, the shadow exit and the pruned tapes, all bounded over a packet's
+    // points, prove more: faster on every scene measured, with fewer lanes
+    // busy. The image and every count are bit-identical either way
+    // (docs/renderer.md, "Feeding the packets").
+    bool laneRefill = false;
 
     // ambient occlusion (docs/renderer.md section 7)
     int aoSamples = 5;
@@ -174,6 +183,7 @@ struct EnumSetting {
 //   tile-start         on | off (RenderSettings::tileStart)
 //   prune-tapes        on | off (RenderSettings::pruneTapes)
 //   skip-parts         on | off (RenderSettings::skipParts)
+//   lane-refill        on | off (RenderSettings::laneRefill)
 const std::vector<EnumSetting>& enumSettings();
 
 // A setting's name and help (with its allowed values), every kind alike.

@@ -124,3 +124,17 @@ def test_skip_parts_by_name_same_image_fewer_part_evaluations():
     assert on.stats.parts_skipped > 0.4 * (on.stats.parts_evaluated + on.stats.parts_skipped)
     with pytest.raises(ValueError):
         sdfmarch.render("hero", width=8, height=8, skip_parts="sometimes")
+
+
+def test_lane_refill_by_name_same_image_more_lanes_busy():
+    whole = sdfmarch.render("rings", width=64, height=36, aovs=True, isa="avx2", threads=1)
+    lanes = sdfmarch.render("rings", width=64, height=36, aovs=True, isa="avx2", threads=1, lane_refill="on")
+    assert whole.settings.lane_refill == "off" and lanes.settings.lane_refill == "on"
+    assert np.array_equal(whole.rgba, lanes.rgba) and np.array_equal(whole.rgb, lanes.rgb)
+    for k, v in whole.aovs.items():
+        assert np.array_equal(v, lanes.aovs[k]), k
+    # The same samples; refilling lane by lane leaves fewer lanes idle in the primary march.
+    assert whole.stats.primary_steps == lanes.stats.primary_steps
+    assert lanes.stats.lane_utilisation["primary"] > whole.stats.lane_utilisation["primary"]
+    with pytest.raises(ValueError):
+        sdfmarch.render("hero", width=8, height=8, lane_refill="sometimes")

@@ -68,6 +68,7 @@ const std::vector<KeyBinding>& keyBindings() {
         {"E", Action::ToggleShadowExit, "shadow early exit on/off (same image; watch the shadow samples)"},
         {"B", Action::ToggleTileStart, "tile-started primary rays on/off (fewer steps, hits within the epsilon)"},
         {"K", Action::ToggleSkipParts, "skipped parts on/off (same image; watch the frame time)"},
+        {"F", Action::ToggleLaneRefill, "stream lanes refilled one by one / packets refilled whole (same image)"},
         {"R", Action::ResetCamera, "reset the camera"},
         {"O", Action::ToggleOverlay, "overlay on/off"},
         {"H", Action::ToggleHelp, "this help on/off (also F1)"},
@@ -148,6 +149,9 @@ std::string applyAction(ViewState& s, Action a) {
         case Action::ToggleSkipParts:
             s.settings.skipParts = !s.settings.skipParts;
             return std::string("skipped parts ") + onOff(s.settings.skipParts);
+        case Action::ToggleLaneRefill:
+            s.settings.laneRefill = !s.settings.laneRefill;
+            return std::string("lane refill ") + onOff(s.settings.laneRefill);
         case Action::ResetCamera: s.orbit = s.home; return "camera reset";
         case Action::ToggleOverlay: s.overlay = !s.overlay; return std::string("overlay ") + onOff(s.overlay);
         case Action::ToggleHelp: s.help = !s.help; return std::string("help ") + onOff(s.help);

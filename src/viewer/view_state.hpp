@@ -41,6 +41,7 @@ enum class Action {
     Diffuse, Specular, Shadows, AO, Fog, Gamma, Materials,  // the shading stages, on/off
     CycleView, CycleShadowMode, CycleNormals, CycleMarch, CycleIsa, CyclePackets, CycleThreads,
     ToggleShadowExit, ToggleTileStart, ToggleSkipParts,  // the skips that bounds prove (docs/bounds.md)
+    ToggleLaneRefill,  // how stream packets are refilled (RenderSettings::laneRefill)
     ResetCamera, ToggleOverlay, ToggleHelp, ToggleLowRes, Screenshot, Quit,
 };
 

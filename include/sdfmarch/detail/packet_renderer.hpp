@@ -3,9 +3,10 @@
 // `active` mask that only ever narrows. Two ways to feed the lanes:
 //   plain  - a packet is a block of neighbouring pixels (2x2, 4x2, 4x4) and
 //            marches until its slowest ray is done;
-//   stream - a lane whose ray is done takes the next ray of the tile at once,
-//            hits are compacted into dense queues for shading, and the shadow
-//            march refills its lanes the same way.
+//   stream - the tile's rays are queued; a packet takes the next W rays once
+//            its lanes are done (or each lane the next ray at once, with
+//            RenderSettings::laneRefill), hits are compacted into dense
+//            queues for shading, and the shadow march is fed the same way.
 // Include this header only in a translation unit compiled for one ISA (see
 // SDFMARCH_INSTANTIATE_PACKET and the CMake function sdfmarch_add_packet_scene).
 //

@@ -1,6 +1,7 @@
 #pragma once
-// The stream: P packets fed from a queue of work items, each lane refilled as
-// soon as its item is done (the primary march and the shadow march run on it).
+// The stream: P packets fed from a queue of work items, each packet refilled
+// once all its lanes are done (or each lane as soon as its item is done,
+// RenderSettings::laneRefill); the primary march and the shadow march run on it.
 #include <utility>
 
 #include "sdfmarch/detail/lane_ops.hpp"
@@ -39,13 +40,25 @@ struct PacketStream {
     // lanes `take` of packet p (`fresh` is their mask); step(p, active)
     // advances packet p one step and returns the lanes that finished;
     // retire(p, bits) records what the finished lanes `bits` of packet p found.
-    // A lane that finishes is refilled before the next step. Finished lanes
+    // With byLane, a lane that finishes is refilled before the next step;
+    // without, a packet is refilled once all its lanes have finished, so it
+    // always holds neighbouring items at a like stage of their work (a block
+    // of pixels, the hits of a block), whose points lie close together: the
+    // bounds of the skipped parts, the shadow exit and the pruned tapes are
+    // taken over the packet's points, and a tight packet has tight bounds.
+    // Measured (2026-12-18, one thread, frames after the first): packet
+    // refills against lane refills took hero -8% to -13% on every ISA
+    // (1280x720 two threads 19.6 -> 17.7 ms), rings -4% to -10%, grid -2%
+    // to -11%, field.json on pruned tapes -42% avx512, -54% avx2, -67% sse4,
+    // though fewer lanes are busy (hero primary march, avx512 640x360: 0.983
+    // -> 0.939). A lane count threshold between the two (refill once 4, 8 or
+    // 12 of 16 lanes are free) was slower than either. Finished lanes
     // keep their state (steps only change active lanes), so they are retired
     // just before they are refilled, and the rest at the end: retiring inside
     // the refill's branch costs nothing on the steps where no lane finished
     // (about half of them), where an unconditional retire would.
     template <class Refill, class Step, class Retire>
-    static SDFMARCH_INLINE void runStream(int n, Refill&& refill, Step&& step, Retire&& retire) {
+    static SDFMARCH_INLINE void runStream(int n, bool byLane, Refill&& refill, Step&& step, Retire&& retire) {
         M active[P];
         unsigned free[P], finished[P];
         forPackets([&](auto pc) SDFMARCH_LAMBDA_INLINE {
@@ -58,7 +71,8 @@ struct PacketStream {
             unsigned busy = 0;
             forPackets([&](auto pc) SDFMARCH_LAMBDA_INLINE {
                 constexpr int p = decltype(pc)::value;
-                if (free[p] && next < n) {  // refilling on every step without this test is slower
+                // (refilling on every step without this test is slower)
+                if ((byLane ? free[p] != 0u : free[p] == allLanes) && next < n) {
                     retire(pc, finished[p]);
                     finished[p] = 0;
                     const unsigned take = L::takeLanes(free[p], n - next);

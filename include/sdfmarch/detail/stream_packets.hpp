@@ -1,7 +1,9 @@
 #pragma once
-// Streamed packets: a lane whose ray is done takes the tile's next ray at once,
-// hits are compacted into dense queues for shading, and the shadow march
-// refills its lanes the same way.
+// Streamed packets: the tile's rays are fed to the packets from a queue (a
+// packet takes the next W once all its lanes are done, or, with
+// RenderSettings::laneRefill, a lane the next ray as soon as its own is done),
+// hits are compacted into dense queues for shading, and the shadow march is
+// fed from the hit queue the same way.
 #include <limits>
 
 #include "sdfmarch/detail/packet_kernel.hpp"
@@ -15,8 +17,8 @@ SDFMARCH_KERNEL_BEGIN
 namespace packet {
 using detail::PixelAccum;
 
-// Streamed packets: lanes are refilled from the tile's queue of rays as soon
-// as their ray is done, and shading runs on dense queues of hits.
+// Streamed packets: packets (or lanes) are refilled from the tile's queue of
+// rays, and shading runs on dense queues of hits.
 template <class Scene, class Arch>
 struct StreamPackets : PacketKernel<Scene, Arch> {
     using K = PacketKernel<Scene, Arch>;
@@ -83,8 +85,7 @@ struct StreamPackets : PacketKernel<Scene, Arch> {
         return B::load_aligned(v);
     }
 
-    // The primary march as a stream: a lane whose ray is done takes the next
-    // ray at once, so every step works on W live rays until the queue runs out.
+    // The primary march as a stream over the tile's rays (PacketStream::runStream).
     // Skip: the scene's parts go through the gate (PacketKernel::skipParts).
     template <bool Relaxed, bool Skip>
     void marchStream(Rays& r) const {
@@ -134,7 +135,7 @@ struct StreamPackets : PacketKernel<Scene, Arch> {
             Q::logMarch(r, logged, bits, item[p], m[p].t, hitId[p], m[p].steps, select(hitMask[p], B(1.0f), B(0.0f)));
             logged += __builtin_popcount(bits);
         };
-        F::runStream(r.n, refill, step, retire);
+        F::runStream(r.n, ctx.s.laneRefill, refill, step, retire);
         stats.stage[StagePrimary].laneSlots += slots;
         if constexpr (Skip)
             F::forPackets([&](auto pc) SDFMARCH_LAMBDA_INLINE {
@@ -215,7 +216,7 @@ struct StreamPackets : PacketKernel<Scene, Arch> {
             Q::logShadow(h, logged, bits, item[p], this->shadowValue(s[p]), s[p].samples);
             logged += __builtin_popcount(bits);
         };
-        F::runStream(h.n, refill, step, retire);
+        F::runStream(h.n, ctx.s.laneRefill, refill, step, retire);
         stats.stage[StageShadow].laneSlots += slots;
         Q::unlogShadow(h, logged);
     }
