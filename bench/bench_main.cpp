@@ -774,10 +774,14 @@ void registerAll() {
         for (Isa i : isas)
             if (i != Isa::Scalar) addAB({s, "everything", i, size, 1}, "skip-parts", "off");
     for (SceneId s : scenes) addAB({s, "everything", bestIsa(), size, 1}, "shadow-early-exit", "off");
+    for (SceneId s : scenes)
+        for (Isa i : isas)
+            if (i != Isa::Scalar) addAB({s, "everything", i, size, 1}, "lane-refill", "on");
     for (int n : {1, 2}) {
         if (n > cores) continue;
-        for (const char* sv : {"skip-parts", "shadow-early-exit", "tile-start"})
-            addAB({SceneId::Hero, "everything", bestIsa(), big, n}, sv, std::string(sv) == "tile-start" ? "on" : "off");
+        for (const char* sv : {"skip-parts", "shadow-early-exit", "tile-start", "lane-refill"})
+            addAB({SceneId::Hero, "everything", bestIsa(), big, n}, sv,
+                  std::string(sv) == "tile-start" || std::string(sv) == "lane-refill" ? "on" : "off");
         const RenderCase rc{SceneId::Hero, "everything", bestIsa(), big, n};
         const std::string name = "ab/" + rc.name().substr(std::string("render/").size()) + "/exit-cells:fresh";
         benchmark::RegisterBenchmark(name.c_str(), BM_ExitCellsAB, rc)->UseManualTime()->Unit(benchmark::kMillisecond);

@@ -6,6 +6,8 @@
 //        (scenes with pruned tapes, field.json, run them, the default: pruned_cells,
 //        pruned_mean_length, instructions, of the distinct cell tapes)
 //   .../prune-tapes:off   the same on the full tape
+//   .../lane-refill:on, .../prune-tapes:off/lane-refill:on   both again with stream lanes
+//        refilled one by one (RenderSettings::laneRefill) instead of packets refilled whole
 //   bare_tape/<file>/<isa>    the tape's map on the bare-field points of its compiled twin:
 //        samples_per_s, compiled_samples_per_s, vs_compiled (time ratio)
 // --scene-file=path adds scene_file/ cases for any file (no twin: no ratio).
@@ -30,12 +32,13 @@ std::string shortName(const std::string& path) {
     return s == std::string::npos ? path : path.substr(s + 1);
 }
 
-void BM_SceneFile(benchmark::State& st, std::string path, Isa isa, bool prune) {
+void BM_SceneFile(benchmark::State& st, std::string path, Isa isa, bool prune, bool laneRefill) {
     try {
         const LoadedScene scene = LoadedScene::fromFile(path);
         RenderSettings s;
         scene.applySettings(s);
         s.pruneTapes = prune;
+        s.laneRefill = laneRefill;
         s.width = defaultSize().w;
         s.height = defaultSize().h;
         RenderOptions o;
@@ -120,9 +123,17 @@ void registerSceneFiles() {
             // Pruned tapes are the default where a scene has them (field.json): its
             // default row prunes, and /prune-tapes:off runs the full tape beside it.
             const bool prunable = LoadedScene::fromFile(f).prunedTapeStats().available;
-            benchmark::RegisterBenchmark(name.c_str(), BM_SceneFile, f, i, prunable)->UseManualTime()->Unit(benchmark::kMillisecond);
-            if (prunable)
-                benchmark::RegisterBenchmark((name + "/prune-tapes:off").c_str(), BM_SceneFile, f, i, false)
+            benchmark::RegisterBenchmark(name.c_str(), BM_SceneFile, f, i, prunable, false)
+                ->UseManualTime()
+                ->Unit(benchmark::kMillisecond);
+            if (!prunable) continue;
+            // (the lane-refill rows: scalar has no packets to refill)
+            const std::vector<std::pair<const char*, std::pair<bool, bool>>> variants = {
+                {"/prune-tapes:off", {false, false}},
+                {"/lane-refill:on", {true, true}},
+                {"/prune-tapes:off/lane-refill:on", {false, true}}};
+            for (const auto& [suffix, v] : variants)
+                benchmark::RegisterBenchmark((name + suffix).c_str(), BM_SceneFile, f, i, v.first, v.second)
                     ->UseManualTime()
                     ->Unit(benchmark::kMillisecond);
         }

@@ -561,7 +561,9 @@ def extra_sections(best):
         L.append("")
         L.append("`scenes/*.json` through the tape interpreter, every stage, one thread: ns per pixel, the speedup "
                  "over the scalar oracle on the same file (where measured), and for pruned tapes (the default) "
-                 "the full tape's time over the pruned one's, and the first frame (which builds the pruned cells).")
+                 "the full tape's time over the pruned one's (with packets refilled whole, the default, and with "
+                 "stream lanes refilled one by one, `--lane-refill on`), and the first frame (which builds the "
+                 "pruned cells).")
         L.append("")
         rows = []
         for (name, isa, size, t, variant), f in files.items():
@@ -569,13 +571,18 @@ def extra_sections(best):
                 continue
             scal = files.get((name, "scalar", size, t, ""))
             full = files.get((name, isa, size, t, "prune-tapes:off"))
+            fullLanes = files.get((name, isa, size, t, "prune-tapes:off/lane-refill:on"))
+            lanes = files.get((name, isa, size, t, "lane-refill:on"))
             sp = ms(scal) / ms(f) if scal and isa != "scalar" else None
             rows.append([name, isa, size, fmt(counter(f, "ns_per_px")), fmt(sp, 2, "x") if sp else "–",
                          fmt(counter(f, "samples_px"), 2),
                          fmt(ms(full) / ms(f), 2, "x") if full else "–",
+                         fmt(ms(fullLanes) / ms(f), 2, "x") if fullLanes else "–",
+                         fmt(ms(lanes) / ms(f), 2, "x") if lanes else "–",
                          fmt(counter(f, "first_frame_ms")) + " ms" if counter(f, "first_frame_ms") else "–"])
         L.append(table(["file", "backend", "size", "ns / px", "over scalar", "field samples / px",
-                        "full tape / pruned", "first frame"], rows, ["l", "l", "l"] + ["r"] * 5))
+                        "full tape / pruned", "full tape, lane refill / pruned", "pruned, lane refill / pruned",
+                        "first frame"], rows, ["l", "l", "l"] + ["r"] * 7))
         L.append("")
     return L
 
