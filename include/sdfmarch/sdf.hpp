@@ -3,6 +3,7 @@
 // one template for every lane type.
 #include <cstdint>
 #include <type_traits>
+#include <utility>
 
 #include "sdfmarch/interval.hpp"
 #include "sdfmarch/transform.hpp"
@@ -94,6 +95,17 @@ struct SceneLaneOf<float> {
 };
 template <class T>
 using SceneLane = typename SceneLaneOf<T>::type;
+
+// A scene whose packets run code picked by the region their points span
+// says so with `bool picksCodeByRegion() const` (true when it does, for the
+// settings it was made with): the packet kernels then hand it the live
+// lanes' points only (PacketKernel::liveLanePoints). The loaded scene's
+// pruned tapes do; a compiled scene's code is the same everywhere.
+template <class Scene, class = void>
+struct PicksCodeByRegion : std::false_type {};
+template <class Scene>
+struct PicksCodeByRegion<Scene, std::void_t<decltype(std::declval<const Scene&>().picksCodeByRegion())>>
+    : std::true_type {};
 
 template <class Scene, class T>
 SDFMARCH_INLINE T fieldDistance(const Scene& scene, const Vec3<T>& p) {

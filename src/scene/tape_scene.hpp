@@ -454,6 +454,9 @@ struct TapeScene {
     }
 #endif
 
+    // Packets pick their tape by the cells their points lie in (sdf.hpp, PicksCodeByRegion).
+    bool picksCodeByRegion() const { return regions != nullptr; }
+
     // The same key, the same field (sdf.hpp, fieldKeyOf): the load's serial.
     uint64_t fieldKey() const { return prog->serial; }
 

@@ -29,6 +29,28 @@ struct PacketKernel {
 
     static B count(const M& m) { return select(m, B(1.0f), B(0.0f)); }
 
+    // A scene that picks the code a packet runs by the region its points span
+    // (a scene file's pruned tapes, sdf.hpp's PicksCodeByRegion) is handed the
+    // live lanes' points only: a finished lane keeps its last point (a miss
+    // far past the scene, a shadow ray stopped high above it), which would
+    // stretch the region over empty space and lengthen every live lane's
+    // code. Such a lane takes the first live lane's point instead; its
+    // result is never read (steps change live lanes only), and each live
+    // lane's value comes from code valid at its own point, so no bit moves.
+    SDFMARCH_INLINE Vec3<B> liveLanePoints(const Vec3<B>& p, const M& active) const {
+        if constexpr (PicksCodeByRegion<Scene>::value) {
+            const unsigned bits = laneBits<Arch>(active);
+            if (bits != (1u << W) - 1u && bits != 0u && scene.picksCodeByRegion()) {
+                const int l = __builtin_ctz(bits);
+                alignas(64) float a[3][W];
+                p.x.store_aligned(a[0]); p.y.store_aligned(a[1]); p.z.store_aligned(a[2]);
+                return Vec3<B>(select(active, p.x, B(a[0][l])), select(active, p.y, B(a[1][l])),
+                               select(active, p.z, B(a[2][l])));
+            }
+        }
+        return p;
+    }
+
     // Skipped parts (sdf.hpp's gate, docs/bounds.md "Skipped parts"). For
     // each of the scene's NP parts a lane keeps reach = d + t' from its last
     // evaluation of the part (value d at ray parameter t'). The plain march's
@@ -120,7 +142,7 @@ struct PacketKernel {
             PartGate gate(m.parts, m.t, m.t * c.partGrow + c.partMargin, active);
             h = scene.mapGated(ro + rd * m.t, gate);
         } else {
-            h = scene.map(ro + rd * m.t);
+            h = scene.map(liveLanePoints(ro + rd * m.t, active));
         }
         slots += W;
         m.steps = m.steps + count(active);
@@ -172,7 +194,7 @@ struct PacketKernel {
     // One shadow step (hard or soft, docs/renderer.md section 6); returns the lanes that are finished.
     SDFMARCH_INLINE M shadowStep(const ShadowConsts& c, ShadowLanes& s, const Vec3<B>& o, const Vec3<B>& lig,
                                  const M& active, uint64_t& slots) const {
-        B h = fieldDistance(scene, o + lig * s.t);
+        B h = fieldDistance(scene, liveLanePoints(o + lig * s.t, active));
         slots += W;
         s.samples = s.samples + count(active);
         // t advances on every active lane, also on one that stops now (its t is
