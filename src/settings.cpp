@@ -73,6 +73,7 @@ const std::vector<SettingField>& settingFields() {
         floatField("soft-stop", "soft shadow: stop when res < this", &RS::softStop, 0, 1),
         floatField("soft-step-min", "soft shadow: smallest step", &RS::softStepMin, 0, kInf, true),
         floatField("soft-step-max", "soft shadow: largest step (>= soft-step-min)", &RS::softStepMax, 0, kInf, true),
+        intField("shadow-exit-cell", "shadow early exit: cell width in pixels at the hit's distance (smaller cells prove more shadow rays final, and bound more cells)", &RS::shadowExitCell, 16, 1024),
         intField("ao-samples", "ambient occlusion samples along the normal", &RS::aoSamples, 1, 64),
         floatField("ao-start", "first AO sample distance", &RS::aoStart, 0, kInf),
         floatField("ao-range", "distance from the first to the last AO sample", &RS::aoRange, 0, kInf),

@@ -133,7 +133,7 @@ TEST(ShadowEarlyExit, SceneFilesBitIdentical) {
             ASSERT_TRUE(sameBytes(fb[0].rgb, fb[1].rgb)) << what;
             ASSERT_TRUE(sameBytes(fb[0].shadow, fb[1].shadow)) << what;
             // field.json's thousands of small primitives leave the bounds of a
-            // cell (32-64 pixels wide) too loose to prove anything at this size.
+            // cell (16-32 pixels wide, its setting) too loose to prove much at this size.
             if (std::string(file) == "field.json")
                 EXPECT_LE(st[1].stage[StageShadow].samples, st[0].stage[StageShadow].samples) << what;
             else
@@ -237,4 +237,59 @@ TEST(ShadowEarlyExit, ScenesSayWhichFieldTheyAre) {
     EXPECT_NE(a.fieldKey(), b.fieldKey());
     const LoadedScene copy = a;
     EXPECT_EQ(copy.fieldKey(), a.fieldKey());
+}
+
+// The exit's cell width (RenderSettings::shadowExitCell): a named numeric
+// setting, checked against its range; any width gives the same bytes as the
+// exit off, and smaller cells (boxes nested in the larger ones, so bounds at
+// least as tight) prove more rays final, on the hero and on scenes/field.json,
+// which asks for 32-pixel cells in its settings.
+TEST(ShadowEarlyExit, CellWidthIsANamedSettingThatChangesNoByte) {
+    RenderSettings d;
+    EXPECT_EQ(d.shadowExitCell, 64);
+    EXPECT_EQ(settingText(d, "shadow-exit-cell"), "64");
+    for (const char* bad : {"8", "2000", "32.5", "many"}) {
+        RenderSettings s;
+        EXPECT_THROW(applySetting(s, "shadow-exit-cell", bad), std::invalid_argument) << bad;
+    }
+    const LoadedScene field = LoadedScene::fromFile(std::string(SDFMARCH_SOURCE_DIR) + "/scenes/field.json");
+    {
+        RenderSettings s;
+        field.applySettings(s);
+        EXPECT_EQ(s.shadowExitCell, 32);
+    }
+    for (Isa isa : rnd::packetIsas()) {
+        const RenderOptions o = rnd::options(isa, 1, 32);
+        for (int which = 0; which < 2; ++which) {
+            const bool hero = which == 0;
+            RenderSettings s;
+            if (!hero) field.applySettings(s);
+            s.width = 160;
+            s.height = 90;
+            auto run = [&](bool exit, int cell, Framebuffer& fb) {
+                RenderSettings t = s;
+                t.shadowEarlyExit = exit;
+                t.shadowExitCell = cell;
+                return hero ? renderBuiltin(SceneId::Hero, Camera::heroDefault(), t, fb.target(), o)
+                            : render(field, field.camera(), t, fb.target(), o);
+            };
+            Framebuffer off(s.width, s.height, true);
+            const RenderStats so = run(false, 64, off);
+            uint64_t previous = 0;
+            for (int cell : {256, 64, 16}) {
+                Framebuffer fb(s.width, s.height, true);
+                const RenderStats st = run(true, cell, fb);
+                const std::string what = std::string(hero ? "hero " : "field ") + isaName(isa) + " cell " + std::to_string(cell);
+                ASSERT_TRUE(sameBytes(fb.rgba8, off.rgba8)) << what;
+                ASSERT_TRUE(sameBytes(fb.rgb, off.rgb)) << what;
+                ASSERT_TRUE(sameBytes(fb.shadow, off.shadow)) << what;
+                ASSERT_TRUE(sameBytes(fb.samples[StagePrimary], off.samples[StagePrimary])) << what;
+                const uint64_t n = st.stage[StageShadow].samples;
+                EXPECT_LT(n, so.stage[StageShadow].samples) << what;
+                if (previous) EXPECT_LT(n, previous) << what << ": smaller cells prove more";
+                previous = n;
+                std::cout << "[ figures  ] " << what << ": shadow samples/px " << st.samplesPerPixel(StageShadow) << "\n";
+            }
+        }
+    }
 }

@@ -70,6 +70,14 @@ struct RenderSettings {
     // (docs/bounds.md); only the shadow sample counts drop, and they too are
     // the same for every tile size, tile order and thread count.
     bool shadowEarlyExit = true;
+    // The exit's cells (world-space boxes of shadow origins) are a power of two
+    // near this many pixels wide at the hit's distance. The image is the same
+    // bytes for any size; only shadow sample counts and time change. 64 suits
+    // the built-in scenes; a scene of many small objects gains from smaller
+    // cells (scenes/field.json sets 32: -13 to -17% a frame). Below about 32 at
+    // 1280x720 the cells a thread keeps overflow its table and every frame
+    // bounds them anew (docs/bounds.md).
+    int shadowExitCell = 64;
     // Tile-started primary rays (stream packets only): each fixed 32x32 pixel
     // block's camera rays start where bounds of the field prove no ray of the
     // block can hit, instead of at tmin. Hits move within the surface epsilon

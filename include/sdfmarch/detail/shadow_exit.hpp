@@ -9,7 +9,7 @@
 // origin lies in the box V, at distances t in [a, b], lie in the box
 // V + lig * [a, b]. V is a cell of a fixed grid in world space (not a group of
 // the hits a tile happens to hold): its size is a power of two near
-// kCellPixels pixels at the hit's primary distance, and its corners are
+// RenderSettings::shadowExitCell pixels at the hit's primary distance, and its corners are
 // multiples of that size. Every entry, and so every lane's decision, is a
 // function of the hit alone: the sample counts are the same for every tile
 // size, tile order and thread count, as everything else the renderer writes.
@@ -48,12 +48,16 @@ using detail::FrameContext;
 
 struct ShadowExitTable {
     static constexpr int kMaxPieces = 64;
-    // A cell is 32 to 64 pixels wide at its distance, its parent 4 cells. Measured
-    // (hero 1280x720, avx512, 2 threads; frame ms / shadow samples a pixel):
-    // cells of 4-8 px 74 ms / 3.95, 8-16 px 49 / 4.04, 16-32 px 34 / 4.20,
-    // 32-64 px 31.0 / 4.52, 64-128 px 31.0 / 5.10; the exit off 38.4 / 31.68.
-    // Small cells prove more but cost more interval evaluations than they save.
-    static constexpr float kCellPixels = 64.0f;
+    // A cell is shadowExitCell / 2 to shadowExitCell pixels wide at its
+    // distance, its parent 4 cells. Measured with the default 64 (hero
+    // 1280x720, avx512, 2 threads; frame ms / shadow samples a pixel): cells
+    // of 4-8 px 74 ms / 3.95, 8-16 px 49 / 4.04, 16-32 px 34 / 4.20, 32-64 px
+    // 31.0 / 4.52, 64-128 px 31.0 / 5.10; the exit off 38.4 / 31.68. Small
+    // cells prove more but cost more interval evaluations than they save, on
+    // the hero; on scenes/field.json (2026-12-18, 640x360 avx512 one thread,
+    // pruned tapes) 64 px 156.5 ms, 32 px 130.4 ms, 16 px 118.5 ms, 8 px
+    // 2,284 ms (the kept cells overflow the table), at 1280x720 64 px 412 ms,
+    // 32 px 358 ms, 16 px 2,728 ms.
     static constexpr int kParentShift = 2;
     int base = 0, top = 0, pieces = 0;          // piece i: t's exponent bits == base + i (clamped to [base, top])
     const float* entries = nullptr;             // [row + piece]
@@ -274,7 +278,7 @@ bool buildShadowExit(const Scene& scene, const FrameContext& ctx, const float* o
     };
     // A pixel's angle (screen v spans 2 / fl over the height), times the cell's width in pixels.
     const int pshift = ShadowExitTable::kParentShift;
-    const float cellPerT = 2.0f / (ctx.cam.fl * float(s.height)) * ShadowExitTable::kCellPixels;
+    const float cellPerT = 2.0f / (ctx.cam.fl * float(s.height)) * float(s.shadowExitCell);
     Cell last{0, 0, 0, 0, 0};
     int lastRow = -1;  // neighbouring hits of the queue mostly share a cell
     constexpr int W = int(xsimd::batch<float, Arch>::size);
