@@ -22,31 +22,9 @@ using namespace sdfmarch;
 using rnd::options;
 using rnd::packetIsas;
 using rnd::sameBytes;
+using Result = rnd::Rendered;
 
 namespace {
-
-struct Result {
-    Framebuffer fb;
-    RenderStats st;
-};
-
-// Byte for byte the same pixels, AOVs and counts (the lane slots may differ).
-void expectSame(const Result& a, const Result& b, const std::string& what) {
-    ASSERT_TRUE(sameBytes(a.fb.rgba8, b.fb.rgba8)) << what << ": rgba8";
-    ASSERT_TRUE(sameBytes(a.fb.rgb, b.fb.rgb)) << what << ": rgb";
-    ASSERT_TRUE(sameBytes(a.fb.t, b.fb.t)) << what << ": t";
-    ASSERT_TRUE(sameBytes(a.fb.normal, b.fb.normal)) << what << ": normal";
-    ASSERT_TRUE(sameBytes(a.fb.ao, b.fb.ao)) << what << ": ao";
-    ASSERT_TRUE(sameBytes(a.fb.shadow, b.fb.shadow)) << what << ": shadow";
-    ASSERT_TRUE(sameBytes(a.fb.albedo, b.fb.albedo)) << what << ": albedo";
-    ASSERT_TRUE(sameBytes(a.fb.id, b.fb.id)) << what << ": id";
-    ASSERT_TRUE(sameBytes(a.fb.steps, b.fb.steps)) << what << ": steps";
-    for (int s = 0; s < StageCount; ++s) {
-        ASSERT_TRUE(sameBytes(a.fb.samples[s], b.fb.samples[s])) << what << ": samples of stage " << s;
-        ASSERT_EQ(a.st.stage[s].samples, b.st.stage[s].samples) << what;
-    }
-    ASSERT_EQ(a.st.primarySteps, b.st.primarySteps) << what;
-}
 
 Result renderCompiled(SceneId id, const Camera& cam, RenderSettings s, Isa isa, bool laneRefill, int threads = 1,
                       int tile = 32) {
@@ -66,20 +44,8 @@ RenderSettings sized(int w, int h) {
 }  // namespace
 
 TEST(LaneRefill, IsANamedSettingOffByDefault) {
-    RenderSettings s;
-    EXPECT_FALSE(s.laneRefill);  // packets refilled whole: measured faster on every scene (packet_stream.hpp)
-    EXPECT_EQ(settingText(s, "lane-refill"), "off");
-    applySetting(s, "lane-refill", "on");
-    EXPECT_TRUE(s.laneRefill);
-    EXPECT_EQ(settingText(s, "lane-refill"), "on");
-    applySetting(s, "lane-refill", "off");
-    EXPECT_FALSE(s.laneRefill);
-    try {
-        applySetting(s, "lane-refill", "sometimes");
-        FAIL() << "accepted a bad value";
-    } catch (const std::invalid_argument& e) {
-        EXPECT_NE(std::string(e.what()).find("lane-refill"), std::string::npos) << e.what();
-    }
+    // Off: packets refilled whole, measured faster on every scene (packet_stream.hpp).
+    rnd::expectOnOffSetting("lane-refill", &RenderSettings::laneRefill, false);
 }
 
 TEST(LaneRefill, BitIdenticalOnEveryIsaSceneAndCamera) {
@@ -97,7 +63,7 @@ TEST(LaneRefill, BitIdenticalOnEveryIsaSceneAndCamera) {
                 const RenderSettings s = sized(97, 55);  // blocks cut by the edges: packets of fewer lanes
                 const Result byPacket = renderCompiled(id, cam, s, isa, false);
                 const Result byLane = renderCompiled(id, cam, s, isa, true);
-                expectSame(byPacket, byLane, what);
+                rnd::expectSameRender(byPacket, byLane, what, false);
                 // Refilling lane by lane keeps more of the primary march's lanes
                 // busy: never fewer, and strictly more where ray lengths vary
                 // (inside the scene every ray stops at its first step).
@@ -136,8 +102,8 @@ TEST(LaneRefill, BitIdenticalWithTheOtherSettingsThreadsAndTiles) {
     for (Isa isa : packetIsas())
         for (const Variant& v : variants) {
             const std::string what = std::string(isaName(isa)) + " hero " + v.name;
-            expectSame(renderCompiled(SceneId::Hero, Camera::heroDefault(), v.s, isa, false),
-                       renderCompiled(SceneId::Hero, Camera::heroDefault(), v.s, isa, true), what);
+            rnd::expectSameRender(renderCompiled(SceneId::Hero, Camera::heroDefault(), v.s, isa, false),
+                       renderCompiled(SceneId::Hero, Camera::heroDefault(), v.s, isa, true), what, false);
         }
     for (Isa isa : packetIsas())
         for (int threads : {1, 2})
@@ -146,8 +112,8 @@ TEST(LaneRefill, BitIdenticalWithTheOtherSettingsThreadsAndTiles) {
                                          " tile " + std::to_string(tile);
                 const RenderSettings s = sized(80, 45);
                 const Camera cam = defaultCamera(SceneId::Rings);
-                expectSame(renderCompiled(SceneId::Rings, cam, s, isa, false, threads, tile),
-                           renderCompiled(SceneId::Rings, cam, s, isa, true, 1, 32), what);
+                rnd::expectSameRender(renderCompiled(SceneId::Rings, cam, s, isa, false, threads, tile),
+                           renderCompiled(SceneId::Rings, cam, s, isa, true, 1, 32), what, false);
             }
 }
 
@@ -169,7 +135,7 @@ TEST(LaneRefill, BitIdenticalOnSceneFilesWithAndWithoutPrunedTapes) {
                 a.st = render(*sc, sc->camera(), s, a.fb.target(), options(isa, 2, 16));
                 s.laneRefill = true;
                 b.st = render(*sc, sc->camera(), s, b.fb.target(), options(isa, 1, 32));
-                expectSame(a, b, what);
+                rnd::expectSameRender(a, b, what, false);
                 EXPECT_GT(a.st.stage[StageShadow].samples, 0u) << what << ": shadows were marched";
             }
 }

@@ -132,15 +132,7 @@ void expectSameStats(const RenderStats& a, const RenderStats& b, const std::stri
 }  // namespace
 
 TEST(PrunedTapes, OnByDefaultAndANamedSetting) {
-    EXPECT_TRUE(RenderSettings().pruneTapes);
-    RenderSettings s;
-    EXPECT_EQ(settingText(s, "prune-tapes"), "on");
-    applySetting(s, "prune-tapes", "off");
-    EXPECT_FALSE(s.pruneTapes);
-    EXPECT_EQ(settingText(s, "prune-tapes"), "off");
-    applySetting(s, "prune-tapes", "on");
-    EXPECT_TRUE(s.pruneTapes);
-    EXPECT_THROW(applySetting(s, "prune-tapes", "maybe"), std::invalid_argument);
+    rnd::expectOnOffSetting("prune-tapes", &RenderSettings::pruneTapes, true);
 }
 
 // Near one plinth of the field, the tape keeps a few of its 299 primitives;

@@ -87,23 +87,8 @@ TEST(ShadowEarlyExit, HeroShadowSamplesDrop) {
 }
 
 TEST(ShadowEarlyExit, IsANamedSetting) {
-    RenderSettings s;
-    EXPECT_TRUE(s.shadowEarlyExit);  // on by default: the image is bit-identical
-    EXPECT_EQ(settingText(s, "shadow-early-exit"), "on");
-    applySetting(s, "shadow-early-exit", "off");
-    EXPECT_FALSE(s.shadowEarlyExit);
-    applySetting(s, "shadow-early-exit", "on");
-    EXPECT_TRUE(s.shadowEarlyExit);
-    EXPECT_EQ(settingText(s, "shadow-early-exit"), "on");
-    applySetting(s, "shadow-early-exit", "off");
-    EXPECT_FALSE(s.shadowEarlyExit);
-    try {
-        applySetting(s, "shadow-early-exit", "maybe");
-        FAIL() << "no error";
-    } catch (const std::invalid_argument& e) {
-        EXPECT_NE(std::string(e.what()).find("shadow-early-exit"), std::string::npos) << e.what();
-        EXPECT_NE(std::string(e.what()).find("on or off"), std::string::npos) << e.what();
-    }
+    // On by default: the image is bit-identical.
+    rnd::expectOnOffSetting("shadow-early-exit", &RenderSettings::shadowEarlyExit, true);
 }
 
 // Scene files (the tape on packets): the same bytes with the exit on and off,
@@ -286,7 +271,9 @@ TEST(ShadowEarlyExit, CellWidthIsANamedSettingThatChangesNoByte) {
                 ASSERT_TRUE(sameBytes(fb.samples[StagePrimary], off.samples[StagePrimary])) << what;
                 const uint64_t n = st.stage[StageShadow].samples;
                 EXPECT_LT(n, so.stage[StageShadow].samples) << what;
-                if (previous) EXPECT_LT(n, previous) << what << ": smaller cells prove more";
+                if (previous) {
+                    EXPECT_LT(n, previous) << what << ": smaller cells prove more";
+                }
                 previous = n;
                 std::cout << "[ figures  ] " << what << ": shadow samples/px " << st.samplesPerPixel(StageShadow) << "\n";
             }

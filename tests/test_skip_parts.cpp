@@ -24,10 +24,7 @@ using rnd::packetIsas;
 
 namespace {
 
-struct Result {
-    Framebuffer fb;
-    RenderStats st;
-};
+using Result = rnd::Rendered;
 
 Result render(SceneId id, const Camera& cam, Isa isa, bool skip, int threads = 1, int tile = 32,
               PacketMode feed = PacketMode::Stream, MarchMode march = MarchMode::Plain, int w = 96, int h = 54) {
@@ -43,42 +40,16 @@ Result render(SceneId id, const Camera& cam, Isa isa, bool skip, int threads = 1
     return r;
 }
 
-// Byte for byte the same pixels, AOVs and counts.
+// Byte for byte the same pixels, AOVs and counts, and the same packets.
 void expectSame(const Result& on, const Result& off, const std::string& what) {
-    ASSERT_TRUE(sameBytes(on.fb.rgba8, off.fb.rgba8)) << what << ": rgba8";
-    ASSERT_TRUE(sameBytes(on.fb.rgb, off.fb.rgb)) << what << ": rgb";
-    ASSERT_TRUE(sameBytes(on.fb.t, off.fb.t)) << what << ": t";
-    ASSERT_TRUE(sameBytes(on.fb.normal, off.fb.normal)) << what << ": normal";
-    ASSERT_TRUE(sameBytes(on.fb.ao, off.fb.ao)) << what << ": ao";
-    ASSERT_TRUE(sameBytes(on.fb.shadow, off.fb.shadow)) << what << ": shadow";
-    ASSERT_TRUE(sameBytes(on.fb.albedo, off.fb.albedo)) << what << ": albedo";
-    ASSERT_TRUE(sameBytes(on.fb.id, off.fb.id)) << what << ": id";
-    ASSERT_TRUE(sameBytes(on.fb.steps, off.fb.steps)) << what << ": steps";
-    for (int s = 0; s < StageCount; ++s) {
-        ASSERT_TRUE(sameBytes(on.fb.samples[s], off.fb.samples[s])) << what << ": samples of stage " << s;
-        ASSERT_EQ(on.st.stage[s].samples, off.st.stage[s].samples) << what;
-        ASSERT_EQ(on.st.stage[s].laneSlots, off.st.stage[s].laneSlots) << what;
-    }
-    ASSERT_EQ(on.st.primarySteps, off.st.primarySteps) << what;
+    rnd::expectSameRender(on, off, what, true);
 }
 
 }  // namespace
 
 TEST(SkipParts, IsANamedSettingOnByDefault) {
-    RenderSettings s;
-    EXPECT_TRUE(s.skipParts);  // bit-identical, so on (issue rule: a skip that changes no bit is the default)
-    EXPECT_EQ(settingText(s, "skip-parts"), "on");
-    applySetting(s, "skip-parts", "off");
-    EXPECT_FALSE(s.skipParts);
-    EXPECT_EQ(settingText(s, "skip-parts"), "off");
-    applySetting(s, "skip-parts", "on");
-    EXPECT_TRUE(s.skipParts);
-    try {
-        applySetting(s, "skip-parts", "sometimes");
-        FAIL() << "accepted a bad value";
-    } catch (const std::invalid_argument& e) {
-        EXPECT_NE(std::string(e.what()).find("skip-parts"), std::string::npos) << e.what();
-    }
+    // Bit-identical, so on (issue rule: a skip that changes no bit is the default).
+    rnd::expectOnOffSetting("skip-parts", &RenderSettings::skipParts, true);
 }
 
 TEST(SkipParts, BitIdenticalOnEveryIsaSceneAndCamera) {
