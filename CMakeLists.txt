@@ -13,7 +13,7 @@ option(SDFMARCH_BUILD_BENCH "Build the benchmarks" ON)
 option(SDFMARCH_BUILD_PYTHON "Build the Python module (when pybind11 and NumPy are found)" ON)
 
 include(GNUInstallDirs)
-set(SDFMARCH_XSIMD_BASELINE_SOURCE ${CMAKE_CURRENT_SOURCE_DIR}/src/xsimd_baseline.cpp)
+set(SDFMARCH_XSIMD_BASELINE_SOURCE ${CMAKE_CURRENT_SOURCE_DIR}/src/core/xsimd_baseline.cpp)
 include(cmake/sdfmarchPacketScene.cmake)
 
 # Debian's OpenImageIOConfig.cmake names /usr/include/opencv4; pkg-config does not.
@@ -21,32 +21,40 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
 find_package(TBB REQUIRED)
 find_package(CLI11 REQUIRED)
-find_package(nlohmann_json 3 REQUIRED)  # scene files (src/scene)
+find_package(nlohmann_json 3 REQUIRED)  # scene files (src/scene_file)
 # Only xsimd's headers are used (its CMake target drags in xtl's link name).
 find_path(XSIMD_INCLUDE_DIR xsimd/xsimd.hpp REQUIRED)
 
 set(SDFMARCH_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wno-unused-parameter)
 
+# src/ by concept: core/ (settings, camera, frame set-up and tile scheduler,
+# ISA choice, memory), builtin/ (the library's own scenes and their per-ISA
+# kernel units), scene_file/ (JSON -> node tree, the oracle's tree walk),
+# tape/ (the tape compiler, its interpreter, pruned region tapes), image/
+# (the image-file library), cli/, viewer/, mpi/. include/sdfmarch/detail/
+# holds the kernels: packet/, scalar/ (the oracle), shading/.
 add_library(sdfmarch SHARED
-  src/xsimd_baseline.cpp  # first: see the file
-  src/builtin.cpp
-  src/builtin_packet_scenes.cpp
-  src/camera.cpp
-  src/compare.cpp
-  src/frame.cpp
-  src/framebuffer.cpp
-  src/isa.cpp
-  src/memory.cpp
-  src/scenes.cpp
-  src/settings.cpp
-  src/transform.cpp
-  src/scene/json_dom.cpp
-  src/scene/loader.cpp
-  src/scene/settings_by_name.cpp
-  src/scene/compile.cpp
-  src/scene/region_tapes.cpp
-  src/scene/tree_walk.cpp
-  src/scene/scene_file.cpp)
+  src/core/xsimd_baseline.cpp  # first: see the file
+  src/core/camera.cpp
+  src/core/compare.cpp
+  src/core/frame.cpp
+  src/core/framebuffer.cpp
+  src/core/isa.cpp
+  src/core/memory.cpp
+  src/core/settings.cpp
+  src/core/transform.cpp
+  src/builtin/builtin.cpp
+  src/builtin/builtin_packet_scenes.cpp
+  src/builtin/scenes.cpp
+  src/scene_file/json_dom.cpp
+  src/scene_file/loader.cpp
+  src/scene_file/settings_by_name.cpp
+  src/scene_file/oracle_tree_walk.cpp
+  src/scene_file/scene_file.cpp
+  src/scene_file/bounding_boxes.cpp
+  src/tape/tape_compiler.cpp
+  src/tape/tape_listing.cpp
+  src/tape/region_tapes.cpp)
 add_library(sdfmarch::sdfmarch ALIAS sdfmarch)
 set(SDFMARCH_ISA_DEFINITIONS SDFMARCH_HAVE_SSE4 SDFMARCH_HAVE_AVX2 SDFMARCH_HAVE_AVX512)
 target_compile_definitions(sdfmarch PRIVATE ${SDFMARCH_ISA_DEFINITIONS})
@@ -54,6 +62,7 @@ target_include_directories(sdfmarch PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
   $<BUILD_INTERFACE:${XSIMD_INCLUDE_DIR}>)  # the installed config finds xsimd itself
+target_include_directories(sdfmarch PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_compile_options(sdfmarch PRIVATE ${SDFMARCH_WARNINGS})
 target_link_libraries(sdfmarch PRIVATE TBB::tbb nlohmann_json::nlohmann_json)
 set_target_properties(sdfmarch PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0)
@@ -80,9 +89,9 @@ set_target_properties(sdfmarch PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0
 # packet_* 17-28; together 65% of a Release build's 1080): builds start them
 # in this order, and the longest started last would leave a core idle.
 set(SDFMARCH_KERNEL_SOURCES
-  src/scene/tape_bounds.cpp
-  src/scene/tape_sse4.cpp src/scene/tape_avx2.cpp src/scene/tape_avx512.cpp
-  src/packet_sse4.cpp src/packet_avx2.cpp src/packet_avx512.cpp)
+  src/tape/tape_bounds.cpp
+  src/tape/tape_sse4.cpp src/tape/tape_avx2.cpp src/tape/tape_avx512.cpp
+  src/builtin/packet_sse4.cpp src/builtin/packet_avx2.cpp src/builtin/packet_avx512.cpp)
 set(SDFMARCH_PREBUILT_KERNELS "" CACHE FILEPATH
   "sdfmarch_kernels.cmake of another build of this source: link its kernel objects instead of compiling them")
 if(SDFMARCH_PREBUILT_KERNELS)
@@ -112,14 +121,14 @@ else()
   add_library(sdfmarch_kernels OBJECT ${SDFMARCH_KERNEL_SOURCES})
   set_target_properties(sdfmarch_kernels PROPERTIES POSITION_INDEPENDENT_CODE ON)  # they go into a shared library
   target_compile_definitions(sdfmarch_kernels PRIVATE ${SDFMARCH_ISA_DEFINITIONS})
-  target_include_directories(sdfmarch_kernels PRIVATE $<TARGET_PROPERTY:sdfmarch,INTERFACE_INCLUDE_DIRECTORIES>)
+  target_include_directories(sdfmarch_kernels PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src $<TARGET_PROPERTY:sdfmarch,INTERFACE_INCLUDE_DIRECTORIES>)
   target_compile_options(sdfmarch_kernels PRIVATE ${SDFMARCH_WARNINGS})
   foreach(isa sse4 avx2 avx512)
-    set_source_files_properties(src/packet_${isa}.cpp src/scene/tape_${isa}.cpp PROPERTIES COMPILE_OPTIONS "${SDFMARCH_ISA_FLAGS_${isa}}")
-    set_source_files_properties(src/scene/tape_${isa}.cpp PROPERTIES OBJECT_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/src/scene/tape_isa.inc")
+    set_source_files_properties(src/builtin/packet_${isa}.cpp src/tape/tape_${isa}.cpp PROPERTIES COMPILE_OPTIONS "${SDFMARCH_ISA_FLAGS_${isa}}")
+    set_source_files_properties(src/tape/tape_${isa}.cpp PROPERTIES OBJECT_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/src/tape/tape_isa.inc")
   endforeach()
   if(SDFMARCH_UNINSTRUMENTED_ISA_UNITS)  # (see cmake/sdfmarchPacketScene.cmake)
-    set_source_files_properties(src/scene/tape_bounds.cpp PROPERTIES COMPILE_OPTIONS "-fno-sanitize=all;-g0")
+    set_source_files_properties(src/tape/tape_bounds.cpp PROPERTIES COMPILE_OPTIONS "-fno-sanitize=all;-g0")
   endif()
   file(GENERATE OUTPUT "${CMAKE_CURRENT_BINARY_DIR}/sdfmarch_kernels.cmake" CONTENT
 "# Written by CMake: the kernel objects of this build (target sdfmarch_kernels),
@@ -135,7 +144,7 @@ target_sources(sdfmarch PRIVATE $<TARGET_OBJECTS:sdfmarch_kernels>)
 
 # Image files through OpenImageIO, apart from the render core: Debian's
 # OpenImageIO pulls in some 260 shared libraries (0.3 s at every start).
-add_library(sdfmarch_image SHARED src/image_io.cpp)
+add_library(sdfmarch_image SHARED src/image/image_io.cpp)
 add_library(sdfmarch::image ALIAS sdfmarch_image)
 set_target_properties(sdfmarch_image PROPERTIES EXPORT_NAME image VERSION ${PROJECT_VERSION} SOVERSION 0)
 target_compile_options(sdfmarch_image PRIVATE ${SDFMARCH_WARNINGS})
@@ -177,7 +186,7 @@ configure_package_config_file(cmake/sdfmarchConfig.cmake.in ${CMAKE_CURRENT_BINA
   INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/sdfmarch)
 write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/sdfmarchConfigVersion.cmake COMPATIBILITY SameMajorVersion)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/sdfmarchConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/sdfmarchConfigVersion.cmake
-  cmake/sdfmarchPacketScene.cmake src/xsimd_baseline.cpp DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/sdfmarch)
+  cmake/sdfmarchPacketScene.cmake src/core/xsimd_baseline.cpp DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/sdfmarch)
 
 if(SDFMARCH_BUILD_TESTS)
   enable_testing()

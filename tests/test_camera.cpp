@@ -12,7 +12,7 @@
 #include "foundation_support.hpp"
 #include "sdfmarch/builtin.hpp"
 #include "sdfmarch/camera.hpp"
-#include "sdfmarch/detail/kernels.hpp"
+#include "sdfmarch/detail/shading/shading.hpp"
 
 using namespace sdfmarch;
 using fdn::D3;

@@ -9,7 +9,7 @@
 
 #include "foundation_support.hpp"
 #include "sdfmarch/builtin.hpp"
-#include "sdfmarch/detail/scalar_renderer.hpp"
+#include "sdfmarch/detail/scalar/scalar_renderer.hpp"
 
 using namespace sdfmarch;
 using namespace sdfmarch::detail;  // white-box: the frame context and the kernels

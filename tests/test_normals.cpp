@@ -9,7 +9,7 @@
 #include <string>
 
 #include "foundation_support.hpp"
-#include "sdfmarch/detail/kernels.hpp"
+#include "sdfmarch/detail/shading/shading.hpp"
 #include "sdfmarch/scenes.hpp"
 
 using namespace sdfmarch;

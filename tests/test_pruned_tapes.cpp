@@ -1,4 +1,4 @@
-// Pruned tapes (src/scene/region_tapes.hpp, RenderSettings::pruneTapes): a
+// Pruned tapes (src/tape/region_tapes.hpp, RenderSettings::pruneTapes): a
 // scene file's tape pruned to a box gives the same bits as the full tape at
 // every point of the box (distance, id and the distance-only tape), on every
 // ISA; pruning drops most of a large scene's tape near any one object; a

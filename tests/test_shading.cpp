@@ -15,7 +15,7 @@
 
 #include "foundation_support.hpp"
 #include "sdfmarch/builtin.hpp"
-#include "sdfmarch/detail/kernels.hpp"
+#include "sdfmarch/detail/shading/shading.hpp"
 
 using namespace sdfmarch;
 using namespace sdfmarch::detail;  // white-box: the frame context and the kernels

@@ -42,7 +42,7 @@ struct PowPositiveOf {
         // Two definitions of one batch's pow in one program would break the
         // one-definition rule: the batch version must be in sight.
         static_assert(!IsXsimdBatch<T>::value,
-                      "powPositive on xsimd batches needs sdfmarch/detail/lane_ops.hpp (the packet headers) included");
+                      "powPositive on xsimd batches needs sdfmarch/detail/packet/lane_ops.hpp (the packet headers) included");
         return select(x > T(0.0f), exp(log(x) * e), T(0.0f));
     }
 };

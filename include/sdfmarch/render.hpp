@@ -16,9 +16,9 @@
 #include <functional>
 #include <type_traits>
 
-#include "sdfmarch/detail/frame.hpp"
+#include "sdfmarch/detail/frame_context.hpp"
 #include "sdfmarch/materials.hpp"  // scenes use the material functions too
-#include "sdfmarch/detail/scalar_renderer.hpp"
+#include "sdfmarch/detail/scalar/scalar_renderer.hpp"
 
 namespace sdfmarch {
 

@@ -38,7 +38,7 @@ struct SceneBounds {
 };
 
 namespace detail {
-struct SceneProgram;  // the tree, materials and tapes (src/scene/program.hpp)
+struct SceneProgram;  // the tree, materials and tapes (src/scene_file/program.hpp)
 }
 
 // A loaded scene: immutable, cheap to copy (the program is shared).

@@ -2,14 +2,14 @@
 // not linked, so commands that write no file never load OpenImageIO and its
 // some 260 shared libraries (0.3-0.5 s at every start). These definitions
 // stand in for the ones of sdfmarch/image.hpp the CLI calls and forward to
-// the library's table (src/image_api.hpp).
+// the library's table (src/image/image_api.hpp).
 #include <dlfcn.h>
 
 #include <mutex>
 #include <stdexcept>
 #include <string>
 
-#include "../image_api.hpp"
+#include "../image/image_api.hpp"
 #include "sdfmarch/types.hpp"
 
 namespace sdfmarch {

@@ -3,7 +3,7 @@
 // architecture its flags allow), and VOCAB_LANES_POW_FN (powPositive on packets).
 #include <xsimd/xsimd.hpp>
 
-#include "sdfmarch/detail/lane_ops.hpp"  // powPositive's batch version
+#include "sdfmarch/detail/packet/lane_ops.hpp"  // powPositive's batch version
 #include "sdfmarch/materials.hpp"
 #include "sdfmarch/sdf.hpp"
 #include "vocab_lanes.hpp"

@@ -1,7 +1,7 @@
 #pragma once
 // A loaded scene inside the library: the node tree (walked by the scalar
 // oracle), the materials, and the tapes the packet backends run. Plain data,
-// no kernel code (see tape_scene.hpp for the evaluators).
+// no kernel code (see tape/tape_interpreter.hpp for the evaluators).
 #include <atomic>
 #include <cstdint>
 #include <memory>

@@ -6,7 +6,7 @@
 
 #include "sdfmarch/bounds.hpp"
 #include "sdfmarch/scene_file.hpp"
-#include "tape_scene.hpp"
+#include "tape/tape_interpreter.hpp"
 
 namespace sdfmarch {
 

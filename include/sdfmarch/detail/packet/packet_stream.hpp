@@ -4,7 +4,7 @@
 // RenderSettings::laneRefill); the primary march and the shadow march run on it.
 #include <utility>
 
-#include "sdfmarch/detail/lane_ops.hpp"
+#include "sdfmarch/detail/packet/lane_ops.hpp"
 
 SDFMARCH_KERNEL_BEGIN
 namespace packet {

@@ -1,6 +1,6 @@
 // Region tapes: the octree of pruned tapes (region_tapes.hpp). Built for the
 // portable baseline; the kernels only read the cells.
-#include "region_tapes.hpp"
+#include "tape/region_tapes.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -14,7 +14,7 @@
 #include <unordered_map>
 #include <vector>
 
-#include "program.hpp"
+#include "scene_file/program.hpp"
 #include "sdfmarch/config.hpp"
 
 namespace sdfmarch::detail {

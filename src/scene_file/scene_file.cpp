@@ -12,8 +12,8 @@
 
 #include "loader.hpp"
 #include "settings_by_name.hpp"
-#include "sdfmarch/detail/packet_scene_units.hpp"
-#include "tape_scene.hpp"
+#include "sdfmarch/detail/packet/packet_scene_units.hpp"
+#include "tape/tape_interpreter.hpp"
 
 // The tape scene's packet kernels are the library's own units (tape_*.cpp).
 SDFMARCH_PACKET_SCENE_UNITS(sdfmarch::detail::TapeScene)

@@ -1,7 +1,7 @@
 #pragma once
 #include <string>
 
-#include "program.hpp"
+#include "scene_file/program.hpp"
 
 namespace sdfmarch::detail {
 // Parses and checks a scene file into g (nodes, materials, camera, settings);

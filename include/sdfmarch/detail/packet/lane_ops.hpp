@@ -4,7 +4,7 @@
 #include <cstdint>
 #include <limits>
 
-#include "sdfmarch/detail/packet_arch.hpp"
+#include "sdfmarch/detail/packet/packet_arch.hpp"
 #include "sdfmarch/lanes.hpp"  // PowPositiveOf
 
 SDFMARCH_KERNEL_BEGIN

@@ -6,12 +6,12 @@
 // fed from the hit queue the same way.
 #include <limits>
 
-#include "sdfmarch/detail/packet_kernel.hpp"
-#include "sdfmarch/detail/packet_pixels.hpp"
-#include "sdfmarch/detail/packet_stream.hpp"
-#include "sdfmarch/detail/pixel_out.hpp"
-#include "sdfmarch/detail/stream_queues.hpp"
-#include "sdfmarch/detail/tile_start.hpp"
+#include "sdfmarch/detail/packet/packet_kernel.hpp"
+#include "sdfmarch/detail/packet/packet_pixels.hpp"
+#include "sdfmarch/detail/packet/packet_stream.hpp"
+#include "sdfmarch/detail/shading/pixel_out.hpp"
+#include "sdfmarch/detail/packet/stream_queues.hpp"
+#include "sdfmarch/detail/packet/tile_start.hpp"
 
 SDFMARCH_KERNEL_BEGIN
 namespace packet {

@@ -16,8 +16,8 @@
 // packet_stream.hpp (feeding P packets from a queue), packet_pixels.hpp (block
 // stores), stream_packets.hpp. This header adds the entry point and the
 // instantiation macro.
-#include "sdfmarch/detail/plain_packets.hpp"
-#include "sdfmarch/detail/stream_packets.hpp"
+#include "sdfmarch/detail/packet/plain_packets.hpp"
+#include "sdfmarch/detail/packet/stream_packets.hpp"
 #include "sdfmarch/render.hpp"
 
 namespace sdfmarch {

@@ -39,8 +39,8 @@
 #include <limits>
 
 #include "sdfmarch/bounds.hpp"
-#include "sdfmarch/detail/frame.hpp"
-#include "sdfmarch/detail/lane_ops.hpp"
+#include "sdfmarch/detail/frame_context.hpp"
+#include "sdfmarch/detail/packet/lane_ops.hpp"
 
 SDFMARCH_KERNEL_BEGIN
 namespace packet {

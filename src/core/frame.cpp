@@ -1,5 +1,5 @@
 // Frame set-up, pixel output and the tile scheduler shared by every backend.
-#include "sdfmarch/detail/frame.hpp"
+#include "sdfmarch/detail/frame_context.hpp"
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "sdfmarch/detail/pixel_out.hpp"
+#include "sdfmarch/detail/shading/pixel_out.hpp"
 #include "sdfmarch/render.hpp"
 
 namespace sdfmarch {

@@ -5,7 +5,7 @@
 #include <limits>
 
 #include "sdfmarch/config.hpp"
-#include "sdfmarch/detail/frame.hpp"
+#include "sdfmarch/detail/frame_context.hpp"
 
 SDFMARCH_KERNEL_BEGIN
 

@@ -4,10 +4,10 @@
 #include <cstdint>
 #include <limits>
 
-#include "sdfmarch/detail/lane_ops.hpp"  // xsimd first, as the kernels expect batches
-#include "sdfmarch/detail/kernels.hpp"
-#include "sdfmarch/detail/pixel_out.hpp"  // materialIdInt
-#include "sdfmarch/detail/shadow_exit.hpp"
+#include "sdfmarch/detail/packet/lane_ops.hpp"  // xsimd first, as the kernels expect batches
+#include "sdfmarch/detail/shading/shading.hpp"
+#include "sdfmarch/detail/shading/pixel_out.hpp"  // materialIdInt
+#include "sdfmarch/detail/packet/shadow_exit.hpp"
 
 SDFMARCH_KERNEL_BEGIN
 namespace packet {
@@ -246,7 +246,7 @@ struct PacketKernel {
         };
         if constexpr (NP > 0) {
             // With parts to skip, the hit's normal and AO samples pass the gate
-            // too, with one state per hit: kernels.hpp's path length s bounds
+            // too, with one state per hit: shading.hpp's path length s bounds
             // how far apart two of them are, as t does along a ray. The samples
             // lie within 1 of p, so |q|_1 <= |p|_1 + 1.
             if (s.skipParts) {

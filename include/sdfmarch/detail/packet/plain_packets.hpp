@@ -3,8 +3,8 @@
 // marched until its slowest ray is done.
 #include <type_traits>
 
-#include "sdfmarch/detail/packet_kernel.hpp"
-#include "sdfmarch/detail/pixel_out.hpp"
+#include "sdfmarch/detail/packet/packet_kernel.hpp"
+#include "sdfmarch/detail/shading/pixel_out.hpp"
 
 SDFMARCH_KERNEL_BEGIN
 namespace packet {

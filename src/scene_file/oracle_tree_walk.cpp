@@ -1,7 +1,7 @@
 // The scalar oracle's view of a loaded scene: the node tree walked by plain
 // recursion with the vocabulary's functions (sdf.hpp), sharing no control
 // flow with the tape. Built for the portable baseline (no ISA flags).
-#include "tape_scene.hpp"
+#include "tape/tape_interpreter.hpp"
 
 SDFMARCH_KERNEL_BEGIN
 namespace tape {

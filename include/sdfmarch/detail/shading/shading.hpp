@@ -2,7 +2,7 @@
 // Per-point formulas shared by the scalar oracle and the packet renderer:
 // camera rays, normals, ambient occlusion and shading. No control flow that
 // depends on the lanes lives here; marching loops are each backend's own.
-#include "sdfmarch/detail/frame.hpp"
+#include "sdfmarch/detail/frame_context.hpp"
 #include "sdfmarch/sdf.hpp"
 
 SDFMARCH_KERNEL_BEGIN

@@ -1,7 +1,7 @@
 // Included by each per-ISA unit (tape_sse4.cpp, ...): the tape scene's packet
 // kernels and its field sampler, compiled with that unit's target flags.
-#include "sdfmarch/detail/packet_renderer.hpp"
-#include "tape_scene.hpp"
+#include "sdfmarch/detail/packet/packet_renderer.hpp"
+#include "tape/tape_interpreter.hpp"
 
 SDFMARCH_INSTANTIATE_PACKET(sdfmarch::detail::TapeScene)
 

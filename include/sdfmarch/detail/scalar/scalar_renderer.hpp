@@ -4,8 +4,8 @@
 // control flow (the marching loops and their exits) is deliberately its own.
 #include <limits>
 
-#include "sdfmarch/detail/kernels.hpp"
-#include "sdfmarch/detail/pixel_out.hpp"
+#include "sdfmarch/detail/shading/shading.hpp"
+#include "sdfmarch/detail/shading/pixel_out.hpp"
 
 SDFMARCH_KERNEL_BEGIN
 namespace scalar {

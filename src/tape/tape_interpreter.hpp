@@ -1,6 +1,6 @@
 #pragma once
 // The scene type a loaded scene renders as. For T = float (the scalar
-// oracle) map, dist and albedoAt walk the node tree (tree_walk.cpp, plain
+// oracle) map, dist and albedoAt walk the node tree (oracle_tree_walk.cpp, plain
 // recursion); for packets they run the tape: one dispatch per instruction
 // serves every lane. Included by the library's base unit and by the per-ISA
 // units (tape_*.cpp), so the kernel code lands in each ISA's own namespace.
@@ -9,10 +9,10 @@
 #include <limits>
 #include <type_traits>
 
-#include "program.hpp"
-#include "region_tapes.hpp"
+#include "scene_file/program.hpp"
+#include "tape/region_tapes.hpp"
 #if defined(SDFMARCH_ARCH)  // a per-ISA unit: the packet side of the region tapes
-#include "sdfmarch/detail/lane_ops.hpp"
+#include "sdfmarch/detail/packet/lane_ops.hpp"
 #endif
 #include "sdfmarch/materials.hpp"
 #include "sdfmarch/sdf.hpp"

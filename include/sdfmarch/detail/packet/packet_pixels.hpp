@@ -5,8 +5,8 @@
 #include <cstdint>
 #include <cstring>
 
-#include "sdfmarch/detail/frame.hpp"
-#include "sdfmarch/detail/packet_arch.hpp"
+#include "sdfmarch/detail/frame_context.hpp"
+#include "sdfmarch/detail/packet/packet_arch.hpp"
 #include "sdfmarch/vec3.hpp"
 
 SDFMARCH_KERNEL_BEGIN

@@ -20,8 +20,8 @@
 // tile size, tile order and thread count. A block that several tiles overlap
 // is worked out by each of them (with the same result).
 #include "sdfmarch/bounds.hpp"
-#include "sdfmarch/detail/frame.hpp"
-#include "sdfmarch/detail/kernels.hpp"
+#include "sdfmarch/detail/frame_context.hpp"
+#include "sdfmarch/detail/shading/shading.hpp"
 
 SDFMARCH_KERNEL_BEGIN
 namespace packet {
