@@ -232,12 +232,6 @@ bool buildShadowExit(const Scene& scene, const FrameContext& ctx, const float* o
     // reset otherwise, or when this stream's cells (at most 2 a hit: its cell
     // and its parent) might not fit.
     float* rowOf = detail::threadScratch(std::size_t(n) + 16, 2);
-    const int wantCells = n * 2 + 16 > 8192 ? n * 2 + 16 : 8192;
-    int slotsCap = 16;
-    while (slotsCap < 2 * wantCells) slotsCap *= 2;
-    float* mem = detail::threadScratch(FrameCells::floatsFor(wantCells, slotsCap, P), 1);
-    FrameCells fc;
-    fc.h = reinterpret_cast<FrameCells::Header*>(mem);
     FrameCells::Key key;
     std::memset(&key, 0, sizeof key);
     key.frameId = ctx.frameId;
@@ -248,7 +242,23 @@ bool buildShadowExit(const Scene& scene, const FrameContext& ctx, const float* o
     key.hitEps = s.shadowHitEps, key.softStop = s.softStop;
     key.hard = hard ? 1 : 0;
     key.pieces = P;
+    // The table holds at least 8,192 cells, and grows twofold (up to
+    // kMaxTableCells) each time the cells that rows of the same field and
+    // settings gathered overflow it: small cells on a large image then keep
+    // their rows from tile to tile and frame to frame instead of being bounded
+    // anew by every tile. Which cells are kept changes no row, so no byte.
     // (A fresh scratch block is zeros: frame 0 and field 0 match nothing.)
+    constexpr int kMaxTableCells = 1 << 18;
+    const int base = n * 2 + 16 > 8192 ? n * 2 + 16 : 8192;
+    const FrameCells::Header* before = reinterpret_cast<const FrameCells::Header*>(detail::threadScratch(FrameCells::kHeaderFloats, 1));
+    int wantCells = before->maxCells > base ? before->maxCells : base;
+    if (before->key.sameRows(key) && before->count + 2 * n > before->maxCells && 2 * before->maxCells <= kMaxTableCells)
+        wantCells = 2 * before->maxCells > base ? 2 * before->maxCells : base;
+    int slotsCap = 16;
+    while (slotsCap < 2 * wantCells) slotsCap *= 2;
+    float* mem = detail::threadScratch(FrameCells::floatsFor(wantCells, slotsCap, P), 1);
+    FrameCells fc;
+    fc.h = reinterpret_cast<FrameCells::Header*>(mem);
     const bool reuse = fc.h->key.sameRows(key) && fc.h->count + 2 * n <= fc.h->maxCells;
     if (reuse) {
         fc.place(mem, fc.h->maxCells, fc.h->slotsCap, P);
