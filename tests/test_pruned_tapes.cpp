@@ -129,6 +129,51 @@ void expectSameStats(const RenderStats& a, const RenderStats& b, const std::stri
     }
 }
 
+// Pruned against the full tape: the same counts but the shadow march's. The
+// shadow exit bounds the field over boxes with the tape of a cell holding
+// each box, which folds fewer children than the full tape: its bounds are as
+// tight or tighter, so it may stop shadow rays sooner, never later.
+void expectSameStatsButFewerShadowSamples(const RenderStats& full, const RenderStats& pruned, const std::string& what) {
+    EXPECT_EQ(full.primarySteps, pruned.primarySteps) << what;
+    for (int s = 0; s < StageCount; ++s) {
+        if (s == StageShadow) {
+            EXPECT_LE(pruned.stage[s].samples, full.stage[s].samples) << what;
+            continue;
+        }
+        EXPECT_EQ(full.stage[s].samples, pruned.stage[s].samples) << what << " stage " << s;
+        EXPECT_EQ(full.stage[s].laneSlots, pruned.stage[s].laneSlots) << what << " stage " << s;
+    }
+}
+
+// A field of n x n plinths, each with a sphere and a box on it, over the
+// plane, in rows of unions as scripts/gen_field_scene.py writes them: about
+// 2 n^2 primitives.
+std::string bigField(int n) {
+    std::string rows;
+    for (int j = 0; j < n; ++j) {
+        std::string row;
+        for (int i = 0; i < n; ++i) {
+            const float x = (float(i) - 0.5f * float(n - 1)) * 1.6f, z = (float(j) - 0.5f * float(n - 1)) * 1.6f;
+            const float h = 0.1f + 0.05f * float((i * 7 + j * 3) % 5);
+            char b[400];
+            std::snprintf(b, sizeof b,
+                          R"(%s{"type": "translate", "offset": [%.3f, %.3f, %.3f], "child": {"type": "round-box", "half-size": [0.55, %.3f, 0.55], "radius": 0.05}},)"
+                          R"({"type": "translate", "offset": [%.3f, %.3f, %.3f], "material": "%s", "child": %s})",
+                          row.empty() ? "" : ",", x, h, z, h, x, 2 * h + 0.35f, z, (i + j) % 2 ? "red" : "blue",
+                          (i + 2 * j) % 3 ? R"({"type": "sphere", "radius": 0.3})" : R"({"type": "box", "half-size": [0.25, 0.25, 0.25]})");
+            row += b;
+        }
+        rows += std::string(rows.empty() ? "" : ",") + R"({"type": "union", "children": [)" + row + "]}";
+    }
+    return R"({"sdfmarch": 1, "name": "big field",
+      "camera": {"target": [0, 0.4, 1], "radius": 13, "yaw": 30, "pitch": 30, "fov": 55},
+      "settings": {"tmax": 60, "shadow-exit-cell": 32},
+      "materials": {"ground": {"type": "checker"}, "red": {"type": "solid", "color": [0.55, 0.08, 0.06]},
+                    "blue": {"type": "solid", "color": [0.06, 0.16, 0.40]}},
+      "scene": {"type": "union", "children": [{"type": "plane", "material": "ground"},
+        {"type": "union", "children": [)" + rows + "]}]}}";
+}
+
 }  // namespace
 
 TEST(PrunedTapes, OnByDefaultAndANamedSetting) {
@@ -267,13 +312,17 @@ TEST(PrunedTapes, RendersAreByteIdenticalWithTheSameCounts) {
                 t.rgba8 = off.data();
                 const RenderStats a = render(sc, sc.camera(), s, t, options(isa, 1, tile));  // lane slots depend on the tile size
                 s.pruneTapes = true;
+                RenderStats one;
                 for (int threads : {1, 2}) {
                     t.rgba8 = on.data();
                     const RenderStats b = render(sc, sc.camera(), s, t, options(isa, threads, tile));
                     const std::string what = sc.name() + " " + isaName(isa) + " threads " + std::to_string(threads) +
                                              " tile " + std::to_string(tile);
                     EXPECT_EQ(off, on) << what;
-                    expectSameStats(a, b, what);
+                    expectSameStatsButFewerShadowSamples(a, b, what);
+                    // Pruned renders give the same counts whatever the threads.
+                    if (threads == 1) one = b;
+                    else expectSameStats(one, b, what);
                 }
             }
             // Not a blank frame: the picture has ground and objects in it.
@@ -283,5 +332,61 @@ TEST(PrunedTapes, RendersAreByteIdenticalWithTheSameCounts) {
                 if (!seen[on[i]]) seen[on[i]] = true, ++distinct;
             EXPECT_GT(distinct, 40u) << sc.name();
         }
+    }
+}
+
+// A scene of some 1,700 primitives: the octree splits below the 64 cells an
+// axis that a few hundred need, so a cell near the field keeps about what it
+// keeps in field.json (not eight times as much), and the tapes still give
+// the full tape's bits on every ISA, and renders its bytes.
+TEST(PrunedTapes, ABigSceneSplitsDeeperWithTheSameBits) {
+    const LoadedScene sc = LoadedScene::fromString(bigField(29), "big field");
+    ASSERT_GT(sc.primitiveCount(), 1600u);
+    const LoadedScene::PrunedTapeStats before = sc.prunedTapeStats();
+    ASSERT_TRUE(before.available);
+    EXPECT_GE(before.maxLevel, 7);
+    // Points in small boxes near the plinths (deep cells), and scattered.
+    std::mt19937 rng(26);
+    const float half = 0.5f * 29 * 1.6f;
+    std::uniform_real_distribution<float> cx(-half, half), cy(-0.2f, 1.5f), wide(-3 * half, 3 * half);
+    std::vector<float> x, y, z;
+    for (int c = 0; c < 1200; ++c) {
+        const float size = c % 2 ? 0.05f : 0.4f;
+        std::uniform_real_distribution<float> o(-size, size);
+        const float px = cx(rng), py = cy(rng), pz = cx(rng);
+        for (int l = 0; l < 16; ++l) x.push_back(px + o(rng)), y.push_back(py + o(rng)), z.push_back(pz + o(rng));
+    }
+    for (int i = 0; i < 2000; ++i) x.push_back(wide(rng)), y.push_back(0.1f * std::fabs(wide(rng))), z.push_back(wide(rng));
+    for (Isa isa : packetIsas()) {
+        const Samples full = sample(sc, isa, x, y, z, false), pruned = sample(sc, isa, x, y, z, true);
+        EXPECT_TRUE(sameBits(full.d, pruned.d)) << isaName(isa);
+        EXPECT_TRUE(sameBits(full.id, pruned.id)) << isaName(isa);
+        EXPECT_TRUE(sameBits(full.dist, pruned.dist)) << isaName(isa);
+    }
+    const LoadedScene::PrunedTapeStats st = sc.prunedTapeStats();
+    const double mean = st.distinct ? double(st.instructions) / double(st.distinct) : 0.0;
+    std::cout << "[ figures  ] big field: " << sc.primitiveCount() << " primitives, tape " << st.fullLength << ", " << st.cells
+              << " cells to level " << st.deepest << " of " << st.maxLevel << ", mean tape " << mean << ", "
+              << st.bytes / 1024 << " KB\n";
+    EXPECT_GT(st.deepest, 6);
+    EXPECT_LT(mean * 20, double(st.fullLength));
+    EXPECT_GT(st.bytes, st.instructions * 64);
+    // Renders: the same bytes as the full tape on every ISA.
+    RenderSettings s;
+    sc.applySettings(s);
+    s.width = 64;
+    s.height = 36;
+    const std::size_t bytes = std::size_t(s.width) * std::size_t(s.height) * 4;
+    for (Isa isa : packetIsas()) {
+        std::vector<uint8_t> off(bytes), on(bytes);
+        RenderTarget t;
+        s.pruneTapes = false;
+        t.rgba8 = off.data();
+        const RenderStats a = render(sc, sc.camera(), s, t, options(isa, 1, 16));
+        s.pruneTapes = true;
+        t.rgba8 = on.data();
+        const RenderStats b = render(sc, sc.camera(), s, t, options(isa, 2, 16));
+        EXPECT_EQ(off, on) << isaName(isa);
+        expectSameStatsButFewerShadowSamples(a, b, isaName(isa));
     }
 }

@@ -79,6 +79,9 @@ public:
         std::size_t instructions = 0;  // over the distinct tapes
         std::size_t fullLength = 0;    // the full tape's
         std::size_t outerCells = 0;    // of the cells, those of the coarse octree around the first (points far out)
+        std::size_t bytes = 0;         // memory the cells and their tapes hold
+        int maxLevel = 0;              // the deepest level the octree may split to (64 cells an axis at 6)
+        int deepest = 0;               // the deepest level built so far
     };
     PrunedTapeStats prunedTapeStats() const;
 

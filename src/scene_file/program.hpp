@@ -115,6 +115,10 @@ struct SceneProgram {
     std::vector<std::pair<std::string, std::string>> settings;  // CLI name, CLI text, in the order to apply
     std::vector<TapeInstr> tape;      // map: distance and material id
     std::vector<TapeInstr> distTape;  // distance only
+    // Per node, from compileTape: its parent (-1 at the root), the first node
+    // of its subtree (nodes come children first, so a subtree is the range
+    // [subtreeStart, node]), and the one material id of its subtree or -1.
+    std::vector<int32_t> parent, subtreeStart, constIds;
     SceneBounds bounds;
     std::size_t primitives = 0;
     // Unique to this load (never 0, never reused): caches of derived data that
@@ -134,10 +138,11 @@ void compileTape(SceneProgram& prog);
 // docs/bounds.md, "Pruned tapes".
 // parentKept: what this call returned in `kept` for a box holding this one
 // (children it left out are left out here unexamined); kept: the combination
-// children this compile keeps, one bit by node index.
+// children this compile keeps, as node indices in ascending order. The work
+// follows what the parent kept, not the scene's size.
 void compilePrunedTapes(const SceneProgram& prog, const Float3& lo, const Float3& hi, std::vector<TapeInstr>& tape,
-                        std::vector<TapeInstr>& distTape, const std::vector<uint64_t>* parentKept = nullptr,
-                        std::vector<uint64_t>* kept = nullptr);
+                        std::vector<TapeInstr>& distTape, const std::vector<int32_t>* parentKept = nullptr,
+                        std::vector<int32_t>* kept = nullptr);
 // Bounds of a tape's distance over the box (the tape run on intervals; tape_bounds.cpp).
 struct TapeRange {
     float lo, hi;

@@ -109,6 +109,9 @@ LoadedScene::PrunedTapeStats LoadedScene::prunedTapeStats() const {
     r.instructions = s.instructions;
     r.fullLength = s.fullLength;
     r.outerCells = s.outerCells;
+    r.bytes = s.bytes;
+    r.maxLevel = s.maxLevel;
+    r.deepest = s.deepest;
     return r;
 }
 

@@ -4,14 +4,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 
 namespace sdfmarch::detail {
 
 namespace {
-// The cells inside a cell whose tape is this short share its tape (little is left to prune).
-constexpr std::size_t kShortTape = 16;
-
 uint64_t hashOf(const RegionTape& t) {
     uint64_t h = 1469598103934665603ull;  // FNV-1a over the tape's and the kept set's bytes
     auto add = [&](const void* p, std::size_t n) {
@@ -19,8 +17,17 @@ uint64_t hashOf(const RegionTape& t) {
         for (std::size_t i = 0; i < n; ++i) h = (h ^ b[i]) * 1099511628211ull;
     };
     add(t.tape.data(), t.tape.size() * sizeof(TapeInstr));
-    add(t.kept.data(), t.kept.size() * sizeof(uint64_t));
+    add(t.kept.data(), t.kept.size() * sizeof(int32_t));
     return h;
+}
+
+// The octree's depth for a scene of n primitives: 64 leaves an axis up to a
+// few hundred (what field.json's 299 were tuned on), one level more for each
+// fourfold growth (a field of n objects is sqrt(n) a side), so that a leaf
+// covers about as many of them whatever the scene's size.
+int maxLevelFor(std::size_t n) {
+    const double extra = std::round(0.5 * std::log2(std::max(1.0, double(n) / 300.0)));
+    return RegionTapes::kDenseLevels + int(std::min(extra, double(RegionTapes::kMaxLevels - RegionTapes::kDenseLevels)));
 }
 }  // namespace
 
@@ -39,28 +46,38 @@ std::shared_ptr<RegionTapes> RegionTapes::forScene(const SceneProgram& prog) {
     auto corner = [&](float side) {
         return Float3{centre.x - 0.5f * side, centre.y - 0.5f * side, centre.z - 0.5f * side};
     };
-    auto r = std::make_shared<RegionTapes>(prog, corner(size), size);
+    const int levels = maxLevelFor(prog.primitives);
+    const std::size_t cap = kMaxInstructions + 32 * prog.tape.size();
+    auto r = std::make_shared<RegionTapes>(prog, corner(size), size, levels, cap);
     const float outer = kOuterScale * size;
-    r->outer_ = std::make_unique<RegionTapes>(prog, corner(outer), outer, kMaxInstructions / 4);
+    r->outer_ = std::make_unique<RegionTapes>(prog, corner(outer), outer, std::max(kDenseLevels, levels - 3), cap / 4);
     r->outerPtr_ = r->outer_.get();
     return r;
 }
 
-RegionTapes::RegionTapes(const SceneProgram& prog, const Float3& origin, float size, std::size_t maxInstructions)
-    : prog_(prog), size_(size), scale_(float(kLeaves) / size), maxInstructions_(maxInstructions) {
+RegionTapes::RegionTapes(const SceneProgram& prog, const Float3& origin, float size, int maxLevel,
+                         std::size_t maxInstructions)
+    : prog_(prog), size_(size), maxInstructions_(maxInstructions) {
+    maxLevel_ = std::min(std::max(maxLevel, int(kDenseLevels)), int(kMaxLevels));
+    leaves_ = float(1 << maxLevel_);
+    if (const char* e = std::getenv("SDFMARCH_TUNE_BOUND_LEVEL")) boundLevel_ = std::atoi(e);
+    scale_ = leaves_ / size;
     origin_[0] = origin.x;
     origin_[1] = origin.y;
     origin_[2] = origin.z;
-    const std::size_t n = levelStart(kMaxLevel + 1);
-    slotStore_.reset(new std::atomic<const RegionTape*>[n]);
+    const std::size_t n = levelStart(kDenseLevels + 1);
+    slotStore_.reset(new std::atomic<const RegionCell*>[n]);
     slots_ = slotStore_.get();
     for (std::size_t i = 0; i < n; ++i) slots_[i].store(nullptr, std::memory_order_relaxed);
 }
 
+RegionTapes::~RegionTapes() = default;
+
 void RegionTapes::cellBox(int level, int ix, int iy, int iz, Float3& lo, Float3& hi) const {
     // find() puts a point in leaf floor((x - origin) * scale): two roundings,
-    // each within 2^-24 of the value. A margin of 2^-10 of the cell plus 2^-18
-    // of the coordinates' size is far outside them.
+    // each within 2^-24 of the value, so within 2^-11 of a leaf each even at
+    // 8192 leaves an axis. A margin of 2^-10 of the cell plus 2^-18 of the
+    // coordinates' size (2^-5 of a leaf or more) is far outside them.
     const float cell = size_ / float(1 << level);
     const int idx[3] = {ix, iy, iz};
     float l[3], h[3];
@@ -74,74 +91,122 @@ void RegionTapes::cellBox(int level, int ix, int iy, int iz, Float3& lo, Float3&
     hi = {h[0], h[1], h[2]};
 }
 
-const RegionTape* RegionTapes::build(int level, int ix, int iy, int iz) const {
-    const std::size_t index = slotIndex(level, ix, iy, iz);
-    if (const RegionTape* t = slots_[index].load(std::memory_order_acquire)) return t;
-    // The parent first: the children it left out need no look here, which
-    // makes a small cell cost about what its parent kept.
-    const RegionTape* parent = level > 0 ? build(level - 1, ix >> 1, iy >> 1, iz >> 1) : nullptr;
-    {
-        std::lock_guard<std::mutex> lock(mutex_);
-        if (const RegionTape* t = slots_[index].load(std::memory_order_acquire)) return t;
-        // A parent that kept little leaves little to prune: its tape serves
-        // (valid here: the parent holds this cell), at no build cost.
-        if (parent && parent->tape.size() <= kShortTape) {
-            ++cells_;
-            slots_[index].store(parent, std::memory_order_release);
-            return parent;
-        }
-        if (!capped_ || level == 0) {
-            auto t = std::make_unique<RegionTape>();
-            Float3 lo, hi;
-            cellBox(level, ix, iy, iz, lo, hi);
-            std::vector<TapeInstr> distTape;
-            compilePrunedTapes(prog_, lo, hi, t->tape, distTape, parent ? &parent->kept : nullptr, &t->kept);
-            // The map tape run without ids computes the distance-only tape's
-            // very operations (the interpreter drops the id selects): one tape
-            // serves both, at half the memory.
-            t->mapCode = t->tape.data();
-            t->distCode = t->mapCode;
-            t->level = level;
-            // Neighbouring cells often keep the same children: one copy of
-            // each distinct tape (less memory, and more of it in cache).
-            const uint64_t h = hashOf(*t);
-            for (auto [it, end] = byHash_.equal_range(h); it != end; ++it) {
-                const RegionTape* same = it->second;
-                if (same->tape.size() == t->tape.size() && same->kept == t->kept &&
-                    std::memcmp(same->tape.data(), t->tape.data(), t->tape.size() * sizeof(TapeInstr)) == 0) {
-                    ++cells_;
-                    slots_[index].store(same, std::memory_order_release);
-                    return same;
-                }
+// The tape of a cell whose parent cell runs `parent`, compiled without the
+// lock (threads build cells side by side); null when the parent's serves: a
+// parent that kept little leaves little to prune (and its tape is valid here:
+// the parent holds this cell), and so past the cap.
+std::unique_ptr<RegionTape> RegionTapes::compileCell(const RegionTape* parent, int level, int ix, int iy, int iz) const {
+    if (parent && (parent->tape.size() <= kShortTape || capped_.load(std::memory_order_relaxed))) return nullptr;
+    auto t = std::make_unique<RegionTape>();
+    Float3 lo, hi;
+    cellBox(level, ix, iy, iz, lo, hi);
+    std::vector<TapeInstr> distTape;
+    compilePrunedTapes(prog_, lo, hi, t->tape, distTape, parent ? &parent->kept : nullptr, &t->kept);
+    // The map tape run without ids computes the distance-only tape's very
+    // operations (the interpreter drops the id selects): one tape serves
+    // both, at half the memory.
+    t->mapCode = t->tape.data();
+    t->distCode = t->mapCode;
+    t->level = level;
+    return t;
+}
+
+// Under the lock: the cell (level, ix, iy, iz) inside parent (null at the
+// root) with tape t (null: the parent's).
+RegionCell* RegionTapes::makeCell(const RegionCell* parent, int level, int ix, int iy, int iz,
+                                  std::unique_ptr<RegionTape> t) const {
+    const RegionTape* tape = parent ? parent->tape : nullptr;
+    // compileCell gives no tape below a short one (which then serves, and is
+    // short) or past the cap: then the parent's serves and the look-ups stop here.
+    const bool capped = !t && parent && parent->tape->tape.size() > kShortTape;
+    // A tape not a quarter shorter than the parent's is not kept: the
+    // parent's serves (valid here), and the children, which may prune far
+    // more, are compiled from it. Coarse cells of a large scene keep nearly
+    // all of it, and would fill the memory cap with copies of the full tape.
+    if (t && parent && 4 * t->tape.size() >= 3 * parent->tape->tape.size()) t.reset();
+    if (t) {
+        // Neighbouring cells often keep the same children: one copy of each
+        // distinct tape (less memory, and more of it in cache).
+        const uint64_t h = hashOf(*t);
+        tape = nullptr;
+        for (auto [it, end] = byHash_.equal_range(h); it != end; ++it) {
+            const RegionTape* same = it->second;
+            if (same->tape.size() == t->tape.size() && same->kept == t->kept &&
+                std::memcmp(same->tape.data(), t->tape.data(), t->tape.size() * sizeof(TapeInstr)) == 0) {
+                tape = same;
+                break;
             }
-            ++cells_;
+        }
+        if (!tape) {
             byHash_.emplace(h, t.get());
             instructions_ += t->tape.size();
-            if (instructions_ > maxInstructions_) capped_ = true;
-            const RegionTape* r = t.get();
+            keptEntries_ += t->kept.size();
+            if (instructions_ > maxInstructions_) capped_.store(true, std::memory_order_relaxed);
+            tape = t.get();
             built_.push_back(std::move(t));
-            slots_[index].store(r, std::memory_order_release);
-            return r;
         }
     }
-    // Past the cap: the parent cell's tape (valid here too: the parent holds
-    // this cell), kept in this cell's slot so the next look-up takes no lock.
-    slots_[index].store(parent, std::memory_order_release);
-    return parent;
+    auto c = std::make_unique<RegionCell>();
+    c->level = level, c->ix = ix, c->iy = iy, c->iz = iz;
+    c->tape = tape;
+    // A leaf, a short tape, or the parent's tape past the cap ends the look-ups.
+    c->final = level >= maxLevel_ || tape->tape.size() <= kShortTape || capped;
+    deepest_ = std::max(deepest_, level);
+    RegionCell* r = c.get();
+    cells_.push_back(std::move(c));
+    return r;
+}
+
+const RegionCell* RegionTapes::buildDense(int level, int ix, int iy, int iz) const {
+    const std::size_t index = slotIndex(level, ix, iy, iz);
+    if (const RegionCell* c = slots_[index].load(std::memory_order_acquire)) return c;
+    // The parent first: the children it left out need no look here, which
+    // makes a small cell cost about what its parent kept.
+    const RegionCell* parent = level > 0 ? buildDense(level - 1, ix >> 1, iy >> 1, iz >> 1) : nullptr;
+    std::unique_ptr<RegionTape> t = compileCell(parent ? parent->tape : nullptr, level, ix, iy, iz);
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (const RegionCell* c = slots_[index].load(std::memory_order_acquire)) return c;  // another thread's
+    RegionCell* c = makeCell(parent, level, ix, iy, iz, std::move(t));
+    slots_[index].store(c, std::memory_order_release);
+    return c;
+}
+
+const RegionCell* RegionTapes::buildChild(const RegionCell* parent, int k) const {
+    const int level = parent->level + 1;
+    const int ix = 2 * parent->ix + ((k >> 2) & 1), iy = 2 * parent->iy + ((k >> 1) & 1), iz = 2 * parent->iz + (k & 1);
+    std::unique_ptr<RegionTape> t = compileCell(parent->tape, level, ix, iy, iz);
+    std::lock_guard<std::mutex> lock(mutex_);
+    std::atomic<const RegionCell*>* kids = parent->kids.load(std::memory_order_acquire);
+    if (!kids) {
+        kidBlocks_.emplace_back(new std::atomic<const RegionCell*>[8]);
+        kids = kidBlocks_.back().get();
+        for (int i = 0; i < 8; ++i) kids[i].store(nullptr, std::memory_order_relaxed);
+        parent->kids.store(kids, std::memory_order_release);
+    }
+    if (const RegionCell* c = kids[k].load(std::memory_order_acquire)) return c;  // another thread's
+    RegionCell* c = makeCell(parent, level, ix, iy, iz, std::move(t));
+    kids[k].store(c, std::memory_order_release);
+    return c;
 }
 
 RegionTapeStats RegionTapes::stats() const {
     std::lock_guard<std::mutex> lock(mutex_);
     RegionTapeStats s;
-    s.cells = cells_;
+    s.cells = cells_.size();
     s.distinct = built_.size();
     s.instructions = instructions_;
     s.fullLength = prog_.tape.size();
+    s.bytes = instructions_ * sizeof(TapeInstr) + keptEntries_ * sizeof(int32_t) +
+              built_.size() * (sizeof(RegionTape) + 64) + cells_.size() * (sizeof(RegionCell) + 16) +
+              kidBlocks_.size() * 8 * sizeof(void*) + levelStart(kDenseLevels + 1) * sizeof(void*);
+    s.maxLevel = maxLevel_;
+    s.deepest = deepest_;
     if (outer_) {
         const RegionTapeStats o = outer_->stats();
         s.cells += o.cells;
         s.distinct += o.distinct;
         s.instructions += o.instructions;
+        s.bytes += o.bytes;
         s.outerCells = o.cells;
     }
     return s;

@@ -5,10 +5,17 @@
 // points; cells are built on first use and kept. At every point of a cell its
 // tape gives the same bits as the full tape, so which cell a packet takes
 // never shows in an image, a sample count or a thread's share of the work.
+//
+// The octree's depth follows the scene: levels 0 to kDenseLevels sit in one
+// array of slots per level (a look-up is one load), and below them a cell
+// whose tape is still long splits into eight, down to maxLevel(), which grows
+// with the number of primitives. So a cell keeps about as many primitives in
+// a scene of 100,000 as in one of 300, and a sample costs what lies near it.
 // find() is inline for the kernel units: plain arithmetic and atomic loads,
 // no library code; building a cell is out of line (region_tapes.cpp).
 #include <atomic>
 #include <cstddef>
+#include <cstdint>
 #include <memory>
 #include <mutex>
 #include <unordered_map>
@@ -21,10 +28,19 @@ namespace sdfmarch::detail {
 
 struct RegionTape {
     std::vector<TapeInstr> tape;  // the map tape; run without ids it is the distance tape too
-    std::vector<uint64_t> kept;  // the combination children kept (compilePrunedTapes), for the cells inside
-    const TapeInstr* mapCode = nullptr;   // tape.data() (both): read by the kernels
+    std::vector<int32_t> kept;    // the combination children kept (node indices, ascending), for the cells inside
+    const TapeInstr* mapCode = nullptr;  // tape.data() (both): read by the kernels
     const TapeInstr* distCode = nullptr;
     int level = 0;  // the octree level of the cell it was built for
+};
+
+// One cell of the octree: its tape (its own, or an ancestor's when that is
+// short), and below the dense levels its eight children once it has split.
+struct RegionCell {
+    const RegionTape* tape = nullptr;
+    int level = 0, ix = 0, iy = 0, iz = 0;
+    bool final = false;  // no child would run a shorter tape: look-ups stop here
+    mutable std::atomic<std::atomic<const RegionCell*>*> kids{nullptr};
 };
 
 // What the cache holds (for `sdfmarch scene check`, benchmarks and tests).
@@ -34,53 +50,76 @@ struct RegionTapeStats {
     std::size_t instructions = 0;  // map-tape instructions over the distinct tapes
     std::size_t fullLength = 0;    // the full map tape's
     std::size_t outerCells = 0;    // of the cells, those of the outer octree (included above)
+    std::size_t bytes = 0;         // memory held by cells, tapes and slots
+    int maxLevel = 0;              // the deepest level a cell may have
+    int deepest = 0;               // the deepest level built
 };
 
 class RegionTapes {
 public:
-    static constexpr int kMaxLevel = 6;  // leaves: 64 cells an axis
-    static constexpr int kLeaves = 1 << kMaxLevel;
+    static constexpr int kDenseLevels = 6;  // levels 0..6 in arrays: 64 cells an axis at level 6
+    static constexpr int kMaxLevels = 13;   // at most 8192 cells an axis (exact in float cell arithmetic)
     // Scenes with fewer primitives run the full tape: a short tape gains less than the look-up costs.
     static constexpr std::size_t kMinPrimitives = 24;
+    // A cell whose tape is at most this long does not split.
+    static constexpr std::size_t kShortTape = 16;
+
     // Cells stop being built past this many instructions in all (96 bytes
-    // each: about 100 MB, and a quarter of it for the outer octree); coarser
-    // cells serve then. field.json at 640x360 needs some 220,000 (9,900 cells).
+    // each: about 100 MB, and a quarter of it for the outer octree), plus 32
+    // per instruction of the full tape, so the cap grows with the scene;
+    // coarser cells serve then.
     static constexpr std::size_t kMaxInstructions = std::size_t(1) << 20;
 
     // Null when the scene is too small to gain, or has no finite part to grid.
     static std::shared_ptr<RegionTapes> forScene(const SceneProgram& prog);
-    RegionTapes(const SceneProgram& prog, const Float3& origin, float size,
-                std::size_t maxInstructions = kMaxInstructions);
+    RegionTapes(const SceneProgram& prog, const Float3& origin, float size, int maxLevel, std::size_t maxInstructions);
+    ~RegionTapes();
 
-    // The tape for points inside [lo, hi] (per axis): the deepest cell that
-    // holds the box, or null when the box leaves the octree's root cube.
-    SDFMARCH_INLINE const RegionTape* find(const float lo[3], const float hi[3]) const {
+    // The cell for points inside [lo, hi] (per axis): the deepest cell that
+    // holds the box, or a coarser one where nothing below is shorter; null
+    // when the box leaves the octree's root cube.
+    SDFMARCH_INLINE const RegionCell* findCell(const float lo[3], const float hi[3]) const {
         int cell[3];
         unsigned diff = 0;
         for (int a = 0; a < 3; ++a) {
             const float f0 = (lo[a] - origin_[a]) * scale_, f1 = (hi[a] - origin_[a]) * scale_;
-            if (!(f0 >= 0.0f && f1 < float(kLeaves))) return nullptr;  // NaN fails too
+            if (!(f0 >= 0.0f && f1 < leaves_)) return nullptr;  // NaN fails too
             cell[a] = int(f0);
             diff |= unsigned(cell[a] ^ int(f1));
         }
         const int up = diff ? 32 - __builtin_clz(diff) : 0;  // levels above the leaves
-        const int level = kMaxLevel - up;
-        const RegionTape* t = slots_[slotIndex(level, cell[0] >> up, cell[1] >> up, cell[2] >> up)].load(std::memory_order_acquire);
-        return t ? t : build(level, cell[0] >> up, cell[1] >> up, cell[2] >> up);
+        return cellAt(maxLevel_ - up, cell[0] >> up, cell[1] >> up, cell[2] >> up);
+    }
+    SDFMARCH_INLINE const RegionTape* find(const float lo[3], const float hi[3]) const {
+        const RegionCell* c = findCell(lo, hi);
+        return c ? c->tape : nullptr;
     }
 
-    // The tape of leaf (ix, iy, iz): leaf index floor((x - origin) * scale) on each axis.
-    SDFMARCH_INLINE const RegionTape* leaf(int ix, int iy, int iz) const {
-        const RegionTape* t = slots_[slotIndex(kMaxLevel, ix, iy, iz)].load(std::memory_order_acquire);
-        return t ? t : build(kMaxLevel, ix, iy, iz);
+    // The cell (level, ix, iy, iz) or the ancestor look-ups stop at.
+    SDFMARCH_INLINE const RegionCell* cellAt(int level, int ix, int iy, int iz) const {
+        const int top = level < kDenseLevels ? level : kDenseLevels;
+        const int down = level - top;
+        const RegionCell* c = slots_[slotIndex(top, ix >> down, iy >> down, iz >> down)].load(std::memory_order_acquire);
+        if (!c) c = buildDense(top, ix >> down, iy >> down, iz >> down);
+        for (int d = down - 1; d >= 0 && !c->final; --d) {
+            const std::atomic<const RegionCell*>* kids = c->kids.load(std::memory_order_acquire);
+            const int k = (((ix >> d) & 1) << 2) | (((iy >> d) & 1) << 1) | ((iz >> d) & 1);
+            const RegionCell* next = kids ? kids[k].load(std::memory_order_acquire) : nullptr;
+            c = next ? next : buildChild(c, k);
+        }
+        return c;
     }
+
     // A coarser octree on the same centre, kOuterScale times as wide, for
     // packets with a point outside this one's root (rays leaving the scene,
     // shadow rays rising to the sky); null on the outer octree itself.
     static constexpr float kOuterScale = 8.0f;
     const RegionTapes* outer() const { return outerPtr_; }
     float origin(int axis) const { return origin_[axis]; }
-    float scale() const { return scale_; }
+    float scale() const { return scale_; }  // leaves of maxLevel() per unit length
+    int maxLevel() const { return maxLevel_; }
+    // Bounds over boxes (the shadow exit) use cells of this level or deeper.
+    int boundLevel() const { return boundLevel_; }
 
     // The box a cell's tape is valid in: its cube, grown by a margin that
     // covers the rounding of find()'s cell arithmetic.
@@ -89,24 +128,32 @@ public:
 
 private:
     static std::size_t levelStart(int level) { return ((std::size_t(1) << (3 * level)) - 1) / 7; }
-    // The slot of cell (ix, iy, iz) of a level: the levels one after another, each x-major.
+    // The slot of cell (ix, iy, iz) of a dense level: the levels one after another, each x-major.
     SDFMARCH_INLINE static std::size_t slotIndex(int level, int ix, int iy, int iz) {
         const std::size_t n = std::size_t(1) << level;
         return levelStart(level) + (std::size_t(ix) * n + std::size_t(iy)) * n + std::size_t(iz);
     }
-    const RegionTape* build(int level, int ix, int iy, int iz) const;
+    const RegionCell* buildDense(int level, int ix, int iy, int iz) const;
+    const RegionCell* buildChild(const RegionCell* parent, int k) const;
+    std::unique_ptr<RegionTape> compileCell(const RegionTape* parent, int level, int ix, int iy, int iz) const;
+    RegionCell* makeCell(const RegionCell* parent, int level, int ix, int iy, int iz, std::unique_ptr<RegionTape> t) const;
 
     const SceneProgram& prog_;
     float origin_[3];
-    float size_, scale_;  // the root cube's side; leaves per unit length
-    std::unique_ptr<std::atomic<const RegionTape*>[]> slotStore_;
-    std::atomic<const RegionTape*>* slots_;
+    float size_, scale_, leaves_;  // the root cube's side; leaves of maxLevel_ per unit length; an axis
+    int maxLevel_ = kDenseLevels;
+    int boundLevel_ = 0;
+    std::unique_ptr<std::atomic<const RegionCell*>[]> slotStore_;
+    std::atomic<const RegionCell*>* slots_;
     mutable std::mutex mutex_;
     mutable std::vector<std::unique_ptr<RegionTape>> built_;
-    mutable std::size_t instructions_ = 0, cells_ = 0;
+    mutable std::vector<std::unique_ptr<RegionCell>> cells_;
+    mutable std::vector<std::unique_ptr<std::atomic<const RegionCell*>[]>> kidBlocks_;
+    mutable std::size_t instructions_ = 0, keptEntries_ = 0;
+    mutable int deepest_ = 0;
     mutable std::unordered_multimap<uint64_t, const RegionTape*> byHash_;
     const std::size_t maxInstructions_;
-    mutable bool capped_ = false;
+    mutable std::atomic<bool> capped_{false};
     std::unique_ptr<RegionTapes> outer_;
     const RegionTapes* outerPtr_ = nullptr;  // outer_.get(): the kernels read a plain pointer
 };

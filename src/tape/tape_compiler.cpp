@@ -4,6 +4,7 @@
 // scene writes them); a primitive is one coarse instruction that also joins
 // its value into the accumulator; point modifiers that do not commute with
 // affine maps (mirror, repetition) run once on the point for their subtree.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -57,18 +58,45 @@ Xf compose(const Xf& x, const TreeNode& n) {
     return r;
 }
 
+// The ranges of one-instruction children met in one compile, by node index:
+// a thread's arrays, reset by a new generation instead of by clearing them.
+struct RangeMemo {
+    std::vector<TapeRange> r;
+    std::vector<uint32_t> stamp;
+    uint32_t gen = 0;
+    void start(std::size_t nodes) {
+        if (stamp.size() < nodes) {
+            stamp.assign(nodes, 0);
+            r.resize(nodes);
+            gen = 0;
+        }
+        if (++gen == 0) {  // wrapped: forget every stamp
+            std::fill(stamp.begin(), stamp.end(), 0u);
+            gen = 1;
+        }
+    }
+    bool has(int i) const { return stamp[std::size_t(i)] == gen; }
+    const TapeRange& at(int i) const { return r[std::size_t(i)]; }
+    void put(int i, const TapeRange& v) {
+        r[std::size_t(i)] = v;
+        stamp[std::size_t(i)] = gen;
+    }
+};
+
 struct Compiler {
     const SceneProgram& g;
     std::vector<TapeInstr> out;
-    std::vector<int>& constId;  // per node: the one material id of its subtree, or -1 (-2: not yet known)
+    // Per node: the one material id of its subtree, or -1 (-2: not yet known).
+    // A pruned compile reads the program's, all known (compileTape), and writes none.
+    std::vector<int32_t>& constId;
     // Pruning (compilePrunedTapes): the box the point register P holds at the
     // instruction being emitted, for every point of the region.
     bool prune = false;
     Float3 boxLo, boxHi;
     // Optional: the children a region holding this one kept (bits by node
     // index; the others are left out unexamined), and the set this compile keeps.
-    const std::vector<uint64_t>* parentKept = nullptr;
-    std::vector<uint64_t>* kept = nullptr;
+    const std::vector<int32_t>* parentKept = nullptr;
+    std::vector<int32_t>* kept = nullptr;
     // Pruning a union nested in unions (through translations only): an upper
     // bound, over the region, of the enclosing fold's result. min is
     // associative, so a child that stays above it everywhere never decides the
@@ -76,10 +104,32 @@ struct Compiler {
     float unionBound = std::numeric_limits<float>::infinity();
     // The ranges of one-instruction children, by node index (each node has one
     // path, so one frame and one box per compile; shared with sub-compiles).
-    std::vector<TapeRange>* simpleRanges = nullptr;
-    static bool has(const std::vector<uint64_t>& bits, int i) { return (bits[std::size_t(i) >> 6] >> (i & 63)) & 1u; }
+    RangeMemo* simpleRanges = nullptr;
 
-    Compiler(const SceneProgram& prog, std::vector<int>& ids) : g(prog), constId(ids) {}
+    Compiler(const SceneProgram& prog, std::vector<int32_t>& ids) : g(prog), constId(ids) {}
+
+    // The positions in n.children of the children to look at: all of them,
+    // or those the larger region kept. Nodes come children first, so the kept
+    // entries of n's subtree lie in [subtreeStart, n), its children among
+    // them in order: the work follows what was kept, not n's child count.
+    void candidates(int ni, std::vector<int>& pos) const {
+        const TreeNode& n = node(ni);
+        pos.clear();
+        if (!parentKept) {
+            for (std::size_t c = 0; c < n.children.size(); ++c) pos.push_back(int(c));
+            return;
+        }
+        const std::vector<int32_t>& k = *parentKept;
+        auto it = std::lower_bound(k.begin(), k.end(), g.subtreeStart[std::size_t(ni)]);
+        const auto end = std::lower_bound(it, k.end(), int32_t(ni));
+        std::size_t c = 0;
+        for (; it != end; ++it) {
+            if (g.parent[std::size_t(*it)] != ni) continue;
+            while (n.children[c] != *it) ++c;  // both ascending
+            pos.push_back(int(c));
+        }
+    }
+    int indexOf(const TreeNode& n) const { return int(&n - g.nodes.data()); }
 
     const TreeNode& node(int i) const { return g.nodes[std::size_t(i)]; }
 
@@ -281,15 +331,14 @@ struct Compiler {
     // emitted here and taken back (no allocation: a large scene's cells are
     // built from thousands of these).
     TapeRange simpleRange(int i, const Xf& xf, int depth, int pdepth) {
-        if (simpleRanges && (*simpleRanges)[std::size_t(i)].lo == (*simpleRanges)[std::size_t(i)].lo)  // NaN: not yet
-            return (*simpleRanges)[std::size_t(i)];
+        if (simpleRanges && simpleRanges->has(i)) return simpleRanges->at(i);
         TapeInstr end;
         end.op = OpEnd;
         into(i, xf, CSet + 1, 0, depth, pdepth);
         const TapeInstr one[2] = {out.back(), end};
         out.pop_back();
         const TapeRange r = tapeRange(one, boxLo, boxHi);
-        if (simpleRanges) (*simpleRanges)[std::size_t(i)] = r;
+        if (simpleRanges) simpleRanges->put(i, r);
         return r;
     }
 
@@ -305,8 +354,9 @@ struct Compiler {
         }
         float m = std::numeric_limits<float>::infinity();
         if (n->kind != NodeKind::Union || !xf.translateOnly()) return m;
-        for (int c : n->children)
-            if (!parentKept || has(*parentKept, c)) m = std::fmin(m, unionUpperBound(c, xf, depth + 1, pdepth));
+        std::vector<int> pos;
+        candidates(indexOf(*n), pos);
+        for (int c : pos) m = std::fmin(m, unionUpperBound(n->children[std::size_t(c)], xf, depth + 1, pdepth));
         return m;
     }
 
@@ -319,29 +369,28 @@ struct Compiler {
     // the result and the first child reaching it, whose id wins ties, as they
     // were. The kept children's code is the code the full compile emits.
     void prunedCombination(const TreeNode& n, const Xf& xf, int depth, int pdepth) {
-        const std::size_t count = n.children.size();
+        std::vector<int> pos;  // the children looked at, by position in n.children
+        candidates(indexOf(n), pos);
+        const std::size_t count = pos.size();
         std::vector<std::vector<TapeInstr>> code(count);
         std::vector<TapeRange> range(count);
         TapeInstr end;
         end.op = OpEnd;
-        std::vector<bool> keep(count, true);
+        std::vector<char> keep(count, 1);
+        auto child = [&](std::size_t c) { return n.children[std::size_t(pos[c])]; };
+        // The first child's code sits at this depth in the full compile, the others one deeper (after a push).
+        auto depthOf = [&](std::size_t c) { return pos[c] == 0 ? depth : depth + 1; };
         // A union's result is at most this everywhere: the enclosing unions'
         // bound and what its children's one-instruction leaves promise, so the
         // unions among its children prune against all of it.
         float bound = std::numeric_limits<float>::infinity();
         if (n.kind == NodeKind::Union) {
             bound = unionBound;
-            for (std::size_t c = 0; c < count; ++c)
-                if (!parentKept || has(*parentKept, n.children[c]))
-                    bound = std::fmin(bound, unionUpperBound(n.children[c], xf, c == 0 ? depth : depth + 1, pdepth));
+            for (std::size_t c = 0; c < count; ++c) bound = std::fmin(bound, unionUpperBound(child(c), xf, depthOf(c), pdepth));
         }
         for (std::size_t c = 0; c < count; ++c) {
-            if (parentKept && !has(*parentKept, n.children[c])) {  // dominated in the larger region already
-                keep[c] = false;
-                continue;
-            }
-            if (simple(n.children[c])) {
-                range[c] = simpleRange(n.children[c], xf, depth, pdepth);
+            if (simple(child(c))) {
+                range[c] = simpleRange(child(c), xf, depth, pdepth);
                 continue;
             }
             Compiler sub(g, constId);
@@ -352,8 +401,7 @@ struct Compiler {
             sub.kept = kept;
             sub.unionBound = bound;
             sub.simpleRanges = simpleRanges;
-            // The first child's code sits at this depth in the full compile, the others one deeper (after a push).
-            sub.into(n.children[c], xf, CSet + 1, 0, c == 0 ? depth : depth + 1, pdepth);
+            sub.into(child(c), xf, CSet + 1, 0, depthOf(c), pdepth);
             if (sub.out.empty()) {
                 // A union every child of which stays above the enclosing bound:
                 // it never decides the fold either.
@@ -369,33 +417,31 @@ struct Compiler {
         // cutters. Children left out by the larger region take no part.
         if (n.kind == NodeKind::Union) {
             float m = bound;  // the result (and the enclosing unions') is at most this everywhere
-            for (std::size_t c = 0; c < count; ++c)
-                if (keep[c]) m = std::fmin(m, range[c].hi);
-            for (std::size_t c = 0; c < count; ++c) keep[c] = keep[c] && !(range[c].lo > m);
+            for (std::size_t c = 0; c < count; ++c) m = std::fmin(m, range[c].hi);
+            for (std::size_t c = 0; c < count; ++c) keep[c] = !(range[c].lo > m);
         } else if (n.kind == NodeKind::Intersection) {
             float m = -std::numeric_limits<float>::infinity();  // the result is at least this everywhere
-            for (std::size_t c = 0; c < count; ++c)
-                if (keep[c]) m = std::fmax(m, range[c].lo);
-            for (std::size_t c = 0; c < count; ++c) keep[c] = keep[c] && !(range[c].hi < m);
+            for (std::size_t c = 0; c < count; ++c) m = std::fmax(m, range[c].lo);
+            for (std::size_t c = 0; c < count; ++c) keep[c] = !(range[c].hi < m);
         } else {  // subtraction: max(base, -cutter, ...); the base always stays (it is the fold's start)
+            // (A subtraction's base is always kept, so it is always position 0 here.)
             float m = range[0].lo;
-            for (std::size_t c = 1; c < count; ++c)
-                if (keep[c]) m = std::fmax(m, -range[c].hi);
-            for (std::size_t c = 1; c < count; ++c) keep[c] = keep[c] && !(-range[c].lo < m);
+            for (std::size_t c = 1; c < count; ++c) m = std::fmax(m, -range[c].hi);
+            for (std::size_t c = 1; c < count; ++c) keep[c] = !(-range[c].lo < m);
         }
         if (kept)
             for (std::size_t c = 0; c < count; ++c)
-                if (keep[c]) (*kept)[std::size_t(n.children[c]) >> 6] |= uint64_t(1) << (n.children[c] & 63);
+                if (keep[c]) kept->push_back(child(c));
         const uint8_t base = combOf(n.kind);
         const float k = n.f[0] * xf.S;
         bool first = true;
         int acc = -1;
         for (std::size_t c = 0; c < count; ++c) {
             if (!keep[c]) continue;
-            const int child = n.children[c];
-            const int cid = idOf(child);
+            const int ch = child(c);
+            const int cid = idOf(ch);
             if (first) {
-                if (simple(child)) into(child, xf, CSet + 1, 0, depth, pdepth);
+                if (simple(ch)) into(ch, xf, CSet + 1, 0, depth, pdepth);
                 else out.insert(out.end(), code[c].begin(), code[c].end());
                 acc = cid;
                 first = false;
@@ -403,8 +449,8 @@ struct Compiler {
             }
             const bool sameId = acc >= 0 && acc == cid;
             const uint8_t comb = uint8_t(base + (sameId ? 0 : 1));
-            if (simple(child)) {
-                into(child, xf, comb, k, depth, pdepth);
+            if (simple(ch)) {
+                into(ch, xf, comb, k, depth, pdepth);
             } else {
                 pushed(depth, comb, k, [&] { out.insert(out.end(), code[c].begin(), code[c].end()); });
             }
@@ -485,27 +531,45 @@ void finish(Compiler& c, std::vector<TapeInstr>& tape, std::vector<TapeInstr>& d
 }  // namespace
 
 void compileTape(SceneProgram& prog) {
-    std::vector<int> ids(prog.nodes.size(), -2);
-    Compiler c(prog, ids);
+    const std::size_t n = prog.nodes.size();
+    prog.parent.assign(n, -1);
+    prog.subtreeStart.assign(n, 0);
+    for (std::size_t i = 0; i < n; ++i) {
+        int32_t start = int32_t(i);
+        for (int c : prog.nodes[i].children) {
+            if (std::size_t(c) >= i) throw std::logic_error("compileTape: a node before its child");
+            prog.parent[std::size_t(c)] = int32_t(i);
+            start = std::min(start, prog.subtreeStart[std::size_t(c)]);
+        }
+        prog.subtreeStart[i] = start;
+    }
+    prog.constIds.assign(n, -2);
+    Compiler c(prog, prog.constIds);
+    for (std::size_t i = 0; i < n; ++i) c.idOf(int(i));  // all known: pruned compiles only read them
     c.value(prog.root, Xf{}, 0, 0);
     finish(c, prog.tape, prog.distTape);
 }
 
 void compilePrunedTapes(const SceneProgram& prog, const Float3& lo, const Float3& hi, std::vector<TapeInstr>& tape,
-                        std::vector<TapeInstr>& distTape, const std::vector<uint64_t>* parentKept,
-                        std::vector<uint64_t>* kept) {
-    std::vector<int> ids(prog.nodes.size(), -2);
-    Compiler c(prog, ids);
+                        std::vector<TapeInstr>& distTape, const std::vector<int32_t>* parentKept,
+                        std::vector<int32_t>* kept) {
+    if (prog.constIds.size() != prog.nodes.size()) throw std::logic_error("compilePrunedTapes: compileTape first");
+    Compiler c(prog, const_cast<std::vector<int32_t>&>(prog.constIds));  // read only: every id is known
     c.prune = true;
     c.boxLo = lo;
     c.boxHi = hi;
     c.parentKept = parentKept;
-    if (kept) kept->assign((prog.nodes.size() + 63) / 64, 0);
     c.kept = kept;
-    std::vector<TapeRange> simpleRanges(prog.nodes.size(), TapeRange{std::nanf(""), std::nanf("")});
-    c.simpleRanges = &simpleRanges;
+    if (kept) kept->clear();
+    thread_local RangeMemo memo;
+    memo.start(prog.nodes.size());
+    c.simpleRanges = &memo;
     c.value(prog.root, Xf{}, 0, 0);
     finish(c, tape, distTape);
+    if (kept) {  // the next compile's candidates search it: ascending
+        std::sort(kept->begin(), kept->end());
+        kept->erase(std::unique(kept->begin(), kept->end()), kept->end());
+    }
 }
 
 }  // namespace sdfmarch::detail

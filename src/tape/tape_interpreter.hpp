@@ -381,15 +381,16 @@ struct TapeScene {
     // A packet on the region tapes: either the tape of the smallest cell that
     // holds all its points (of the outer octree when a lane is outside the
     // first; the full tape when a lane is outside both or NaN), or, when its
-    // lanes lie in at most W/2 leaf cells, each leaf's tape for its lanes:
-    // whichever runs fewer instructions. Every lane's value comes from a tape
-    // valid at its point, so it has the full tape's bits.
+    // lanes lie in at most W/2 cells as large as their box, each of those
+    // cells' tape for its lanes: whichever runs fewer instructions.
+    // Every lane's value comes from a tape valid at its point, so it has the
+    // full tape's bits.
     template <bool WithId, class T>
     SDFMARCH_INLINE void runRegions(const Vec3<T>& p, T& d, T& id) const {
         using M = typename T::batch_bool_type;
         using Arch = typename T::arch_type;
         constexpr unsigned W = unsigned(T::size);
-        constexpr int kMaxGroups = int(W / 2);   // leaves a packet may split into
+        constexpr int kMaxGroups = int(W / 2);   // cells a packet may split into
         constexpr std::size_t kRunCost = 4;      // a tape run's own cost, in instructions
         const T sum = p.x + p.y + p.z;  // NaN in any lane (inf - inf too: then the full tape, safely)
         float lo[3], hi[3];
@@ -397,51 +398,63 @@ struct TapeScene {
         laneMinMax(p.y, lo[1], hi[1]);
         laneMinMax(p.z, lo[2], hi[2]);
         const RegionTapes* octree = regions;
-        const RegionTape* common = nullptr;
+        const RegionCell* common = nullptr;
         if (all(sum == sum)) {  // xsimd::all, by argument lookup
-            common = octree->find(lo, hi);
+            common = octree->findCell(lo, hi);
             if (!common && octree->outer()) {
                 octree = octree->outer();
-                common = octree->find(lo, hi);
+                common = octree->findCell(lo, hi);
             }
         }
-        const RegionTapes& R = *octree;
         if (!common) {
             tape::run<WithId>(WithId ? mapCode : distCode, p, d, id);
             return;
         }
-        // The leaves the lanes lie in, while there are few enough to pay.
+        const RegionTapes& R = *octree;
+        const RegionTape* ct = common->tape;
+        // The cells the lanes lie in at the level where the packet's box spans
+        // at most two a side (below the common cell, which a box across a
+        // coarse boundary makes large), while there are few enough to pay.
         const RegionTape* leaves[kMaxGroups];
         M masks[kMaxGroups];
-        float leafKey[kMaxGroups];
+        float groupKey[kMaxGroups];
         int groups = 0;
         std::size_t groupCost = ~std::size_t(0);
-        if (common->tape.size() > 2 * kRunCost) {
-            const float L = float(RegionTapes::kLeaves);
-            const T fx = (p.x - T(R.origin(0))) * T(R.scale()), fy = (p.y - T(R.origin(1))) * T(R.scale()),
-                    fz = (p.z - T(R.origin(2))) * T(R.scale());
-            const T key = (floor(fx) * T(L) + floor(fy)) * T(L) + floor(fz);  // every lane is inside the octree here
+        if (!common->final && ct->tape.size() > 2 * kRunCost) {
+            int base[3];
+            unsigned ext = 0;  // the box's extent in leaves, as bits
+            for (int a = 0; a < 3; ++a) {
+                base[a] = int((lo[a] - R.origin(a)) * R.scale());  // find()'s own arithmetic
+                ext |= unsigned(int((hi[a] - R.origin(a)) * R.scale()) - base[a]);
+            }
+            const int up = ext ? 32 - __builtin_clz(ext) : 0;  // 2^up leaves a cell: the box spans at most two
+            const int G = R.maxLevel() - up;
+            const T inv(1.0f / float(1 << up));  // leaves to cells of level G: exact
+            for (int a = 0; a < 3; ++a) base[a] >>= up;
+            const T rx = floor((p.x - T(R.origin(0))) * T(R.scale()) * inv) - T(float(base[0])),
+                    ry = floor((p.y - T(R.origin(1))) * T(R.scale()) * inv) - T(float(base[1])),
+                    rz = floor((p.z - T(R.origin(2))) * T(R.scale()) * inv) - T(float(base[2]));
+            const T key = (rx * T(2.0f) + ry) * T(2.0f) + rz;  // each 0 or 1: below 8
             alignas(64) float keys[W];
             key.store_aligned(keys);
             unsigned todo = (1u << W) - 1u;
             for (; todo && groups < kMaxGroups; ++groups) {
                 const unsigned l = unsigned(__builtin_ctz(todo));
-                leafKey[groups] = keys[l];
+                groupKey[groups] = keys[l];
                 masks[groups] = key == T(keys[l]);
                 todo &= ~packet::laneBits<Arch>(masks[groups]);
             }
-            if (!todo) {
+            if (!todo && G > common->level) {
                 groupCost = 0;
-                const int n = RegionTapes::kLeaves;
                 for (int g = 0; g < groups; ++g) {
-                    const int k = int(leafKey[g]);
-                    leaves[g] = R.leaf(k / (n * n), (k / n) % n, k % n);
+                    const int k = int(groupKey[g]);
+                    leaves[g] = R.cellAt(G, base[0] + (k >> 2), base[1] + ((k >> 1) & 1), base[2] + (k & 1))->tape;
                     groupCost += leaves[g]->tape.size() + kRunCost;
                 }
             }
         }
-        if (groupCost >= common->tape.size()) {
-            tape::run<WithId>(WithId ? common->mapCode : common->distCode, p, d, id);
+        if (groupCost >= ct->tape.size()) {
+            tape::run<WithId>(WithId ? ct->mapCode : ct->distCode, p, d, id);
             return;
         }
         tape::run<WithId>(WithId ? leaves[0]->mapCode : leaves[0]->distCode, p, d, id);
@@ -494,6 +507,20 @@ struct TapeScene {
                 }
             }
 #endif
+            if constexpr (std::is_same<T, Interval>::value) {
+                // Bounds over a box (the shadow exit, tile starts): the tape of
+                // a cell that holds the box gives the full tape's float values
+                // everywhere in it, so its bounds hold for the full field, and
+                // they are as tight or tighter (it folds fewer children).
+                if (regions) {
+                    const float lo[3] = {p.x.lo, p.y.lo, p.z.lo}, hi[3] = {p.x.hi, p.y.hi, p.z.hi};
+                    const RegionCell* c = regions->findCell(lo, hi);
+                    if (c && c->level >= regions->boundLevel()) {
+                        tape::run<false>(c->tape->distCode, p, d, unused);
+                        return d;
+                    }
+                }
+            }
             tape::run<false>(distCode, p, d, unused);
             return d;
         }
