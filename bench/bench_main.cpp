@@ -12,6 +12,7 @@
 // one pass of the bare-field loop), measured with steady_clock.
 #include <benchmark/benchmark.h>
 #include <sched.h>
+#include <sys/resource.h>
 
 #include <algorithm>
 #include <chrono>
@@ -829,6 +830,8 @@ void printUsage() {
         "sdfmarch_bench: frame cost per backend, stage configuration, scene, resolution and thread count.\n"
         "  --smoke        tiny images and a minimal time: checks that every benchmark runs (ctest)\n"
         "  --scene-file=F also time scene file F (scene_file/ cases; scenes/*.json always run)\n"
+        "  --big-scene=F  time a large scene file F on the widest ISA (big_scene/ cases: first and steady\n"
+        "                 frames, ns a field sample, cells, peak memory; scripts/bench.sh --big makes them)\n"
         "                 (also SDFMARCH_BENCH_SMOKE=1)\n"
         "  default        --benchmark_min_time=0.1 unless given; steadier runs:\n"
         "                 --benchmark_min_time=2 --benchmark_repetitions=5\n"
@@ -859,6 +862,10 @@ int main(int argc, char** argv) {
             g_sceneFiles.push_back(argv[i] + 13);
             continue;
         }
+        if (std::strncmp(argv[i], "--big-scene=", 12) == 0) {
+            g_bigScenes.push_back(argv[i] + 12);
+            continue;
+        }
         if (std::strncmp(argv[i], "--benchmark_min_time", 20) == 0) hasMinTime = true;
         if (std::strcmp(argv[i], "--help") == 0 || std::strcmp(argv[i], "-h") == 0) help = true;
         args.push_back(argv[i]);
@@ -881,6 +888,7 @@ int main(int argc, char** argv) {
 
     registerAll();
     registerSceneFiles();
+    registerBigScenes();
     std::string backends;
     for (Isa i : availableIsas()) backends += std::string(backends.empty() ? "" : " ") + isaName(i);
     benchmark::AddCustomContext("cpu_model", cpuModel());

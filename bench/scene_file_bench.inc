@@ -16,6 +16,7 @@
 namespace {
 
 std::vector<std::string> g_sceneFiles;  // --scene-file=...
+std::vector<std::string> g_bigScenes;   // --big-scene=...
 
 std::string sceneDir() { return std::string(SDFMARCH_SOURCE_DIR) + "/scenes/"; }
 
@@ -143,6 +144,77 @@ void registerSceneFiles() {
         for (Isa i : availableIsas()) {
             const std::string name = "bare_tape/" + shortName(f) + "/" + isaName(i);
             benchmark::RegisterBenchmark(name.c_str(), BM_BareTape, f, twin, i)->UseManualTime()->Unit(benchmark::kMicrosecond);
+        }
+    }
+}
+
+
+// A large scene file on the widest ISA, pruned: the load, the first frame
+// alone (it builds the cells it needs), then steady frames. ns_per_sample is
+// a steady frame's time over its field samples (every stage), so a flat
+// curve over scene sizes means a sample costs what lies near it. peak_rss_mb
+// is the process's: scripts/bench.sh runs each such file in a process of its own.
+void BM_BigScene(benchmark::State& st, std::string path, Size size, int threads) {
+    try {
+        const Clock::time_point l0 = Clock::now();
+        const LoadedScene scene = LoadedScene::fromFile(path);
+        const double loadMs = 1e3 * seconds(l0, Clock::now());
+        RenderSettings s;
+        scene.applySettings(s);
+        s.width = size.w;
+        s.height = size.h;
+        RenderOptions o;
+        o.threads = threads;
+        std::vector<uint8_t> rgba(std::size_t(s.width) * std::size_t(s.height) * 4);
+        RenderTarget t;
+        t.rgba8 = rgba.data();
+        const Clock::time_point f0 = Clock::now();
+        render(scene, scene.camera(), s, t, o);
+        const double firstMs = 1e3 * seconds(f0, Clock::now());
+        Timing frames;
+        RenderStats last;
+        for (auto _ : st) {
+            const Clock::time_point a = Clock::now();
+            last = render(scene, scene.camera(), s, t, o);
+            const double dt = seconds(a, Clock::now());
+            st.SetIterationTime(dt);
+            frames.add(dt);
+        }
+        const double px = double(s.width) * double(s.height);
+        const LoadedScene::PrunedTapeStats ps = scene.prunedTapeStats();
+        struct rusage ru;
+        getrusage(RUSAGE_SELF, &ru);
+        st.counters["primitives"] = double(scene.primitiveCount());
+        st.counters["load_ms"] = loadMs;
+        st.counters["first_frame_ms"] = firstMs;
+        st.counters["frame_ms"] = 1e3 * frames.mean();
+        st.counters["first_vs_steady"] = firstMs / (1e3 * frames.mean());
+        st.counters["samples_px"] = last.totalSamples() / px;
+        st.counters["ns_per_sample"] = 1e9 * frames.mean() * double(threads) / last.totalSamples();
+        st.counters["pruned_cells"] = double(ps.cells);
+        st.counters["pruned_mean_length"] = ps.distinct ? double(ps.instructions) / double(ps.distinct) : 0.0;
+        st.counters["tape_length"] = double(ps.fullLength ? ps.fullLength : scene.tapeLength());
+        st.counters["cells_mb"] = double(ps.bytes) / 1048576.0;
+        st.counters["deepest_level"] = double(ps.deepest);
+        st.counters["peak_rss_mb"] = double(ru.ru_maxrss) / 1024.0;
+    } catch (const std::exception& e) {
+        fail(st, "big_scene/" + path + ": " + e.what());
+    }
+}
+
+void registerBigScenes() {
+    const Isa isa = bestIsa();
+    for (const std::string& f : g_bigScenes) {
+        const std::size_t prims = LoadedScene::fromFile(f).primitiveCount();
+        std::vector<std::pair<Size, int>> cases = {{Size{640, 360}, 1}};
+        if (prims >= 50000) cases.push_back({Size{1280, 720}, 2});
+        for (const auto& [size, threads] : cases) {
+            const std::string name = "big_scene/" + shortName(f) + "/" + isaName(isa) + "/" + std::to_string(size.w) + "x" +
+                                     std::to_string(size.h) + "/threads:" + std::to_string(threads);
+            benchmark::RegisterBenchmark(name.c_str(), BM_BigScene, f, size, threads)
+                ->UseManualTime()
+                ->Iterations(g_smoke ? 1 : 3)
+                ->Unit(benchmark::kMillisecond);
         }
     }
 }

@@ -25,3 +25,30 @@ echo "== running $BENCH ${args[*]} $* (progress on stderr, JSON in $JSON)"
 echo "== writing $OUT_DIR/bench.md and $OUT_DIR/bench.png"
 python3 "$ROOT/scripts/bench_table.py" "$JSON" --md "$OUT_DIR/bench.md" --png "$OUT_DIR/bench.png"
 sed -n '/^## Key figures/,/^## Speedup/p' "$OUT_DIR/bench.md" | sed '$d'
+
+# Big scenes (docs/bench.md "Big scenes"): field scenes of 12 to 96 plinths a
+# side and scatters of 1,000 to 100,000 capsules, each timed in a process of
+# its own (peak memory is the process's). BENCH_BIG=0 skips them (about 3
+# minutes on 2 cores).
+if [ "${BENCH_BIG:-1}" != 0 ]; then
+    BIG="$BUILD_DIR/big"
+    mkdir -p "$BIG"
+    jsons=()
+    for n in 12 24 48 96; do
+        python3 "$ROOT/scripts/gen_field_scene.py" "$BIG/field$n.json" --size "$n"
+        jsons+=("$BIG/field$n.json")
+    done
+    for n in 1000 16000 99998; do
+        python3 "$ROOT/scripts/gen_scatter_scene.py" "$BIG/scatter$n.json" --count "$n"
+        jsons+=("$BIG/scatter$n.json")
+    done
+    outs=()
+    for f in "${jsons[@]}"; do
+        out="${f%.json}.bench.json"
+        echo "== big scene $(basename "$f")"
+        "$BENCH" --big-scene="$f" --benchmark_filter='^big_scene/' --benchmark_format=json --benchmark_out="$out" \
+            --benchmark_out_format=json > /dev/null
+        outs+=("$out")
+    done
+    python3 "$ROOT/scripts/big_scenes.py" "$OUT_DIR/bench.md" "$OUT_DIR/bench_big.png" "${outs[@]}"
+fi
