@@ -6,6 +6,7 @@
 #include <fcntl.h>
 #include <signal.h>
 #include <sys/mount.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -24,6 +25,7 @@
 
 #include "cli_support.hpp"
 #include "sdfmarch/image.hpp"
+#include "../src/image/image_api.hpp"
 
 namespace fs = std::filesystem;
 using namespace sdfmarch;
@@ -139,6 +141,58 @@ TEST_F(Failsafe, PlantedSymlinkAtTheOldTempNameIsNotFollowed) {
     EXPECT_EQ(readImage(out).width, 8);
 }
 
+// Starts `sdfmarch <args>` with SIGTERM, SIGINT and SIGHUP at their defaults
+// (SIGHUP ignored when `ignoreHup`, as nohup leaves it) and `env` set, waits
+// until a file beside the ones `dir` held at the start appears (the temp file),
+// sends `sig` and returns the wait status; -1 when no temp file was seen.
+int signalDuringTheWrite(const std::string& dir, const std::vector<std::string>& args, int sig, bool ignoreHup = false,
+                         const std::vector<std::string>& env = {}) {
+    std::vector<std::string> before;
+    for (const auto& e : fs::directory_iterator(dir)) before.push_back(e.path().filename().string());
+    const pid_t pid = ::fork();
+    if (pid < 0) return -1;
+    if (pid == 0) {
+        const int devnull = ::open("/dev/null", O_WRONLY);
+        ::dup2(devnull, 1);
+        ::dup2(devnull, 2);
+        // Each signal's disposition as the run needs it, not as inherited: under
+        // nohup (or a CI job started so) SIGHUP arrives ignored, and the CLI
+        // rightly keeps it so.
+        for (int s : {SIGTERM, SIGINT, SIGHUP}) ::signal(s, SIG_DFL);
+        if (ignoreHup) ::signal(SIGHUP, SIG_IGN);
+        for (const std::string& e : env) ::putenv(const_cast<char*>(e.c_str()));
+        std::vector<char*> argv{const_cast<char*>("sdfmarch")};
+        for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+        argv.push_back(nullptr);
+        ::execv(SDFMARCH_CLI_PATH, argv.data());
+        ::_exit(127);
+    }
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+    int status = 0;
+    while (std::chrono::steady_clock::now() < deadline) {
+        if (::waitpid(pid, &status, WNOHANG) == pid) return -1;
+        for (const auto& e : fs::directory_iterator(dir)) {
+            const std::string n = e.path().filename().string();
+            if (std::find(before.begin(), before.end(), n) != before.end()) continue;
+            ::kill(pid, sig);
+            ::waitpid(pid, &status, 0);
+            return status;
+        }
+        std::this_thread::sleep_for(std::chrono::microseconds(200));
+    }
+    ::kill(pid, SIGKILL);
+    ::waitpid(pid, &status, 0);
+    return -1;
+}
+
+// cheap pixels, a large file: most of the time goes to encoding
+const std::vector<std::string> kLargeCheap = {"render", "--width", "4096", "--height", "4096", "--view", "depth"};
+
+std::vector<std::string> with(std::vector<std::string> v, const std::vector<std::string>& more) {
+    v.insert(v.end(), more.begin(), more.end());
+    return v;
+}
+
 // SIGTERM while the image is being written: the temp file goes, the old file stays.
 TEST_F(Failsafe, SignalDuringTheWriteRemovesTheTempFile) {
     // the last run ignores SIGHUP (as nohup does): it stays ignored and the write completes
@@ -148,36 +202,8 @@ TEST_F(Failsafe, SignalDuringTheWriteRemovesTheTempFile) {
         const std::string out = path("signalled.png");
         spit(out, kOld);
         ASSERT_EQ(files(), std::vector<std::string>{"signalled.png"}) << "left over from the run before";
-        const pid_t pid = ::fork();
-        ASSERT_GE(pid, 0);
-        if (pid == 0) {
-            const int devnull = ::open("/dev/null", O_WRONLY);
-            ::dup2(devnull, 1);
-            ::dup2(devnull, 2);
-            // Each signal's disposition as the run needs it, not as inherited: under
-            // nohup (or a CI job started so) SIGHUP arrives ignored, and the CLI
-            // rightly keeps it so.
-            for (int s : {SIGTERM, SIGINT, SIGHUP}) ::signal(s, SIG_DFL);
-            if (ignored) ::signal(SIGHUP, SIG_IGN);
-            // cheap pixels, a large file: most of the time goes to encoding
-            ::execl(SDFMARCH_CLI_PATH, "sdfmarch", "render", "--width", "4096", "--height", "4096", "--view", "depth",
-                    "--out", out.c_str(), static_cast<char*>(nullptr));
-            ::_exit(127);
-        }
-        bool sawTemp = false;
-        const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
-        int status = 0;
-        while (std::chrono::steady_clock::now() < deadline) {
-            if (::waitpid(pid, &status, WNOHANG) == pid) break;
-            if (files().size() > 1) {
-                sawTemp = true;
-                ::kill(pid, sig);
-                ::waitpid(pid, &status, 0);
-                break;
-            }
-            std::this_thread::sleep_for(std::chrono::microseconds(200));
-        }
-        ASSERT_TRUE(sawTemp) << "the render ended before its temp file was seen";
+        const int status = signalDuringTheWrite(dir, with(kLargeCheap, {"--out", out}), sig, ignored);
+        ASSERT_NE(status, -1) << "the render ended before its temp file was seen";
         if (ignored) {
             EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << "status " << status;
             EXPECT_EQ(files(), std::vector<std::string>{"signalled.png"});
@@ -188,6 +214,135 @@ TEST_F(Failsafe, SignalDuringTheWriteRemovesTheTempFile) {
         EXPECT_EQ(files(), std::vector<std::string>{"signalled.png"}) << "signal " << sig << ": a temp file is left";
         EXPECT_TRUE(slurp(out) == kOld) << "signal " << sig << ": the old file was replaced";
     }
+}
+
+// --frames and a single frame of an MPI job install a stop report on those
+// signals (a one-shot handler): the temp file goes all the same. Before, the
+// writer stepped aside for any handler and the temp file stayed.
+TEST_F(Failsafe, SignalDuringAFramesOrMpiWriteRemovesTheTempFile) {
+    for (int run = 0; run < 4; ++run) {
+        const int sig = run == 1 ? SIGINT : run == 2 ? SIGHUP : SIGTERM;
+        const bool frames = run % 2 == 0;
+        const std::string out = path(frames ? "f_%d.png" : "one.png");
+        const std::vector<std::string> args =
+            frames ? with(kLargeCheap, {"--frames", "0:0", "--out", out}) : with(kLargeCheap, {"--out", out});
+        const int status = signalDuringTheWrite(dir, args, sig, false,
+                                                frames ? std::vector<std::string>{} : std::vector<std::string>{"SDFMARCH_MPI=1"});
+        ASSERT_NE(status, -1) << "run " << run << ": the render ended before its temp file was seen";
+        EXPECT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == sig) << "status " << status;
+        EXPECT_EQ(files(), std::vector<std::string>{}) << "run " << run << ", signal " << sig << ": a temp file is left";
+    }
+}
+
+// A resume removes the temp files a killed run left for the frames it does,
+// and nothing else: not another name's, not a name that only looks alike.
+TEST_F(Failsafe, ResumeRemovesStaleTempFilesOfItsFrames) {
+    for (const char* n : {"f_0.png.sdfmarch-tmp-aB3xYz", "f_1.png.sdfmarch-tmp-000000", "f_0.png.sdfmarch-tmp-abc",
+                          "g_0.png.sdfmarch-tmp-aB3xYz", "f_0.png.sdfmarch-tmp-aB3xY!"})
+        spit(path(n), "stale");
+    const RunResult r = run("render --width 32 --height 24 --threads 1 --frames 0:1 --out '" + path("f_%d.png") + "'");
+    EXPECT_EQ(r.code, 0) << r.err;
+    EXPECT_EQ(files(), (std::vector<std::string>{"f_0.png", "f_0.png.sdfmarch-tmp-aB3xY!", "f_0.png.sdfmarch-tmp-abc",
+                                                 "f_1.png", "g_0.png.sdfmarch-tmp-aB3xYz"}));
+    // a resume that skips every frame cleans up too
+    spit(path("f_1.png.sdfmarch-tmp-QQQQQQ"), "stale");
+    const RunResult again = run("render --width 32 --height 24 --threads 1 --frames 0:1 --out '" + path("f_%d.png") + "'");
+    EXPECT_EQ(again.code, 0) << again.err;
+    EXPECT_TRUE(contains(again.out, "0 rendered, 2 skipped")) << again.out;
+    EXPECT_FALSE(fs::exists(path("f_1.png.sdfmarch-tmp-QQQQQQ")));
+}
+
+// A file-size limit with SIGXFSZ at its default: the signal would kill the
+// process (rc 153) and leave the temp file. Before: exactly that.
+TEST_F(Failsafe, FileSizeLimitWithTheDefaultSignalIsAnError) {
+    for (const char* ext : {"png", "exr"}) {
+        const std::string out = path(std::string("limited.") + ext);
+        spit(out, kOld);
+        const RunResult r = run("render --width 320 --height 180 --threads 1 --out '" + out + "'",
+                                "trap - XFSZ; ulimit -f 8");
+        EXPECT_EQ(r.code, 2) << ext << ": " << r.err;
+        EXPECT_TRUE(contains(r.err, "error: cannot write '" + out + "': write failed: File too large")) << ext << ": " << r.err;
+        EXPECT_TRUE(slurp(out) == kOld) << ext;
+        EXPECT_EQ(files(), std::vector<std::string>{std::string("limited.") + ext}) << ext << ": a temp file is left";
+        fs::remove(out);
+    }
+    // and the library leaves SIGXFSZ as it found it
+    struct sigaction now;
+    ::sigaction(SIGXFSZ, nullptr, &now);
+    Framebuffer fb(4, 3);
+    writeImage(path("x.png"), fb);
+    struct sigaction after;
+    ::sigaction(SIGXFSZ, nullptr, &after);
+    EXPECT_EQ(now.sa_handler, after.sa_handler);
+}
+
+// A symlink in place of --out is replaced by a regular file with the mode a
+// new file gets: the target's setuid or execute bits (a link to a setuid
+// program) and /dev/full's 0666 are not copied. A replaced regular file keeps
+// its read and write bits, never its execute bits. Before: -rwsr-xr-x.
+TEST_F(Failsafe, ModeIsNeverCopiedFromALinkTargetNorExecutable) {
+    Framebuffer fb(4, 3);
+    const mode_t old = ::umask(022);
+    const std::string prog = path("prog");
+    spit(prog, "#!/bin/sh\n");
+    ASSERT_EQ(::chmod(prog.c_str(), 04755), 0);
+    for (const std::string& target : {prog, std::string("/dev/full")}) {
+        const std::string out = path("x.png");
+        fs::remove(out);
+        fs::create_symlink(target, out);
+        writeImage(out, fb);
+        EXPECT_TRUE(fs::is_regular_file(fs::symlink_status(out))) << target;
+        struct stat st;
+        ASSERT_EQ(::stat(out.c_str(), &st), 0);
+        EXPECT_EQ(st.st_mode & 07777, 0644u) << target << ": mode " << std::oct << (st.st_mode & 07777);
+        EXPECT_EQ(readImage(out).width, 4);
+    }
+    struct stat progSt;
+    ASSERT_EQ(::stat(prog.c_str(), &progSt), 0);
+    EXPECT_EQ(progSt.st_mode & 07777, 04755u) << "the link's target changed";
+    const std::string exec = path("exec.png");
+    spit(exec, kOld);
+    ASSERT_EQ(::chmod(exec.c_str(), 06775), 0);
+    writeImage(exec, fb);
+    struct stat st;
+    ASSERT_EQ(::stat(exec.c_str(), &st), 0);
+    EXPECT_EQ(st.st_mode & 07777, 0664u) << std::oct << (st.st_mode & 07777);
+    ::umask(old);
+}
+
+// A file name of 236 to 255 bytes is legal: the temp name is shortened to fit.
+// One longer than 255 is refused before anything is rendered. Before: the
+// first failed after the render (the temp name was 20 bytes longer), the
+// second too.
+TEST_F(Failsafe, LongFileNamesWriteOrAreRefusedUpFront) {
+    Framebuffer fb(4, 3);
+    for (std::size_t len : {235, 236, 250, 255}) {
+        const std::string name = std::string(len - 4, 'n') + ".png";
+        ASSERT_EQ(name.size(), len);
+        writeImage(path(name), fb);
+        EXPECT_EQ(readImage(path(name)).width, 4) << len;
+        EXPECT_EQ(files(), std::vector<std::string>{name}) << len;
+        fs::remove(path(name));
+    }
+    const std::string ok = path(std::string(246, 'c') + ".png");
+    const RunResult r = run("render --width 16 --height 12 --threads 1 --out '" + ok + "'");
+    EXPECT_EQ(r.code, 0) << r.err;
+    EXPECT_EQ(readImage(ok).width, 16);
+    fs::remove(ok);
+    const std::string tooLong = path(std::string(252, 'l') + ".png");
+    // a render that would take minutes: refused at once, naming the limit
+    const auto t0 = std::chrono::steady_clock::now();
+    const RunResult bad = run("render --width 8192 --height 8192 --aa 4 --threads 1 --out '" + tooLong + "'");
+    EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 30.0);
+    EXPECT_EQ(bad.code, 2) << bad.err;
+    EXPECT_TRUE(contains(bad.err, "the file name is 256 bytes, more than the 255 the file system allows")) << bad.err;
+    EXPECT_EQ(files(), std::vector<std::string>{});
+    // two long names alike in their first bytes get temp names of their own
+    const std::string a = std::string(240, 's') + "_a.png", b = std::string(240, 's') + "_b.png";
+    EXPECT_NE(sdfmarch::detail::tempPrefix(a), sdfmarch::detail::tempPrefix(b));
+    EXPECT_LE(sdfmarch::detail::tempPrefix(a).size() + 6, 255u);
+    EXPECT_TRUE(sdfmarch::detail::isTempOf(sdfmarch::detail::tempPrefix(a) + "Xy09Zq", a));
+    EXPECT_FALSE(sdfmarch::detail::isTempOf(sdfmarch::detail::tempPrefix(a) + "Xy09Zq", b));
 }
 
 template <class F>

@@ -15,6 +15,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "../image/image_api.hpp"
 #include "../mpi/cluster.hpp"
 #include "commands.hpp"
 #include "scene_cmd.hpp"
@@ -268,6 +269,24 @@ bool eightBitName(const std::string& path) {
 
 // ------------------------------------------------------------ the two jobs
 
+// Removes the temp files a write of `path` leaves when the process is killed
+// (SIGKILL, a power cut) before it can clean up: the names of
+// detail::tempPrefix beside `path`. Only the rank that owns the frame calls
+// it, before its own write, so no write in flight loses its temp file.
+void removeStaleTemps(const std::string& path) {
+    namespace fs = std::filesystem;
+    const fs::path p(path);
+    const std::string base = p.filename().string();
+    std::error_code ec;
+    for (fs::directory_iterator it(p.parent_path().empty() ? fs::path(".") : p.parent_path(), ec), end; !ec && it != end;
+         it.increment(ec)) {
+        const std::string name = it->path().filename().string();
+        std::error_code ignored;
+        if (detail::isTempOf(name, base) && fs::is_regular_file(fs::symlink_status(it->path(), ignored)))
+            fs::remove(it->path(), ignored);
+    }
+}
+
 int runAnimation(dist::Cluster& c, const Setup& su, const TestFailure& hook, const std::string& isaLine) {
     dist::installStopReport("frame");
     const int W = su.s.width, H = su.s.height;
@@ -282,6 +301,8 @@ int runAnimation(dist::Cluster& c, const Setup& su, const TestFailure& hook, con
         const auto t0 = Clock::now();  // the frame's time: the resume check, the render and the write
         dist::ItemResult r;
         const std::string path = su.outPat.format(frame), aovPath = withAov ? su.aovPat.format(frame) : "";
+        removeStaleTemps(path);  // left by a run that was killed while writing this frame
+        if (withAov) removeStaleTemps(aovPath);
         if (imageComplete(path, W, H) && (!withAov || imageComplete(aovPath, W, H))) {
             r.status = dist::ItemResult::Skipped;
             r.seconds = since(t0);

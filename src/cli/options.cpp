@@ -310,6 +310,13 @@ void checkOutputPath(const std::string& path, const std::string& what) {
     fs::path dir = p.parent_path();
     if (dir.empty()) dir = ".";
     std::error_code ec;
+    // Refused here, not by the rename after the whole render.
+    const std::string name = p.filename().string();
+    const long nameMax = ::pathconf(dir.c_str(), _PC_NAME_MAX);
+    if (name.size() > std::size_t(nameMax > 0 ? nameMax : 255))
+        throw std::runtime_error(what + ": cannot write '" + path + "': the file name is " + std::to_string(name.size()) +
+                                 " bytes, more than the " + std::to_string(nameMax > 0 ? nameMax : 255) +
+                                 " the file system allows");
     if (fs::is_directory(p, ec)) throw std::runtime_error(what + ": cannot write '" + path + "': it is a directory");
     if (!fs::exists(dir, ec))
         throw std::runtime_error(what + ": cannot write '" + path + "': directory '" + dir.string() + "' does not exist");

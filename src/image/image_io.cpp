@@ -56,17 +56,23 @@ bool holdsFloat(OIIO::ImageOutput& out) {
 //
 // A finished image is written to a temp file created exclusively (mkstemp) in
 // the target's directory, flushed to disk, then renamed over the target. While
-// temp files exist, SIGINT, SIGTERM and SIGHUP (where they would end the
-// process: default disposition) unlink them first: the paths
-// sit in static buffers the handler reads without allocating, then the
-// previous disposition is restored and the signal raised again.
+// temp files exist, SIGINT, SIGTERM and SIGHUP unlink them first where the
+// signal would end the process: its default disposition, or a handler
+// installed with SA_RESETHAND (a one-shot handler that ends the process, as
+// the CLI's stop report for --frames and MPI jobs is). The paths sit in static
+// buffers the handler reads without allocating; then the previous disposition
+// is restored and the signal raised again, so such a handler still runs. An
+// ignored signal stays ignored, and a program's own lasting handler (Python's
+// SIGINT) stays its own. SIGXFSZ is ignored while writing, where it was at its
+// default (ending the process): a file-size limit then fails the write with
+// EFBIG, reported like a full disk, and the temp file is removed.
 
 constexpr int kTempSlots = 4;
 constexpr int kSignals[] = {SIGINT, SIGTERM, SIGHUP};
 char gTempPath[kTempSlots][PATH_MAX];
 volatile sig_atomic_t gTempUsed[kTempSlots];
-struct sigaction gOldAction[3];
-bool gInstalled[3];
+struct sigaction gOldAction[3], gOldXfsz;
+bool gInstalled[3], gXfszIgnored = false;
 int gHandlerDepth = 0;  // guarded by gSignalMutex
 std::mutex gSignalMutex;
 
@@ -83,6 +89,13 @@ extern "C" void cleanupTempsAndReraise(int sig) {
     ::raise(sig);  // delivered when this handler returns, to the restored disposition
 }
 
+// True when the disposition `a` ends the process on the signal: the default,
+// or a one-shot handler (SA_RESETHAND).
+bool endsTheProcess(const struct sigaction& a) {
+    if (a.sa_flags & SA_RESETHAND) return (a.sa_flags & SA_SIGINFO) || a.sa_handler != SIG_IGN;
+    return !(a.sa_flags & SA_SIGINFO) && a.sa_handler == SIG_DFL;
+}
+
 // Keeps the cleanup handler installed while at least one guard lives.
 class SignalGuard {
 public:
@@ -93,19 +106,22 @@ public:
         std::memset(&sa, 0, sizeof sa);
         sa.sa_handler = cleanupTempsAndReraise;
         sigfillset(&sa.sa_mask);
-        // Only signals that would end the process: an ignored SIGHUP (nohup)
-        // stays ignored, and a program's own handler stays its own.
         for (int k = 0; k < 3; ++k) {
-            gInstalled[k] = ::sigaction(kSignals[k], nullptr, &gOldAction[k]) == 0 &&
-                            !(gOldAction[k].sa_flags & SA_SIGINFO) && gOldAction[k].sa_handler == SIG_DFL &&
+            gInstalled[k] = ::sigaction(kSignals[k], nullptr, &gOldAction[k]) == 0 && endsTheProcess(gOldAction[k]) &&
                             ::sigaction(kSignals[k], &sa, nullptr) == 0;
         }
+        struct sigaction ign;
+        std::memset(&ign, 0, sizeof ign);
+        ign.sa_handler = SIG_IGN;
+        gXfszIgnored = ::sigaction(SIGXFSZ, nullptr, &gOldXfsz) == 0 && !(gOldXfsz.sa_flags & SA_SIGINFO) &&
+                       gOldXfsz.sa_handler == SIG_DFL && ::sigaction(SIGXFSZ, &ign, nullptr) == 0;
     }
     ~SignalGuard() {
         std::lock_guard<std::mutex> lock(gSignalMutex);
         if (--gHandlerDepth > 0) return;
         for (int k = 0; k < 3; ++k)
             if (gInstalled[k]) ::sigaction(kSignals[k], &gOldAction[k], nullptr);
+        if (gXfszIgnored) ::sigaction(SIGXFSZ, &gOldXfsz, nullptr);
     }
     SignalGuard(const SignalGuard&) = delete;
     SignalGuard& operator=(const SignalGuard&) = delete;
@@ -153,7 +169,7 @@ public:
     explicit TempFile(const std::string& path) : path_(path) {
         const auto slash = path.find_last_of('/');
         const std::string base = slash == std::string::npos ? path : path.substr(slash + 1);
-        std::string tmpl = dirOf(path) + "/" + base + ".sdfmarch-tmp-XXXXXX";
+        std::string tmpl = dirOf(path) + "/" + detail::tempPrefix(base) + "XXXXXX";
         if (tmpl.size() >= PATH_MAX) throw std::runtime_error("cannot write '" + path + "': the path is too long");
         // A signal that comes (on any thread) while the file is created but
         // not yet recorded is deferred to here, so no temp file is missed.
@@ -182,11 +198,14 @@ public:
         throw std::runtime_error("cannot write '" + path_ + "': " + what);
     }
 
-    // Permissions as a new file would get them (or the replaced file's), then
-    // the data flushed to disk and the descriptor closed, each checked.
+    // Permissions as a new file would get them (or the replaced regular
+    // file's read and write bits: never execute, setuid, setgid or sticky;
+    // a symlink is replaced, not followed, so its target's mode is not
+    // copied), then the data flushed to disk and the descriptor closed, each checked.
     void finish() {
         struct stat st;
-        const mode_t mode = ::stat(path_.c_str(), &st) == 0 ? (st.st_mode & 07777) : (0666 & ~processUmask());
+        const mode_t mode = ::lstat(path_.c_str(), &st) == 0 && S_ISREG(st.st_mode) ? (st.st_mode & 0666)
+                                                                                     : (0666 & ~processUmask());
         if (::fchmod(fd_, mode) != 0) fail("cannot set the permissions of the temp file: " + errnoText(errno));
         if (::fsync(fd_) != 0) fail("flush to disk failed: " + errnoText(errno));
         const int fd = fd_;

@@ -289,6 +289,9 @@ void installStopReport(const std::string& itemWord) {
     struct sigaction sa;
     std::memset(&sa, 0, sizeof sa);
     sa.sa_handler = stopReportHandler;
+    // One-shot (it ends the process): the image writer, seeing SA_RESETHAND,
+    // puts its temp-file cleanup in front of it while a file is written.
+    sa.sa_flags = SA_RESETHAND;
     sigfillset(&sa.sa_mask);
     for (int sig : kStopSignals) ::sigaction(sig, &sa, nullptr);
 }
