@@ -57,6 +57,12 @@ TEST_F(Frames, ResumeSkipsCompleteFramesAndRedoesMissingAndBrokenOnes) {
     EXPECT_EQ(slurp(path("f_2.png")), f2);
     EXPECT_NE(r.out.find("frame 0 rank 0 skipped: f_0.png is complete"), std::string::npos) << r.out;
     EXPECT_NE(r.out.find("3 rendered, 1 skipped"), std::string::npos) << r.out;
+    // the truncated frame is named with the reason, not with libpng's own words on stderr
+    EXPECT_NE(r.err.find("note: frame 1 is rendered again: cannot read 'f_1.png': the PNG file is truncated"),
+              std::string::npos)
+        << r.err;
+    EXPECT_EQ(r.err.find("libpng"), std::string::npos) << r.err;
+    EXPECT_EQ(r.err.find("Read error"), std::string::npos) << r.err;
     const sdfmarch::LoadedImage a = sdfmarch::readImage(path("a_3.exr"));
     EXPECT_EQ(a.width, 96);
     EXPECT_EQ(a.height, 64);

@@ -303,11 +303,15 @@ int runAnimation(dist::Cluster& c, const Setup& su, const TestFailure& hook, con
         const std::string path = su.outPat.format(frame), aovPath = withAov ? su.aovPat.format(frame) : "";
         removeStaleTemps(path);  // left by a run that was killed while writing this frame
         if (withAov) removeStaleTemps(aovPath);
-        if (imageComplete(path, W, H) && (!withAov || imageComplete(aovPath, W, H))) {
+        std::string why, aovWhy;
+        if (imageComplete(path, W, H, &why) && (!withAov || imageComplete(aovPath, W, H, &aovWhy))) {
             r.status = dist::ItemResult::Skipped;
             r.seconds = since(t0);
             return r;
         }
+        // One write each, so the line is not cut by the main thread's output.
+        for (const std::string& w : {why, aovWhy})
+            if (!w.empty()) std::cerr << ("note: frame " + std::to_string(frame) + " is rendered again: " + w + "\n");
         Framebuffer fb(W, H, withAov, false, su.s.aa);
         r.stats = su.renderTile(orbitAt(su.from, su.to, su.range, frame), su.s, Tile{0, 0, W, H}, fb.target(), su.opt);
         if (hook.matches("write", c.rank(), frame))
@@ -515,13 +519,19 @@ Camera orbitAt(const OrbitDefaults& from, const OrbitDefaults& to, const FrameRa
                          from.fov);
 }
 
-bool imageComplete(const std::string& path, int width, int height) {
+bool imageComplete(const std::string& path, int width, int height, std::string* why) {
     std::error_code ec;
     if (!std::filesystem::is_regular_file(path, ec)) return false;
     try {
         const LoadedImage im = readImage(path);
-        return im.width == width && im.height == height && im.channels >= 3;
-    } catch (const std::exception&) {
+        if (im.width == width && im.height == height && im.channels >= 3) return true;
+        if (why)
+            *why = "'" + path + "' is a " + std::to_string(im.width) + "x" + std::to_string(im.height) + " image of " +
+                   std::to_string(im.channels) + " channels, not " + std::to_string(width) + "x" +
+                   std::to_string(height) + " colour";
+        return false;
+    } catch (const std::exception& e) {
+        if (why) *why = e.what();
         return false;
     }
 }

@@ -37,8 +37,9 @@ Camera orbitAt(const OrbitDefaults& from, const OrbitDefaults& to, const FrameRa
 // Resume: a frame on disk counts as complete when the file reads back as an
 // image of the expected size (writes are temp-then-rename, so a file under the
 // final name was written whole; reading it back also rejects a file some
-// other program truncated).
-bool imageComplete(const std::string& path, int width, int height);
+// other program truncated). A file there that is not complete gets the
+// reason in `why` (when given): what reading it back said, or its size.
+bool imageComplete(const std::string& path, int width, int height, std::string* why = nullptr);
 
 // The options `render` adds for animations and MPI jobs.
 struct FrameArgs {

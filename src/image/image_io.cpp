@@ -476,7 +476,67 @@ int LoadedImage::channelIndex(const std::string& name) const {
     return -1;
 }
 
+namespace {
+uint32_t crc32Of(const unsigned char* p, std::size_t n, uint32_t crc = 0) {
+    static const auto table = [] {
+        std::vector<uint32_t> t(256);
+        for (uint32_t i = 0; i < 256; ++i) {
+            uint32_t c = i;
+            for (int k = 0; k < 8; ++k) c = c & 1 ? 0xEDB88320u ^ (c >> 1) : c >> 1;
+            t[i] = c;
+        }
+        return t;
+    }();
+    crc = ~crc;
+    for (std::size_t i = 0; i < n; ++i) crc = table[(crc ^ p[i]) & 0xFFu] ^ (crc >> 8);
+    return ~crc;
+}
+
+// libpng reports a damaged file by printing "libpng error: ..." to stderr
+// itself before OpenImageIO sees the failure. A PNG file is therefore walked
+// chunk by chunk first (lengths, CRCs, an IEND at the end), and a damaged one
+// is refused here with what is wrong, before libpng reads it.
+void checkPngChunks(const std::string& path, std::ifstream& f) {
+    auto bad = [&](const std::string& why) { throw std::runtime_error("cannot read '" + path + "': " + why); };
+    std::vector<unsigned char> data;
+    long long at = 8;
+    for (int chunk = 0;; ++chunk) {
+        unsigned char head[8];
+        if (!f.read(reinterpret_cast<char*>(head), 8))
+            bad("the PNG file is truncated (it ends at byte " + std::to_string(at) + ", before its IEND chunk)");
+        const uint32_t len = uint32_t(head[0]) << 24 | uint32_t(head[1]) << 16 | uint32_t(head[2]) << 8 | head[3];
+        const std::string type(reinterpret_cast<const char*>(head + 4), 4);
+        if (len > 0x7FFFFFFFu) bad("the PNG file is damaged (chunk " + std::to_string(chunk) + " has a length of " +
+                                   std::to_string(len) + " bytes)");
+        data.resize(std::size_t(len) + 4);
+        std::memcpy(data.data(), head + 4, 4);
+        unsigned char crc[4];
+        if (!f.read(reinterpret_cast<char*>(data.data() + 4), std::streamsize(len)) ||
+            !f.read(reinterpret_cast<char*>(crc), 4))
+            bad("the PNG file is truncated (it ends inside its " + type + " chunk at byte " + std::to_string(at) + ")");
+        const uint32_t want = uint32_t(crc[0]) << 24 | uint32_t(crc[1]) << 16 | uint32_t(crc[2]) << 8 | crc[3];
+        if (crc32Of(data.data(), data.size()) != want)
+            bad("the PNG file is damaged (the CRC of its " + type + " chunk at byte " + std::to_string(at) +
+                " does not match)");
+        at += 12 + (long long)len;
+        if (type == "IEND") return;
+    }
+}
+}  // namespace
+
 LoadedImage readImage(const std::string& path) {
+    {
+        std::ifstream f(path, std::ios::binary);
+        static const unsigned char kSig[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1A, '\n'};
+        unsigned char sig[8];
+        f.read(reinterpret_cast<char*>(sig), 8);
+        const std::size_t got = f ? 8 : std::size_t(f.gcount());
+        if (got > 0 && std::memcmp(sig, kSig, got) == 0) {
+            if (got < 8) throw std::runtime_error("cannot read '" + path + "': the PNG file is truncated (" +
+                                                  std::to_string(got) + " bytes)");
+            checkPngChunks(path, f);
+        }
+    }
     auto in = OIIO::ImageInput::open(path);
     if (!in) {
         const std::string why = globalError();
