@@ -6,6 +6,7 @@
 // bit-identical for any thread count and tile order, so images are compared
 // byte for byte (8-bit PNG is lossless) and statistics digit for digit.
 #include <gtest/gtest.h>
+#include <sched.h>
 #include <sys/wait.h>
 
 #include <cmath>
@@ -148,6 +149,89 @@ TEST_F(Cli, BadArgumentsExitTwoWithAClearMessageAndWriteNothing) {
         // Checked before rendering: no summary line, nothing written (not even a temporary file).
         EXPECT_EQ(r.out, "");
         EXPECT_TRUE(filesIn(dir).empty()) << "left behind: " << filesIn(dir).front();
+    }
+}
+
+// Every numeric option and setting reads numbers by one rule (plain decimal,
+// the whole text): before, hex passed float settings and --threads but not
+// --aa, a leading space passed the camera options, and --yaw '' rendered as 0.
+TEST_F(Cli, NumbersFollowOneRuleInEveryOption) {
+    const std::string out = "--width 8 --height 8 --out '" + path("n.png") + "' ";
+    const std::vector<std::pair<std::string, std::string>> refused = {
+        {"--yaw ''", "--yaw: '' is not a decimal number"},
+        {"--pitch ''", "--pitch: '' is not a decimal number"},
+        {"--yaw ' 5'", "--yaw: ' 5' is not a decimal number"},
+        {"--radius '4 '", "--radius: '4 ' is not a decimal number"},
+        {"--fov 0x10", "--fov: '0x10' is not a decimal number"},
+        {"--yaw inf", "--yaw: 'inf' is not a decimal number"},
+        {"--yaw nan", "--yaw: 'nan' is not a decimal number"},
+        {"--yaw 1e40", "--yaw: '1e40' is beyond the range of a float"},
+        {"--threads 0x2", "--threads: '0x2' is not a whole decimal number"},
+        {"--threads ' 2'", "--threads: ' 2' is not a whole decimal number"},
+        {"--threads 2.0", "--threads: '2.0' is not a whole decimal number"},
+        {"--tile ' 8'", "--tile: tile size ' 8'"},
+        {"--tile 0x10", "--tile: tile size '0x10'"},
+        {"--aa 0x2", "invalid setting aa = 0x2: allowed integer [1, 16] (a whole decimal number)"},
+        {"--tmin 0x1p-3", "invalid setting tmin = 0x1p-3: allowed [0, "},
+        {"--dither ' 0.5'", "invalid setting dither =  0.5: allowed [0, "},
+        {"--surf-eps 1e-3x", "invalid setting surf-eps = 1e-3x"},
+        {"--light-dir 0x1,1,1", "--light-dir: expected three comma-separated numbers x,y,z, got '0x1,1,1'"},
+        {"--light-dir '1, 1,1'", "got '1, 1,1'"},
+        {"--frames 0:1 --yaw-end 0x3", "--yaw-end: '0x3' is not a decimal number"},
+        {"--frames 0:1 --radius-end ''", "--radius-end: '' is not a decimal number"},
+        {"--frames 0:0x1", "--frames '0:0x1': expected A:B"},
+        {"--band-rows 0x10", "--band-rows: '0x10' is not a whole decimal number"},
+    };
+    for (const auto& c : refused) {
+        SCOPED_TRACE(c.first);
+        const RunResult r = run("render " + out + c.first);
+        EXPECT_EQ(r.code, 2) << r.err;
+        EXPECT_TRUE(contains(r.err, c.second)) << r.err;
+        EXPECT_TRUE(filesIn(dir).empty());
+    }
+    // and what the rule accepts, everywhere alike
+    for (const char* ok : {"--yaw 5e0 --pitch -1.5 --radius +4 --fov 45.", "--threads +1 --aa 1 --tmin .1",
+                                  "--light-dir 1e0,-.5,+2 --tile 16"}) {
+        SCOPED_TRACE(ok);
+        const RunResult r = run("render " + out + std::string(ok));
+        EXPECT_EQ(r.code, 0) << r.err;
+    }
+}
+
+// More threads than the process has CPUs: the task scheduler runs as many as
+// there are CPUs; the summary says what ran (before: "1024 threads" after
+// TBB's warning).
+TEST_F(Cli, ThreadsAboveTheCpusReportWhatRan) {
+    cpu_set_t set;
+    CPU_ZERO(&set);
+    ASSERT_EQ(::sched_getaffinity(0, sizeof set, &set), 0);
+    const int cpus = CPU_COUNT(&set);
+    if (cpus >= 1024) GTEST_SKIP() << "1024 CPUs or more";
+    const RunResult r = run("render --width 64 --height 64 --threads 1024 --out '" + path("t.png") + "'");
+    ASSERT_EQ(r.code, 0) << r.err;
+    const std::string ran = " " + std::to_string(cpus) + (cpus == 1 ? " thread:" : " threads:");
+    EXPECT_TRUE(contains(r.out, ran)) << r.out;
+    EXPECT_FALSE(contains(r.out, "1024 threads")) << r.out;
+    EXPECT_FALSE(contains(r.err, "TBB Warning")) << r.err;
+    EXPECT_TRUE(contains(r.err, "note: --threads 1024: this process may run on " + std::to_string(cpus))) << r.err;
+    // the same bytes as a one-thread render
+    ASSERT_EQ(run("render --width 64 --height 64 --threads 1 --out '" + path("one.png") + "'").code, 0);
+    EXPECT_TRUE(slurp(path("t.png")) == slurp(path("one.png")));
+}
+
+// Output the user asked for that cannot reach stdout is a failure (before: exit 0).
+TEST_F(Cli, StdoutThatCannotBeWrittenIsAnError) {
+    for (const std::string& cmd : {std::string("info"), std::string("scenes"),
+                                   "render --width 8 --height 8 --out '" + path("d.png") + "'",
+                                   std::string("scene check '") + SDFMARCH_SOURCE_DIR + "/scenes/hero.json'"}) {
+        SCOPED_TRACE(cmd);
+        static int counter = 0;
+        const std::string base = dir + "/.full" + std::to_string(++counter);
+        const int status = std::system(("'" + std::string(SDFMARCH_CLI_PATH) + "' " + cmd + " >/dev/full 2>'" + base + ".err'").c_str());
+        const std::string err = slurp(base + ".err");
+        fs::remove(base + ".err");
+        EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 2) << status << ": " << err;
+        EXPECT_TRUE(contains(err, "error: cannot write the output to stdout")) << err;
     }
 }
 

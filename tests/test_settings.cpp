@@ -258,3 +258,58 @@ TEST(Settings, ParseNames) {
     EXPECT_EQ(n, NormalMethod::Tetra);
     EXPECT_FALSE(parseNormalMethod("sobel", n));
 }
+
+// One rule for numbers in every setting (and every CLI option, which calls
+// the same parser): the whole text, plain decimal. Before, float settings and
+// vectors took hex ("0x1p-3") and integers did not.
+TEST(Settings, NumbersFollowOneRule) {
+    RenderSettings s;
+    for (const char* bad : {"0x1p-3", "0x10", "inf", "nan", " 0.1", "0.1 ", "", ".", "1e", "1e+", "--1", "1,5", "1e40"}) {
+        EXPECT_THROW(applySetting(s, "tmin", bad), std::invalid_argument) << "'" << bad << "'";
+        EXPECT_THROW(applySetting(s, "aa", bad), std::invalid_argument) << "'" << bad << "'";
+        EXPECT_THROW(parseFloat3(std::string(bad) + ",1,1", "v"), std::invalid_argument) << "'" << bad << "'";
+    }
+    for (const char* bad : {"2.0", "2e0", "+", "0x2", "99999999999999999999"})
+        EXPECT_THROW(applySetting(s, "aa", bad), std::invalid_argument) << "'" << bad << "'";
+    applySetting(s, "tmin", "+.5");
+    EXPECT_EQ(s.tmin, 0.5f);
+    applySetting(s, "tmin", "2.");
+    EXPECT_EQ(s.tmin, 2.0f);
+    applySetting(s, "tmin", "25e-2");
+    EXPECT_EQ(s.tmin, 0.25f);
+    applySetting(s, "aa", "+3");
+    EXPECT_EQ(s.aa, 3);
+    EXPECT_EQ(parseFloat3("1e0,-.5,+2", "v").y, -0.5f);
+    // a real that underflows reads as what it rounds to; one that overflows is refused
+    applySetting(s, "tmin", "1e-60");
+    EXPECT_EQ(s.tmin, 0.0f);
+    // the message says what the rule is when the text breaks it, and only then
+    try {
+        applySetting(s, "tmin", "0x1p-3");
+        ADD_FAILURE() << "accepted";
+    } catch (const std::invalid_argument& e) {
+        EXPECT_NE(std::string(e.what()).find("(a decimal number such as 2, -0.5 or 1e-3)"), std::string::npos) << e.what();
+    }
+    try {
+        applySetting(s, "tmin", "-1");
+        ADD_FAILURE() << "accepted";
+    } catch (const std::invalid_argument& e) {
+        EXPECT_EQ(std::string(e.what()).find("a decimal number"), std::string::npos) << e.what();
+    }
+}
+
+// One number-to-text for messages, help and settingText: the shortest text
+// that reads back as the same float, both by strtof and by strtod then float.
+TEST(Settings, NumberTextReadsBack) {
+    RenderSettings s;
+    for (float v : {0.1f, 1e30f, std::nextafter(1e30f, 2e30f), 3.4028235e38f, 1e-45f, 0.0005f, 35.2644f, 1.0f / 3.0f}) {
+        s.tmax = v;
+        const std::string t = settingText(s, "tmax");
+        EXPECT_EQ(std::strtof(t.c_str(), nullptr), v) << t;
+        EXPECT_EQ(float(std::strtod(t.c_str(), nullptr)), v) << t;
+    }
+    s.tmax = 0.1f;
+    EXPECT_EQ(settingText(s, "tmax"), "0.1");
+    s.tmax = std::nextafter(1e30f, 2e30f);
+    EXPECT_NE(settingText(s, "tmax"), "1e+30");
+}

@@ -135,8 +135,9 @@ struct RenderCmd {
             checkAovPath(aov, "--aov");
             if (samePath(out, aov)) throw std::invalid_argument("--out and --aov name the same file '" + out + "'");
         }
-        const std::string note = args.shadowsNote();
+        const std::string note = args.shadowsNote(), threadsNote = args.threadsNote();
         if (!note.empty()) std::cerr << note << "\n";
+        if (!threadsNote.empty()) std::cerr << threadsNote << "\n";
 
         // An 8-bit file needs no float colour (12 of 16 bytes a pixel without AOVs).
         const bool floatFormat = formatHoldsFloat(out), floatColour = !aov.empty() || floatFormat;

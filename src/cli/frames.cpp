@@ -35,13 +35,8 @@ std::string fmt(const char* f, double v) {
     return buf;
 }
 
-bool parseInt(const std::string& s, long& v) {
-    if (s.empty() || s.size() > 9) return false;
-    for (char ch : s)
-        if (ch < '0' || ch > '9') return false;
-    v = std::strtol(s.c_str(), nullptr, 10);
-    return true;
-}
+// A frame number: a whole decimal number (the rule of every option) in [0, 999999999].
+bool parseInt(const std::string& s, long& v) { return detail::parseInteger(s, v) && v >= 0 && v <= 999999999; }
 
 // ------------------------------------------------------------ test hook
 //
@@ -545,11 +540,11 @@ void FrameArgs::add(CLI::App* app) {
                                 "(resume). Under mpirun/srun the frames are shared among the ranks")
                     ->type_name("A:B")
                     ->group(g);
-    yawEndOpt = app->add_option("--yaw-end", yawEnd, "orbit yaw at the last frame, degrees (default: the start yaw)")->group(g);
+    yawEndOpt = app->add_option("--yaw-end", yawEnd, "orbit yaw at the last frame, degrees (default: the start yaw)")->check(realValidator())->group(g);
     pitchEndOpt = app->add_option("--pitch-end", pitchEnd, "orbit pitch at the last frame, degrees (default: the start pitch)")
-                      ->group(g);
+                      ->check(realValidator())->group(g);
     radiusEndOpt = app->add_option("--radius-end", radiusEnd, "orbit radius at the last frame (default: the start radius)")
-                       ->group(g);
+                       ->check(realValidator())->group(g);
     app->add_option("--rank-isa", rankIsa,
                     "MPI jobs: same (every rank uses the ISA rank 0 picked, so bytes do not depend on where a frame "
                     "ran) or own (each rank resolves --isa itself) (default same)")
@@ -558,6 +553,7 @@ void FrameArgs::add(CLI::App* app) {
     app->add_option("--band-rows", bandRows,
                     "MPI jobs rendering one frame: rows per band handed out to the ranks, 0 = about 16 bands a rank "
                     "(default 0)")
+        ->check(integerValidator())
         ->check(CLI::Range(0, 16384))
         ->group(g);
 }
@@ -579,8 +575,9 @@ int runFrames(const RenderArgs& args, const FrameArgs& fa, const std::string& ou
         if (hook.matches("load", 0, -1) || hook.matches("load", 0, 0))
             throw std::runtime_error("cannot load the scene: failure injected by SDFMARCH_TEST_FAIL");
         const std::string isaLine = isaText({int(su.isa)}, su.rankIsa);
-        const std::string note = args.shadowsNote();
+        const std::string note = args.shadowsNote(), threadsNote = args.threadsNote();
         if (!note.empty()) std::cerr << note << "\n";
+        if (!threadsNote.empty()) std::cerr << threadsNote << "\n";
         return su.anim ? runAnimation(c, su, hook, isaLine) : runBands(c, su, fa, hook, isaLine);
     }
 
@@ -626,8 +623,9 @@ int runFrames(const RenderArgs& args, const FrameArgs& fa, const std::string& ou
         return kExitError;
     }
     const std::string isaLine = c.root() ? isaText(isas, su.rankIsa) : "";
-    const std::string note = args.shadowsNote();
+    const std::string note = args.shadowsNote(), threadsNote = args.threadsNote();
     if (c.root() && !note.empty()) std::cerr << note << "\n";
+    if (c.root() && !threadsNote.empty()) std::cerr << threadsNote << "\n";
     const int code = su.anim ? runAnimation(c, su, hook, isaLine) : runBands(c, su, fa, hook, isaLine);
     c.finish();
     return code;

@@ -1,4 +1,7 @@
 // sdfmarch: command line front end of the library (see `sdfmarch --help`).
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
 #include <exception>
 #include <iostream>
 #include <new>
@@ -8,6 +11,22 @@
 #include <CLI/CLI.hpp>
 
 #include "commands.hpp"
+
+namespace {
+// A command's output that did not reach stdout (a full disk, /dev/full, a
+// closed descriptor) is a failed command, whatever the command returned. The
+// system's reason is known only when the last flush is the one that failed.
+int stdoutWritten(int code) {
+    std::cout.flush();
+    errno = 0;
+    const bool flushed = std::fflush(stdout) == 0;
+    const int e = errno;
+    if (flushed && !std::ferror(stdout) && std::cout.good()) return code;
+    std::cerr << "error: cannot write the output to stdout" << (e ? std::string(": ") + std::strerror(e) : std::string())
+              << std::endl;
+    return sdfmarch::cli::kExitError;
+}
+}  // namespace
 
 int main(int argc, char** argv) {
     namespace cli = sdfmarch::cli;
@@ -38,7 +57,7 @@ int main(int argc, char** argv) {
     for (const cli::Command& c : commands) {
         if (!c.app->parsed()) continue;
         try {
-            return c.run();
+            return stdoutWritten(c.run());
         } catch (const std::bad_alloc&) {
             std::cout.flush();
             std::cerr << "error: out of memory (a buffer could not be allocated; try a smaller image or fewer outputs)"

@@ -1,5 +1,6 @@
 #include "options.hpp"
 
+#include <sched.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -12,6 +13,7 @@
 #include <stdexcept>
 #include <system_error>
 
+#include "../core/number_text.hpp"
 #include "sdfmarch/image.hpp"
 
 namespace sdfmarch::cli {
@@ -65,10 +67,21 @@ std::string perScene(const std::vector<OrbitDefaults>& cams, F value) {
 }
 }  // namespace
 
-std::string numberText(double v) {
-    std::ostringstream o;
-    o << v;
-    return o.str();
+CLI::Validator realValidator() {
+    return throwingValidator([](const std::string& s) {
+        float v = 0;  // the options are floats
+        if (!detail::parseReal(s, v))
+            throw std::invalid_argument("'" + s + "' " +
+                                        (detail::number_text::isDecimalReal(s) ? "is beyond the range of a float (3.4e38)"
+                                                                               : std::string("is not ") + detail::kRealRule));
+    });
+}
+
+CLI::Validator integerValidator() {
+    return throwingValidator([](const std::string& s) {
+        int v = 0;
+        if (!detail::parseInteger(s, v)) throw std::invalid_argument("'" + s + "' is not " + detail::kIntegerRule);
+    });
 }
 
 std::string vec3Text(const Float3& v) { return numberText(v.x) + "," + numberText(v.y) + "," + numberText(v.z); }
@@ -148,20 +161,24 @@ void RenderArgs::add(CLI::App* app, unsigned groups, const std::vector<OrbitDefa
         yawOpt_ = app->add_option("--yaw", yaw_,
                                   "orbit yaw in degrees, around world-up (default: " +
                                       perScene(cameras, [](const OrbitDefaults& c) { return numberText(c.yaw); }) + ")")
+                      ->check(realValidator())
                       ->group(g);
         pitchOpt_ = app->add_option("--pitch", pitch_,
                                     "orbit pitch in degrees above the target, allowed (-90, 90) (default: " +
                                         perScene(cameras, [](const OrbitDefaults& c) { return numberText(c.pitch); }) +
                                         ")")
-                        ->group(g);
+                        ->check(realValidator())
+                      ->group(g);
         radiusOpt_ = app->add_option("--radius", radius_,
                                      "orbit distance from the target, > 0 (default: " +
                                          perScene(cameras, [](const OrbitDefaults& c) { return numberText(c.radius); }) +
                                          ")")
-                         ->group(g);
+                         ->check(realValidator())
+                      ->group(g);
         fovOpt_ = app->add_option("--fov", fov_,
                                   "vertical field of view in degrees, allowed (0, 180) (default: " +
                                       perScene(cameras, [](const OrbitDefaults& c) { return numberText(c.fov); }) + ")")
+                      ->check(realValidator())
                       ->group(g);
         targetOpt_ = app->add_option("--target", target_,
                                      "point the camera looks at, x,y,z (default: " +
@@ -187,13 +204,13 @@ void RenderArgs::add(CLI::App* app, unsigned groups, const std::vector<OrbitDefa
             ->group("Running");
     if (groups & kRunOpt) {
         app->add_option("--threads", threads, "worker threads, 0 = all cores (default " + std::to_string(threads) + ")")
+            ->check(integerValidator())
             ->check(CLI::Range(0, 1024))
             ->group("Running");
         app->add_option("--tile", tile, "tile size in pixels, a multiple of 4 in [4, 4096] (default " + std::to_string(tile) + ")")
             ->check(throwingValidator([](const std::string& s) {
-                char* end = nullptr;
-                long v = std::strtol(s.c_str(), &end, 10);
-                if (s.empty() || *end != '\0' || v < 4 || v > 4096 || v % 4 != 0)
+                long v = 0;
+                if (!detail::parseInteger(s, v) || v < 4 || v > 4096 || v % 4 != 0)
                     throw std::invalid_argument("tile size '" + s + "': allowed a multiple of 4 in [4, 4096]");
             }))
             ->group("Running");
@@ -283,9 +300,27 @@ OrbitDefaults RenderArgs::resolveOrbit(const OrbitDefaults& d) const {
     return o;
 }
 
+int availableCpus() {
+    cpu_set_t set;
+    CPU_ZERO(&set);
+    if (::sched_getaffinity(0, sizeof set, &set) == 0 && CPU_COUNT(&set) > 0) return CPU_COUNT(&set);
+    const long n = ::sysconf(_SC_NPROCESSORS_ONLN);
+    return n > 0 ? int(n) : 1;
+}
+
+std::string RenderArgs::threadsNote() const {
+    const int cpus = availableCpus();
+    if (threads <= cpus) return {};
+    return "note: --threads " + std::to_string(threads) + ": this process may run on " + std::to_string(cpus) +
+           (cpus == 1 ? " CPU" : " CPUs") + ", so " + std::to_string(cpus) + (cpus == 1 ? " thread renders" : " threads render") +
+           " (the image is the same at any thread count)";
+}
+
 RenderOptions RenderArgs::resolveOptions() const {
     RenderOptions o;
-    o.threads = threads;
+    // More threads than CPUs would not run (the task scheduler caps them and
+    // warns): ask for what runs, so the figures say what ran.
+    o.threads = std::min(threads, availableCpus());
     o.tileSize = tile;
     if ((groups_ & kRunOpt) && !parsePacketMode(packets, o.packets))
         throw std::invalid_argument("unknown packet mode '" + packets + "'");

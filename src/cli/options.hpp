@@ -9,6 +9,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "../core/number_text.hpp"
 #include "sdfmarch/builtin.hpp"
 #include "sdfmarch/camera.hpp"
 #include "sdfmarch/settings.hpp"
@@ -45,7 +46,8 @@ std::vector<OrbitDefaults> builtinOrbits();
 // "x,y,z" -> Float3; throws std::invalid_argument naming `what` on bad text.
 Float3 parseVec3(const std::string& text, const std::string& what);
 std::string vec3Text(const Float3& v);
-std::string numberText(double v);
+// Numbers in help and messages: the shortest text that reads back.
+using detail::numberText;
 
 class RenderArgs {
 public:
@@ -77,6 +79,9 @@ public:
     RenderOptions resolveOptions() const;
     // A note for stderr when --shadows was given but the shadows stage is off ("" otherwise).
     std::string shadowsNote() const;
+    // A note for stderr when --threads asks for more threads than this process has CPUs ("" otherwise):
+    // resolveOptions() asks for as many as there are CPUs, as the scheduler would run.
+    std::string threadsNote() const;
 
 private:
     unsigned groups_ = 0;
@@ -92,11 +97,18 @@ private:
 // Fails (std::runtime_error) unless `path` can be written as an image: a
 // format OpenImageIO writes for its extension, in an existing writable
 // directory, and not a directory itself. `what` names the option.
+// The CPUs this process may run on (its affinity mask).
+int availableCpus();
+
 void checkOutputPath(const std::string& path, const std::string& what);
 // As checkOutputPath, and the name must end in .exr (AOV files are OpenEXR).
 void checkAovPath(const std::string& path, const std::string& what);
 
 // CLI11 validators that explain the allowed values.
+// Numbers by the one rule of every option and setting (src/core/number_text.hpp):
+// plain decimal, the whole text; no spaces, hex, inf or nan.
+CLI::Validator realValidator();
+CLI::Validator integerValidator();
 CLI::Validator isaValidator();
 CLI::Validator sceneValidator();
 

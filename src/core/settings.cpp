@@ -228,37 +228,10 @@ std::string stagesText(const Stages& s) {
 // ---------------------------------------------------------------- settings by name
 
 namespace {
-// Shortest decimal text that reads back to the same float.
-std::string floatText(float v) {
-    for (int digits = 6; digits <= 9; ++digits) {
-        std::ostringstream o;
-        o.precision(digits);
-        o << v;
-        if (std::strtof(o.str().c_str(), nullptr) == v || !std::isfinite(v)) return o.str();
-    }
-    return num(v);
-}
-
-bool startsWithSpace(const std::string& t) { return t.empty() || std::isspace(static_cast<unsigned char>(t[0])); }
-
-// Whole-text base-10 integer; false on anything else (spaces, a fraction, overflow).
-bool readInt(const std::string& t, long& out) {
-    if (startsWithSpace(t)) return false;
-    char* stop = nullptr;
-    errno = 0;
-    out = std::strtol(t.c_str(), &stop, 10);
-    return stop == t.c_str() + t.size() && errno != ERANGE;
-}
-
-// Whole-text float; false on anything else and on overflow (an underflow reads as the tiny value it is).
-bool readFloat(const std::string& t, float& out) {
-    if (startsWithSpace(t)) return false;
-    char* stop = nullptr;
-    errno = 0;
-    out = std::strtof(t.c_str(), &stop);
-    if (stop != t.c_str() + t.size()) return false;
-    return !(errno == ERANGE && std::isinf(out));
-}
+// The numbers' text, both ways: number_text.hpp, the rules of every option.
+std::string floatText(float v) { return num(v); }
+bool readInt(const std::string& t, long& out) { return detail::parseInteger(t, out); }
+bool readFloat(const std::string& t, float& out) { return detail::parseReal(t, out); }
 
 [[noreturn]] void unknownEnum(const char* what, const std::string& value, const char* values) {
     throw std::invalid_argument(std::string("unknown ") + what + " '" + value + "': expected " + values);
@@ -317,12 +290,7 @@ Float3 parseFloat3(const std::string& text, const std::string& what) {
     for (int k = 0; k < 3; ++k) {
         std::size_t end = text.find(',', pos);
         if ((k < 2) != (end != std::string::npos)) throw bad();  // exactly two commas
-        std::string part = text.substr(pos, k < 2 ? end - pos : std::string::npos);
-        if (part.empty() || std::isspace(static_cast<unsigned char>(part[0]))) throw bad();
-        char* stop = nullptr;
-        errno = 0;
-        c[k] = std::strtof(part.c_str(), &stop);
-        if (stop != part.c_str() + part.size() || errno == ERANGE) throw bad();
+        if (!detail::parseReal(text.substr(pos, k < 2 ? end - pos : std::string::npos), c[k])) throw bad();
         pos = end + 1;
     }
     return {c[0], c[1], c[2]};
@@ -430,11 +398,15 @@ void applySetting(RenderSettings& s, const std::string& name, const std::string&
     if (!f) unknownSetting(name);
     if (f->kind == SettingField::Int) {
         long v = 0;
-        if (!readInt(value, v) || !inRange(double(v), *f)) fail(f->name, value, f->rangeText());
+        if (!readInt(value, v)) fail(f->name, value, f->rangeText() + " (" + detail::kIntegerRule + ")");
+        if (!inRange(double(v), *f)) fail(f->name, value, f->rangeText());
         s.*(f->intField) = int(v);
     } else if (f->kind == SettingField::Float) {
         float v = 0;
-        if (!readFloat(value, v) || !inRange(double(v), *f)) fail(f->name, value, f->rangeText());
+        if (!readFloat(value, v))
+            fail(f->name, value,
+                 f->rangeText() + (detail::number_text::isDecimalReal(value) ? "" : std::string(" (") + detail::kRealRule + ")"));
+        if (!inRange(double(v), *f)) fail(f->name, value, f->rangeText());
         s.*(f->floatField) = v;
     } else {
         const Float3 v = parseFloat3(value, f->name);

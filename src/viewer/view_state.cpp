@@ -1,5 +1,7 @@
 #include "view_state.hpp"
 
+#include "../core/number_text.hpp"
+
 #include <algorithm>
 #include <cctype>
 #include <charconv>
@@ -24,13 +26,6 @@ std::string shellWord(const std::string& w) {
     return q + "'";
 }
 
-bool readsBack(const std::string& text, float v) {
-    char* end = nullptr;
-    const float a = std::strtof(text.c_str(), &end);
-    const float b = static_cast<float>(std::strtold(text.c_str(), nullptr));
-    return *end == '\0' && a == v && b == v;
-}
-
 std::string vecText(const Float3& v) { return floatText(v.x) + "," + floatText(v.y) + "," + floatText(v.z); }
 
 bool sameVec(const Float3& a, const Float3& b) { return a.x == b.x && a.y == b.y && a.z == b.z; }
@@ -39,14 +34,7 @@ bool sameVec(const Float3& a, const Float3& b) { return a.x == b.x && a.y == b.y
 
 std::string floatText(float v) {
     if (v == 0.0f) return "0";  // no "-0"
-    char buf[64];
-    auto r = std::to_chars(buf, buf + sizeof buf, v);
-    std::string s(buf, r.ptr);
-    for (int digits = 9; !readsBack(s, v) && digits <= 17; ++digits) {
-        std::snprintf(buf, sizeof buf, "%.*g", digits, double(v));
-        s = buf;
-    }
-    return s;
+    return detail::numberText(v);
 }
 
 const std::vector<KeyBinding>& keyBindings() {
