@@ -207,7 +207,7 @@ TEST(Settings, RangeText) {
         const std::string n = f.name;
         if (n == "width") { EXPECT_EQ(f.rangeText(), "integer [1, 16384]"); ++seen; }
         if (n == "surf-eps") { EXPECT_EQ(f.rangeText(), "(0, 1]"); ++seen; }
-        if (n == "tmin") { EXPECT_EQ(f.rangeText(), "[0, 1e+30]"); ++seen; }
+        if (n == "tmin") { EXPECT_EQ(f.rangeText(), "[0, 1e+18]"); ++seen; }
     }
     EXPECT_EQ(seen, 3);
 }

@@ -160,18 +160,51 @@ TEST(Validation, EnumerationsOutOfRangeAreRefusedByTheLibrary) {
 // Before: 1e30 printed as "inf" in the range and the float above it as "inf" too.
 TEST(Validation, NumbersInMessagesPrintAsTheyAre) {
     RenderSettings s = tiny();
-    s.tmin = 2e30f;
-    EXPECT_EQ(invalidArgument([&] { s.validate(); }), "invalid setting tmin = 2e+30: allowed [0, 1e+30]");
-    // the bound itself as typed (the float nearest 1e30 is 1.00000002e30) is inside
-    s.tmin = 1e30f;
-    s.tmax = 3e30f;
-    EXPECT_EQ(invalidArgument([&] { s.validate(); }), "invalid setting tmax = 3e+30: allowed (0, 1e+30]");
+    s.tmin = 2e18f;
+    EXPECT_EQ(invalidArgument([&] { s.validate(); }), "invalid setting tmin = 2e+18: allowed [0, 1e+18]");
+    // the bound itself as typed (the float nearest 1e18 is 9.99999984e17) is inside
+    s.tmin = 1e18f;
+    s.tmax = 3e18f;
+    EXPECT_EQ(invalidArgument([&] { s.validate(); }), "invalid setting tmax = 3e+18: allowed (0, 1e+18]");
     s = tiny();
     s.surfEps = 1.5f;
     EXPECT_EQ(invalidArgument([&] { s.validate(); }), "invalid setting surf-eps = 1.5: allowed (0, 1]");
     s = tiny();
     s.shadowK = -0.1f;
     EXPECT_EQ(invalidArgument([&] { s.validate(); }), "invalid setting shadow-k = -0.1: allowed (0, 1e+30]");
+    s = tiny();
+    s.shadowK = 2e30f;
+    EXPECT_EQ(invalidArgument([&] { s.validate(); }), "invalid setting shadow-k = 2e+30: allowed (0, 1e+30]");
+}
+
+// Distances along a ray large enough that a point's squared length leaves
+// float made the packet backends disagree with the oracle (compare --tmin
+// 1e29 --tmax 1e30: packets black, oracle sky, mean 200 levels; --dither,
+// --ao-range and --shadow-offset 1e30 too). They are bounded by 1e18, the
+// camera's bound, and at that bound, all at once, every backend agrees.
+TEST(Validation, DistancesAlongARayStayWhereFloatArithmeticHolds) {
+    for (const char* name : {"tmin", "tmax", "dither", "shadow-offset", "shadow-mint", "shadow-tmax", "soft-step-min",
+                             "soft-step-max", "ao-start", "ao-range"}) {
+        RenderSettings s = tiny();
+        EXPECT_THROW(applySetting(s, name, "1e30"), std::invalid_argument) << name;
+        EXPECT_THROW(applySetting(s, name, "2e18"), std::invalid_argument) << name;
+        EXPECT_NO_THROW(applySetting(s, name, "1e18")) << name;
+    }
+    const std::string all = " --width 48 --height 27 --dither 1e18 --ao-start 1e18 --ao-range 1e18 --shadow-offset 1e18"
+                            " --shadow-tmax 1e18 --soft-step-max 1e18 --tmax 1e18";
+    for (const char* isa : {"sse4", "avx2", "avx512"}) {
+        bool isAuto = false;
+        Isa i = Isa::Scalar;
+        ASSERT_TRUE(parseIsa(isa, isAuto, i));
+        if (!cpuHasIsa(i)) continue;
+        for (const char* extra : {"", " --tmin 9e17 --fog-density 0", " --radius 1e18", " --scene rings --view depth"}) {
+            const RunResult r = cli(std::string("compare --isa-a ") + isa + all + extra);
+            EXPECT_EQ(r.code, 0) << isa << extra << ": " << r.err;  // 0: within the equivalence budget
+        }
+    }
+    const RunResult r = cli("compare --width 48 --height 27 --tmin 1e29 --tmax 1e30");
+    EXPECT_EQ(r.code, 2) << r.err;
+    EXPECT_TRUE(contains(r.err, "error: invalid setting tmin = 1e29: allowed [0, 1e+18]")) << r.err;
 }
 
 // Before: an unknown SDFMARCH_MAX_ISA was ignored, so a typo tested the wrong backend.
@@ -201,7 +234,7 @@ TEST(Validation, TheCommandLineRefusesTheSameWithExitTwo) {
         {"render --light-dir 1e20,0,0", "", "error: invalid setting light-dir = 1e+20,0,0: allowed a direction of length"},
         {"render --fov 1e-40", "", "error: invalid camera: fov = 9.99995e-41 degrees is too narrow"},
         {"render --radius 1e20", "", "error: invalid camera: radius = 1e+20, allowed (0, 1e+18]"},
-        {"render --tmin 2e30", "", "error: invalid setting tmin = 2e30: allowed [0, 1e+30]"},
+        {"render --tmin 2e30", "", "error: invalid setting tmin = 2e30: allowed [0, 1e+18]"},
         {"render", "SDFMARCH_MAX_ISA=avx3", "error: invalid environment variable SDFMARCH_MAX_ISA = 'avx3'"},
         {"info", "SDFMARCH_MAX_ISA=avx3", "error: invalid environment variable SDFMARCH_MAX_ISA = 'avx3'"},
     };

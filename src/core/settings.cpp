@@ -13,6 +13,13 @@ namespace sdfmarch {
 
 namespace {
 constexpr double kInf = 1e30;  // "unbounded" settings stop here, far from float overflow
+// Distances along a ray (march limits, start offsets, step sizes, the AO and
+// shadow offsets) stop at 1e18, the bound of the camera's coordinates: a point
+// camera + the sum of such distances then stays far below 1.8e19, where its
+// squared length leaves float and the packet backends' fields turn into
+// inf - inf = NaN while the oracle's do not (a start at 3e19 gave packets
+// black, the oracle sky; 1e19 still agreed).
+constexpr double kFar = 1e18;
 using RS = RenderSettings;
 
 SettingField intField(const char* name, const char* help, int RS::*f, double lo, double hi) {
@@ -55,28 +62,28 @@ const std::vector<SettingField>& settingFields() {
         intField("width", "image width in pixels", &RS::width, 1, 16384),
         intField("height", "image height in pixels", &RS::height, 1, 16384),
         intField("aa", "anti-aliasing: aa x aa samples per pixel", &RS::aa, 1, 16),
-        floatField("tmin", "primary march start distance", &RS::tmin, 0, kInf),
-        floatField("tmax", "primary march far limit (must exceed tmin)", &RS::tmax, 0, kInf, true),
+        floatField("tmin", "primary march start distance", &RS::tmin, 0, kFar),
+        floatField("tmax", "primary march far limit (must exceed tmin)", &RS::tmax, 0, kFar, true),
         intField("max-steps", "primary march step limit", &RS::maxSteps, 1, 100000),
         floatField("surf-eps", "hit when d < surf-eps * t", &RS::surfEps, 0, 1, true),
-        floatField("dither", "start offset dither * ign(x, y)", &RS::dither, 0, kInf),
+        floatField("dither", "start offset dither * ign(x, y)", &RS::dither, 0, kFar),
         floatField("relax-omega", "relaxed march: largest step factor omega", &RS::relaxOmega, 1, 2, false, true),
         floatField("relax-recover", "relaxed march: omega regained per accepted step (0: never)", &RS::relaxRecover, 0, 1),
         floatField("normal-eps", "normal sampling offset", &RS::normalEps, 0, 1, true),
         vecField("light-dir", "direction toward the sun (normalised; not zero)", &RS::lightDir, -kInf, kInf),
-        floatField("shadow-offset", "shadow origin offset along the normal", &RS::shadowOffset, 0, kInf),
-        floatField("shadow-mint", "shadow march start distance", &RS::shadowMint, 0, kInf, true),
-        floatField("shadow-tmax", "shadow march far limit (must exceed shadow-mint)", &RS::shadowTmax, 0, kInf, true),
+        floatField("shadow-offset", "shadow origin offset along the normal", &RS::shadowOffset, 0, kFar),
+        floatField("shadow-mint", "shadow march start distance", &RS::shadowMint, 0, kFar, true),
+        floatField("shadow-tmax", "shadow march far limit (must exceed shadow-mint)", &RS::shadowTmax, 0, kFar, true),
         intField("shadow-steps", "shadow march step limit", &RS::shadowSteps, 1, 100000),
         floatField("shadow-k", "soft shadow sharpness k in min(k*h/t)", &RS::shadowK, 0, kInf, true),
         floatField("shadow-hit-eps", "hard shadow: blocked when h < this", &RS::shadowHitEps, 0, kInf, true),
         floatField("soft-stop", "soft shadow: stop when res < this", &RS::softStop, 0, 1),
-        floatField("soft-step-min", "soft shadow: smallest step", &RS::softStepMin, 0, kInf, true),
-        floatField("soft-step-max", "soft shadow: largest step (>= soft-step-min)", &RS::softStepMax, 0, kInf, true),
+        floatField("soft-step-min", "soft shadow: smallest step", &RS::softStepMin, 0, kFar, true),
+        floatField("soft-step-max", "soft shadow: largest step (>= soft-step-min)", &RS::softStepMax, 0, kFar, true),
         intField("shadow-exit-cell", "shadow early exit: cell width in pixels at the hit's distance (smaller cells prove more shadow rays final, and bound more cells)", &RS::shadowExitCell, 16, 1024),
         intField("ao-samples", "ambient occlusion samples along the normal", &RS::aoSamples, 1, 64),
-        floatField("ao-start", "first AO sample distance", &RS::aoStart, 0, kInf),
-        floatField("ao-range", "distance from the first to the last AO sample", &RS::aoRange, 0, kInf),
+        floatField("ao-start", "first AO sample distance", &RS::aoStart, 0, kFar),
+        floatField("ao-range", "distance from the first to the last AO sample", &RS::aoRange, 0, kFar),
         floatField("ao-falloff", "weight factor from one AO sample to the next", &RS::aoFalloff, 0, 1),
         floatField("ao-strength", "ao = clamp(1 - strength * occ, 0, 1)", &RS::aoStrength, 0, kInf),
         vecField("sun-col", "sun colour", &RS::sunCol, 0, kInf),
