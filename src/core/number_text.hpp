@@ -18,6 +18,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <string>
+#include <type_traits>
 
 namespace sdfmarch::detail {
 
@@ -83,19 +84,16 @@ inline bool parseInteger(const std::string& text, int& out) {
     return true;
 }
 
-// Whole-text real number by the rules above, rounded once to the type; false on anything else.
-inline bool parseReal(const std::string& text, double& out) {
+// Whole-text real number by the rules above, rounded once to the type (float
+// or double); false on anything else.
+template <class T>
+bool parseReal(const std::string& text, T& out) {
+    static_assert(std::is_same<T, float>::value || std::is_same<T, double>::value, "float or double");
     if (!number_text::isDecimalReal(text)) return false;
     errno = 0;
-    const double v = std::strtod(text.c_str(), nullptr);
-    if (errno == ERANGE && std::isinf(v)) return false;
-    out = v;
-    return true;
-}
-inline bool parseReal(const std::string& text, float& out) {
-    if (!number_text::isDecimalReal(text)) return false;
-    errno = 0;
-    const float v = std::strtof(text.c_str(), nullptr);
+    T v;
+    if constexpr (std::is_same<T, float>::value) v = std::strtof(text.c_str(), nullptr);
+    else v = std::strtod(text.c_str(), nullptr);
     if (errno == ERANGE && std::isinf(v)) return false;
     out = v;
     return true;
