@@ -244,12 +244,26 @@ TEST_F(Failsafe, ResumeRemovesStaleTempFilesOfItsFrames) {
     EXPECT_EQ(r.code, 0) << r.err;
     EXPECT_EQ(files(), (std::vector<std::string>{"f_0.png", "f_0.png.sdfmarch-tmp-aB3xY!", "f_0.png.sdfmarch-tmp-abc",
                                                  "f_1.png", "g_0.png.sdfmarch-tmp-aB3xYz"}));
-    // a resume that skips every frame cleans up too
+    // a resume that skips every frame cleans up too; not a frame outside the range
     spit(path("f_1.png.sdfmarch-tmp-QQQQQQ"), "stale");
+    spit(path("f_2.png.sdfmarch-tmp-QQQQQQ"), "stale");
     const RunResult again = run("render --width 32 --height 24 --threads 1 --frames 0:1 --out '" + path("f_%d.png") + "'");
     EXPECT_EQ(again.code, 0) << again.err;
     EXPECT_TRUE(contains(again.out, "0 rendered, 2 skipped")) << again.out;
     EXPECT_FALSE(fs::exists(path("f_1.png.sdfmarch-tmp-QQQQQQ")));
+    EXPECT_TRUE(fs::exists(path("f_2.png.sdfmarch-tmp-QQQQQQ")));
+    // names too long to keep whole in a temp name (their temp names hold a hash), in a directory,
+    // with --aov, zero-padded
+    fs::create_directories(path("sub"));
+    const std::string stem(236, 'x');
+    const std::string longTemp = path("sub/" + sdfmarch::detail::tempPrefix(stem + "_0003.png") + "r4Nd0m");
+    const std::string aovTemp = path("sub/a_0003.exr.sdfmarch-tmp-r4Nd0m");
+    spit(longTemp, "stale");
+    spit(aovTemp, "stale");
+    const RunResult longRun = run("render --width 16 --height 12 --threads 1 --frames 3:3 --out '" + path("sub/" + stem) +
+                                  "_%04d.png' --aov '" + path("sub/a_%04d.exr") + "'");
+    EXPECT_EQ(longRun.code, 0) << longRun.err;
+    EXPECT_EQ(files(path("sub")), (std::vector<std::string>{"a_0003.exr", stem + "_0003.png"}));
 }
 
 // A file-size limit with SIGXFSZ at its default: the signal would kill the

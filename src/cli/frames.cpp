@@ -105,7 +105,44 @@ struct Setup {
     RankIsa rankIsa = RankIsa::Same;
 };
 
-// `writer`: this rank writes the single frame's files (rank 0); every rank writes an animation's frames.
+// The temp files a write leaves when the process is killed (SIGKILL, a power
+// cut) before it can clean up: the names of detail::tempPrefix beside the
+// target. A resume removes those of its own frames, scanning each directory
+// the frames go to once; it runs on rank 0 while setting up, before any rank
+// can start a frame (every rank waits for rank 0's broadcast), so no write in
+// flight loses its temp file.
+void removeStaleTemps(const FrameRange& range, const std::vector<const FramePattern*>& patterns) {
+    namespace fs = std::filesystem;
+    std::set<std::string> dirs, hashed;  // hashed: the temp prefixes of names too long to keep whole in one
+    for (int f = range.first; f <= range.last; ++f)
+        for (const FramePattern* pat : patterns) {
+            const fs::path target(pat->format(f));
+            dirs.insert(target.parent_path().string());
+            const std::string base = target.filename().string(), prefix = detail::tempPrefix(base);
+            if (prefix != base + detail::kTempMark) hashed.insert((target.parent_path() / prefix).string());
+        }
+    const std::size_t tail = detail::kTempMarkSize + detail::kTempRandom;
+    for (const std::string& d : dirs) {
+        std::error_code ec;
+        for (fs::directory_iterator it(d.empty() ? fs::path(".") : fs::path(d), ec), end; !ec && it != end;
+             it.increment(ec)) {
+            const std::string name = it->path().filename().string();
+            if (name.size() <= tail) continue;
+            const std::string prefix = name.substr(0, name.size() - detail::kTempRandom);
+            const std::string target = (fs::path(d) / name.substr(0, name.size() - tail)).string();
+            bool ours = detail::isTempWithPrefix(name, prefix) && hashed.count((fs::path(d) / prefix).string()) > 0;
+            for (const FramePattern* pat : patterns) {
+                const int f = pat->frameOf(target);
+                ours = ours || (f >= range.first && f <= range.last && detail::isTempOf(name, name.substr(0, name.size() - tail)));
+            }
+            std::error_code ignored;
+            if (ours && fs::is_regular_file(fs::symlink_status(it->path(), ignored))) fs::remove(it->path(), ignored);
+        }
+    }
+}
+
+// `writer`: this rank checks the output names (rank 0) and, for an animation,
+// removes the stale temp files of its frames; every rank writes an animation's frames.
 Setup makeSetup(const RenderArgs& args, const FrameArgs& fa, const std::string& out, const std::string& aov, bool writer) {
     Setup su;
     // Every rank loads the file itself: a rank that cannot is named by rank 0.
@@ -167,6 +204,11 @@ Setup makeSetup(const RenderArgs& args, const FrameArgs& fa, const std::string& 
             if (p == a) throw std::invalid_argument("--out and --aov name the same file '" + p + "' for frame " + std::to_string(f));
             if (dirs.insert("aov:" + std::filesystem::path(a).parent_path().string()).second) checkAovPath(a, "--aov");
         }
+    }
+    if (writer) {
+        std::vector<const FramePattern*> patterns{&su.outPat};
+        if (!aov.empty()) patterns.push_back(&su.aovPat);
+        removeStaleTemps(su.range, patterns);
     }
     return su;
 }
@@ -264,24 +306,6 @@ bool eightBitName(const std::string& path) {
 
 // ------------------------------------------------------------ the two jobs
 
-// Removes the temp files a write of `path` leaves when the process is killed
-// (SIGKILL, a power cut) before it can clean up: the names of
-// detail::tempPrefix beside `path`. Only the rank that owns the frame calls
-// it, before its own write, so no write in flight loses its temp file.
-void removeStaleTemps(const std::string& path) {
-    namespace fs = std::filesystem;
-    const fs::path p(path);
-    const std::string base = p.filename().string();
-    std::error_code ec;
-    for (fs::directory_iterator it(p.parent_path().empty() ? fs::path(".") : p.parent_path(), ec), end; !ec && it != end;
-         it.increment(ec)) {
-        const std::string name = it->path().filename().string();
-        std::error_code ignored;
-        if (detail::isTempOf(name, base) && fs::is_regular_file(fs::symlink_status(it->path(), ignored)))
-            fs::remove(it->path(), ignored);
-    }
-}
-
 int runAnimation(dist::Cluster& c, const Setup& su, const TestFailure& hook, const std::string& isaLine) {
     dist::installStopReport("frame");
     const int W = su.s.width, H = su.s.height;
@@ -296,8 +320,6 @@ int runAnimation(dist::Cluster& c, const Setup& su, const TestFailure& hook, con
         const auto t0 = Clock::now();  // the frame's time: the resume check, the render and the write
         dist::ItemResult r;
         const std::string path = su.outPat.format(frame), aovPath = withAov ? su.aovPat.format(frame) : "";
-        removeStaleTemps(path);  // left by a run that was killed while writing this frame
-        if (withAov) removeStaleTemps(aovPath);
         std::string why, aovWhy;
         if (imageComplete(path, W, H, &why) && (!withAov || imageComplete(aovPath, W, H, &aovWhy))) {
             r.status = dist::ItemResult::Skipped;
@@ -495,6 +517,17 @@ FramePattern FramePattern::parse(const std::string& text, const std::string& wha
     }
     if (conversions == 0) throw bad("no frame number");
     return p;
+}
+
+int FramePattern::frameOf(const std::string& path) const {
+    if (path.size() <= prefix.size() + suffix.size() || path.compare(0, prefix.size(), prefix) != 0 ||
+        path.compare(path.size() - suffix.size(), suffix.size(), suffix) != 0)
+        return -1;
+    std::string number = path.substr(prefix.size(), path.size() - prefix.size() - suffix.size());
+    if (!zeroPad) number.erase(0, std::min(number.size(), number.find_first_not_of(' ')));
+    long v = 0;
+    if (!parseInt(number, v)) return -1;
+    return format(int(v)) == path ? int(v) : -1;
 }
 
 std::string FramePattern::format(int frame) const {

@@ -25,6 +25,8 @@ struct FramePattern {
     int width = 0;
     bool zeroPad = false;
     std::string format(int frame) const;
+    // The frame whose name `path` is (format(frame) == path), or -1.
+    int frameOf(const std::string& path) const;
     // Throws std::invalid_argument naming `what` (--out, --aov) and the problem.
     static FramePattern parse(const std::string& text, const std::string& what);
 };

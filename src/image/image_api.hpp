@@ -42,9 +42,8 @@ inline std::string tempPrefix(const std::string& base) {
     std::snprintf(hex, sizeof hex, "~%08x", unsigned(h));
     return base.substr(0, kNameMax - kTempMarkSize - kTempRandom - 9) + hex + kTempMark;
 }
-// True when `name` is a temp file of a write of `base`.
-inline bool isTempOf(const std::string& name, const std::string& base) {
-    const std::string prefix = tempPrefix(base);
+// True when `name` is `prefix` (a tempPrefix) and six characters of mkstemp's.
+inline bool isTempWithPrefix(const std::string& name, const std::string& prefix) {
     if (name.size() != prefix.size() + kTempRandom || name.compare(0, prefix.size(), prefix) != 0) return false;
     for (std::size_t i = prefix.size(); i < name.size(); ++i) {
         const char c = name[i];
@@ -52,6 +51,8 @@ inline bool isTempOf(const std::string& name, const std::string& base) {
     }
     return true;
 }
+// True when `name` is a temp file of a write of `base`.
+inline bool isTempOf(const std::string& name, const std::string& base) { return isTempWithPrefix(name, tempPrefix(base)); }
 
 }  // namespace sdfmarch::detail
 
