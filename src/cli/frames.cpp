@@ -15,6 +15,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "../image/image_api.hpp"
 #include "../mpi/cluster.hpp"
 #include "commands.hpp"
 #include "scene_cmd.hpp"
@@ -34,13 +35,8 @@ std::string fmt(const char* f, double v) {
     return buf;
 }
 
-bool parseInt(const std::string& s, long& v) {
-    if (s.empty() || s.size() > 9) return false;
-    for (char ch : s)
-        if (ch < '0' || ch > '9') return false;
-    v = std::strtol(s.c_str(), nullptr, 10);
-    return true;
-}
+// A frame number: a whole decimal number (the rule of every option) in [0, 999999999].
+bool parseInt(const std::string& s, long& v) { return detail::parseInteger(s, v) && v >= 0 && v <= 999999999; }
 
 // ------------------------------------------------------------ test hook
 //
@@ -109,7 +105,44 @@ struct Setup {
     RankIsa rankIsa = RankIsa::Same;
 };
 
-// `writer`: this rank writes the single frame's files (rank 0); every rank writes an animation's frames.
+// The temp files a write leaves when the process is killed (SIGKILL, a power
+// cut) before it can clean up: the names of detail::tempPrefix beside the
+// target. A resume removes those of its own frames, scanning each directory
+// the frames go to once; it runs on rank 0 while setting up, before any rank
+// can start a frame (every rank waits for rank 0's broadcast), so no write in
+// flight loses its temp file.
+void removeStaleTemps(const FrameRange& range, const std::vector<const FramePattern*>& patterns) {
+    namespace fs = std::filesystem;
+    std::set<std::string> dirs, hashed;  // hashed: the temp prefixes of names too long to keep whole in one
+    for (int f = range.first; f <= range.last; ++f)
+        for (const FramePattern* pat : patterns) {
+            const fs::path target(pat->format(f));
+            dirs.insert(target.parent_path().string());
+            const std::string base = target.filename().string(), prefix = detail::tempPrefix(base);
+            if (prefix != base + detail::kTempMark) hashed.insert((target.parent_path() / prefix).string());
+        }
+    const std::size_t tail = detail::kTempMarkSize + detail::kTempRandom;
+    for (const std::string& d : dirs) {
+        std::error_code ec;
+        for (fs::directory_iterator it(d.empty() ? fs::path(".") : fs::path(d), ec), end; !ec && it != end;
+             it.increment(ec)) {
+            const std::string name = it->path().filename().string();
+            if (name.size() <= tail) continue;
+            const std::string prefix = name.substr(0, name.size() - detail::kTempRandom);
+            const std::string target = (fs::path(d) / name.substr(0, name.size() - tail)).string();
+            bool ours = detail::isTempWithPrefix(name, prefix) && hashed.count((fs::path(d) / prefix).string()) > 0;
+            for (const FramePattern* pat : patterns) {
+                const int f = pat->frameOf(target);
+                ours = ours || (f >= range.first && f <= range.last && detail::isTempOf(name, name.substr(0, name.size() - tail)));
+            }
+            std::error_code ignored;
+            if (ours && fs::is_regular_file(fs::symlink_status(it->path(), ignored))) fs::remove(it->path(), ignored);
+        }
+    }
+}
+
+// `writer`: this rank checks the output names (rank 0) and, for an animation,
+// removes the stale temp files of its frames; every rank writes an animation's frames.
 Setup makeSetup(const RenderArgs& args, const FrameArgs& fa, const std::string& out, const std::string& aov, bool writer) {
     Setup su;
     // Every rank loads the file itself: a rank that cannot is named by rank 0.
@@ -171,6 +204,11 @@ Setup makeSetup(const RenderArgs& args, const FrameArgs& fa, const std::string& 
             if (p == a) throw std::invalid_argument("--out and --aov name the same file '" + p + "' for frame " + std::to_string(f));
             if (dirs.insert("aov:" + std::filesystem::path(a).parent_path().string()).second) checkAovPath(a, "--aov");
         }
+    }
+    if (writer) {
+        std::vector<const FramePattern*> patterns{&su.outPat};
+        if (!aov.empty()) patterns.push_back(&su.aovPat);
+        removeStaleTemps(su.range, patterns);
     }
     return su;
 }
@@ -282,11 +320,15 @@ int runAnimation(dist::Cluster& c, const Setup& su, const TestFailure& hook, con
         const auto t0 = Clock::now();  // the frame's time: the resume check, the render and the write
         dist::ItemResult r;
         const std::string path = su.outPat.format(frame), aovPath = withAov ? su.aovPat.format(frame) : "";
-        if (imageComplete(path, W, H) && (!withAov || imageComplete(aovPath, W, H))) {
+        std::string why, aovWhy;
+        if (imageComplete(path, W, H, &why) && (!withAov || imageComplete(aovPath, W, H, &aovWhy))) {
             r.status = dist::ItemResult::Skipped;
             r.seconds = since(t0);
             return r;
         }
+        // One write each, so the line is not cut by the main thread's output.
+        for (const std::string& w : {why, aovWhy})
+            if (!w.empty()) std::cerr << ("note: frame " + std::to_string(frame) + " is rendered again: " + w + "\n");
         Framebuffer fb(W, H, withAov, false, su.s.aa);
         r.stats = su.renderTile(orbitAt(su.from, su.to, su.range, frame), su.s, Tile{0, 0, W, H}, fb.target(), su.opt);
         if (hook.matches("write", c.rank(), frame))
@@ -477,6 +519,17 @@ FramePattern FramePattern::parse(const std::string& text, const std::string& wha
     return p;
 }
 
+int FramePattern::frameOf(const std::string& path) const {
+    if (path.size() <= prefix.size() + suffix.size() || path.compare(0, prefix.size(), prefix) != 0 ||
+        path.compare(path.size() - suffix.size(), suffix.size(), suffix) != 0)
+        return -1;
+    std::string number = path.substr(prefix.size(), path.size() - prefix.size() - suffix.size());
+    if (!zeroPad) number.erase(0, std::min(number.size(), number.find_first_not_of(' ')));
+    long v = 0;
+    if (!parseInt(number, v)) return -1;
+    return format(int(v)) == path ? int(v) : -1;
+}
+
 std::string FramePattern::format(int frame) const {
     std::string n = std::to_string(frame);
     if (int(n.size()) < width) n.insert(0, std::size_t(width) - n.size(), zeroPad ? '0' : ' ');
@@ -494,13 +547,19 @@ Camera orbitAt(const OrbitDefaults& from, const OrbitDefaults& to, const FrameRa
                          from.fov);
 }
 
-bool imageComplete(const std::string& path, int width, int height) {
+bool imageComplete(const std::string& path, int width, int height, std::string* why) {
     std::error_code ec;
     if (!std::filesystem::is_regular_file(path, ec)) return false;
     try {
         const LoadedImage im = readImage(path);
-        return im.width == width && im.height == height && im.channels >= 3;
-    } catch (const std::exception&) {
+        if (im.width == width && im.height == height && im.channels >= 3) return true;
+        if (why)
+            *why = "'" + path + "' is a " + std::to_string(im.width) + "x" + std::to_string(im.height) + " image of " +
+                   std::to_string(im.channels) + " channels, not " + std::to_string(width) + "x" +
+                   std::to_string(height) + " colour";
+        return false;
+    } catch (const std::exception& e) {
+        if (why) *why = e.what();
         return false;
     }
 }
@@ -514,11 +573,11 @@ void FrameArgs::add(CLI::App* app) {
                                 "(resume). Under mpirun/srun the frames are shared among the ranks")
                     ->type_name("A:B")
                     ->group(g);
-    yawEndOpt = app->add_option("--yaw-end", yawEnd, "orbit yaw at the last frame, degrees (default: the start yaw)")->group(g);
+    yawEndOpt = app->add_option("--yaw-end", yawEnd, "orbit yaw at the last frame, degrees (default: the start yaw)")->check(realValidator())->group(g);
     pitchEndOpt = app->add_option("--pitch-end", pitchEnd, "orbit pitch at the last frame, degrees (default: the start pitch)")
-                      ->group(g);
+                      ->check(realValidator())->group(g);
     radiusEndOpt = app->add_option("--radius-end", radiusEnd, "orbit radius at the last frame (default: the start radius)")
-                       ->group(g);
+                       ->check(realValidator())->group(g);
     app->add_option("--rank-isa", rankIsa,
                     "MPI jobs: same (every rank uses the ISA rank 0 picked, so bytes do not depend on where a frame "
                     "ran) or own (each rank resolves --isa itself) (default same)")
@@ -527,6 +586,7 @@ void FrameArgs::add(CLI::App* app) {
     app->add_option("--band-rows", bandRows,
                     "MPI jobs rendering one frame: rows per band handed out to the ranks, 0 = about 16 bands a rank "
                     "(default 0)")
+        ->check(integerValidator())
         ->check(CLI::Range(0, 16384))
         ->group(g);
 }
@@ -548,8 +608,9 @@ int runFrames(const RenderArgs& args, const FrameArgs& fa, const std::string& ou
         if (hook.matches("load", 0, -1) || hook.matches("load", 0, 0))
             throw std::runtime_error("cannot load the scene: failure injected by SDFMARCH_TEST_FAIL");
         const std::string isaLine = isaText({int(su.isa)}, su.rankIsa);
-        const std::string note = args.shadowsNote();
+        const std::string note = args.shadowsNote(), threadsNote = args.threadsNote();
         if (!note.empty()) std::cerr << note << "\n";
+        if (!threadsNote.empty()) std::cerr << threadsNote << "\n";
         return su.anim ? runAnimation(c, su, hook, isaLine) : runBands(c, su, fa, hook, isaLine);
     }
 
@@ -595,8 +656,9 @@ int runFrames(const RenderArgs& args, const FrameArgs& fa, const std::string& ou
         return kExitError;
     }
     const std::string isaLine = c.root() ? isaText(isas, su.rankIsa) : "";
-    const std::string note = args.shadowsNote();
+    const std::string note = args.shadowsNote(), threadsNote = args.threadsNote();
     if (c.root() && !note.empty()) std::cerr << note << "\n";
+    if (c.root() && !threadsNote.empty()) std::cerr << threadsNote << "\n";
     const int code = su.anim ? runAnimation(c, su, hook, isaLine) : runBands(c, su, fa, hook, isaLine);
     c.finish();
     return code;

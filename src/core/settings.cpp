@@ -13,6 +13,13 @@ namespace sdfmarch {
 
 namespace {
 constexpr double kInf = 1e30;  // "unbounded" settings stop here, far from float overflow
+// Distances along a ray (march limits, start offsets, step sizes, the AO and
+// shadow offsets) stop at 1e18, the bound of the camera's coordinates: a point
+// camera + the sum of such distances then stays far below 1.8e19, where its
+// squared length leaves float and the packet backends' fields turn into
+// inf - inf = NaN while the oracle's do not (a start at 3e19 gave packets
+// black, the oracle sky; 1e19 still agreed).
+constexpr double kFar = 1e18;
 using RS = RenderSettings;
 
 SettingField intField(const char* name, const char* help, int RS::*f, double lo, double hi) {
@@ -55,28 +62,28 @@ const std::vector<SettingField>& settingFields() {
         intField("width", "image width in pixels", &RS::width, 1, 16384),
         intField("height", "image height in pixels", &RS::height, 1, 16384),
         intField("aa", "anti-aliasing: aa x aa samples per pixel", &RS::aa, 1, 16),
-        floatField("tmin", "primary march start distance", &RS::tmin, 0, kInf),
-        floatField("tmax", "primary march far limit (must exceed tmin)", &RS::tmax, 0, kInf, true),
+        floatField("tmin", "primary march start distance", &RS::tmin, 0, kFar),
+        floatField("tmax", "primary march far limit (must exceed tmin)", &RS::tmax, 0, kFar, true),
         intField("max-steps", "primary march step limit", &RS::maxSteps, 1, 100000),
         floatField("surf-eps", "hit when d < surf-eps * t", &RS::surfEps, 0, 1, true),
-        floatField("dither", "start offset dither * ign(x, y)", &RS::dither, 0, kInf),
+        floatField("dither", "start offset dither * ign(x, y)", &RS::dither, 0, kFar),
         floatField("relax-omega", "relaxed march: largest step factor omega", &RS::relaxOmega, 1, 2, false, true),
         floatField("relax-recover", "relaxed march: omega regained per accepted step (0: never)", &RS::relaxRecover, 0, 1),
         floatField("normal-eps", "normal sampling offset", &RS::normalEps, 0, 1, true),
         vecField("light-dir", "direction toward the sun (normalised; not zero)", &RS::lightDir, -kInf, kInf),
-        floatField("shadow-offset", "shadow origin offset along the normal", &RS::shadowOffset, 0, kInf),
-        floatField("shadow-mint", "shadow march start distance", &RS::shadowMint, 0, kInf, true),
-        floatField("shadow-tmax", "shadow march far limit (must exceed shadow-mint)", &RS::shadowTmax, 0, kInf, true),
+        floatField("shadow-offset", "shadow origin offset along the normal", &RS::shadowOffset, 0, kFar),
+        floatField("shadow-mint", "shadow march start distance", &RS::shadowMint, 0, kFar, true),
+        floatField("shadow-tmax", "shadow march far limit (must exceed shadow-mint)", &RS::shadowTmax, 0, kFar, true),
         intField("shadow-steps", "shadow march step limit", &RS::shadowSteps, 1, 100000),
         floatField("shadow-k", "soft shadow sharpness k in min(k*h/t)", &RS::shadowK, 0, kInf, true),
         floatField("shadow-hit-eps", "hard shadow: blocked when h < this", &RS::shadowHitEps, 0, kInf, true),
         floatField("soft-stop", "soft shadow: stop when res < this", &RS::softStop, 0, 1),
-        floatField("soft-step-min", "soft shadow: smallest step", &RS::softStepMin, 0, kInf, true),
-        floatField("soft-step-max", "soft shadow: largest step (>= soft-step-min)", &RS::softStepMax, 0, kInf, true),
+        floatField("soft-step-min", "soft shadow: smallest step", &RS::softStepMin, 0, kFar, true),
+        floatField("soft-step-max", "soft shadow: largest step (>= soft-step-min)", &RS::softStepMax, 0, kFar, true),
         intField("shadow-exit-cell", "shadow early exit: cell width in pixels at the hit's distance (smaller cells prove more shadow rays final, and bound more cells)", &RS::shadowExitCell, 16, 1024),
         intField("ao-samples", "ambient occlusion samples along the normal", &RS::aoSamples, 1, 64),
-        floatField("ao-start", "first AO sample distance", &RS::aoStart, 0, kInf),
-        floatField("ao-range", "distance from the first to the last AO sample", &RS::aoRange, 0, kInf),
+        floatField("ao-start", "first AO sample distance", &RS::aoStart, 0, kFar),
+        floatField("ao-range", "distance from the first to the last AO sample", &RS::aoRange, 0, kFar),
         floatField("ao-falloff", "weight factor from one AO sample to the next", &RS::aoFalloff, 0, 1),
         floatField("ao-strength", "ao = clamp(1 - strength * occ, 0, 1)", &RS::aoStrength, 0, kInf),
         vecField("sun-col", "sun colour", &RS::sunCol, 0, kInf),
@@ -228,37 +235,10 @@ std::string stagesText(const Stages& s) {
 // ---------------------------------------------------------------- settings by name
 
 namespace {
-// Shortest decimal text that reads back to the same float.
-std::string floatText(float v) {
-    for (int digits = 6; digits <= 9; ++digits) {
-        std::ostringstream o;
-        o.precision(digits);
-        o << v;
-        if (std::strtof(o.str().c_str(), nullptr) == v || !std::isfinite(v)) return o.str();
-    }
-    return num(v);
-}
-
-bool startsWithSpace(const std::string& t) { return t.empty() || std::isspace(static_cast<unsigned char>(t[0])); }
-
-// Whole-text base-10 integer; false on anything else (spaces, a fraction, overflow).
-bool readInt(const std::string& t, long& out) {
-    if (startsWithSpace(t)) return false;
-    char* stop = nullptr;
-    errno = 0;
-    out = std::strtol(t.c_str(), &stop, 10);
-    return stop == t.c_str() + t.size() && errno != ERANGE;
-}
-
-// Whole-text float; false on anything else and on overflow (an underflow reads as the tiny value it is).
-bool readFloat(const std::string& t, float& out) {
-    if (startsWithSpace(t)) return false;
-    char* stop = nullptr;
-    errno = 0;
-    out = std::strtof(t.c_str(), &stop);
-    if (stop != t.c_str() + t.size()) return false;
-    return !(errno == ERANGE && std::isinf(out));
-}
+// The numbers' text, both ways: number_text.hpp, the rules of every option.
+std::string floatText(float v) { return num(v); }
+bool readInt(const std::string& t, long& out) { return detail::parseInteger(t, out); }
+bool readFloat(const std::string& t, float& out) { return detail::parseReal(t, out); }
 
 [[noreturn]] void unknownEnum(const char* what, const std::string& value, const char* values) {
     throw std::invalid_argument(std::string("unknown ") + what + " '" + value + "': expected " + values);
@@ -317,12 +297,7 @@ Float3 parseFloat3(const std::string& text, const std::string& what) {
     for (int k = 0; k < 3; ++k) {
         std::size_t end = text.find(',', pos);
         if ((k < 2) != (end != std::string::npos)) throw bad();  // exactly two commas
-        std::string part = text.substr(pos, k < 2 ? end - pos : std::string::npos);
-        if (part.empty() || std::isspace(static_cast<unsigned char>(part[0]))) throw bad();
-        char* stop = nullptr;
-        errno = 0;
-        c[k] = std::strtof(part.c_str(), &stop);
-        if (stop != part.c_str() + part.size() || errno == ERANGE) throw bad();
+        if (!detail::parseReal(text.substr(pos, k < 2 ? end - pos : std::string::npos), c[k])) throw bad();
         pos = end + 1;
     }
     return {c[0], c[1], c[2]};
@@ -430,11 +405,15 @@ void applySetting(RenderSettings& s, const std::string& name, const std::string&
     if (!f) unknownSetting(name);
     if (f->kind == SettingField::Int) {
         long v = 0;
-        if (!readInt(value, v) || !inRange(double(v), *f)) fail(f->name, value, f->rangeText());
+        if (!readInt(value, v)) fail(f->name, value, f->rangeText() + " (" + detail::kIntegerRule + ")");
+        if (!inRange(double(v), *f)) fail(f->name, value, f->rangeText());
         s.*(f->intField) = int(v);
     } else if (f->kind == SettingField::Float) {
         float v = 0;
-        if (!readFloat(value, v) || !inRange(double(v), *f)) fail(f->name, value, f->rangeText());
+        if (!readFloat(value, v))
+            fail(f->name, value,
+                 f->rangeText() + (detail::number_text::isDecimalReal(value) ? "" : std::string(" (") + detail::kRealRule + ")"));
+        if (!inRange(double(v), *f)) fail(f->name, value, f->rangeText());
         s.*(f->floatField) = v;
     } else {
         const Float3 v = parseFloat3(value, f->name);
