@@ -1,11 +1,13 @@
 // Scene files (docs/scene-format.md) into a SceneProgram: every value is
 // checked against the format, and every error names the file, line, column
 // and JSON path of the value and what was expected there.
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <set>
 #include <sstream>
@@ -25,7 +27,8 @@ std::string numText(double v) {
     return b;
 }
 
-std::string quote(const std::string& s) { return "\"" + s + "\""; }
+// Text from the file in a message: quoted, escaped and cut (json_dom.hpp).
+std::string quote(std::string_view s) { return quoteForMessage(s); }
 
 struct NodeType {
     const char* name;
@@ -92,6 +95,9 @@ const Range kLength0{0, kBig, false, false};    // [0, 1e6]
 const Range kCoord{-kBig, kBig, false, false};  // positions, offsets
 const Range kColour{0, 1000, false, false};
 const Range kFactor{1e-4, 1e4, false, false};
+// Ellipsoid radii: the formula divides by r squared and squares again, so a
+// smaller radius overflows a float (NaN fields) a short way from the origin.
+const Range kRadius{1e-4, kBig, false, false};
 const Range kDegrees{-1e5, 1e5, false, false};
 
 class Loader {
@@ -99,12 +105,15 @@ public:
     Loader(const std::string& text, const std::string& source, SceneProgram& g) : text_(text), source_(source), g_(g) {}
 
     void load(const JValue& doc) {
-        if (doc.kind != JValue::Object) fail(doc, "$", "expected an object (a scene file), got " + std::string(doc.kindName()));
+        if (doc.kind() != JValue::Object) fail(doc, "$", "expected an object (a scene file), got " + std::string(doc.kindName()));
         allowOnly(doc, "$", {"sdfmarch", "name", "description", "camera", "light", "settings", "materials", "scene"},
                   "the top level of a scene file");
         const JValue* ver = doc.find("sdfmarch");
         if (!ver) fail(doc, "$", "missing \"sdfmarch\": the format version (1), e.g. {\"sdfmarch\": 1, ...}");
-        if (ver->kind != JValue::Number || !ver->integer || ver->num != 1)
+        if (ver->kind() == JValue::Number && !ver->integer() && ver->num() == 1)
+            fail(*ver, "sdfmarch", "expected the integer 1 (the only version of the format), got " + describe(*ver) +
+                                       ": write the version without a fraction or exponent");
+        if (ver->kind() != JValue::Number || !ver->integer() || ver->num() != 1)
             fail(*ver, "sdfmarch", "expected 1 (the only version of the format), got " + describe(*ver));
         if (const JValue* n = doc.find("name")) g_.name = str(*n, "name", "a string");
         if (const JValue* d = doc.find("description")) str(*d, "description", "a string");
@@ -114,7 +123,7 @@ public:
         if (const JValue* s = doc.find("settings")) settings(*s, "settings");
         const JValue* root = doc.find("scene");
         if (!root) fail(doc, "$", "missing \"scene\": the root node of the distance field");
-        g_.root = node(*root, "scene", 1, -1);
+        g_.root = node(*root, "scene", 1, -1, 1.0);
         if (defaultUsed_) {
             // Primitives without a material wear a neutral grey with the next free id.
             MaterialDef m;
@@ -135,22 +144,49 @@ private:
     SceneProgram& g_;
     std::map<std::string, int> matIndex_;  // name -> index in g_.materials
     bool defaultUsed_ = false;
+    std::size_t nodesSeen_ = 0;
     const JValue* settingsValue_ = nullptr;
 
     [[noreturn]] void fail(const JValue& at, const std::string& path, const std::string& what) const {
-        failAt(at.offset, path, what);
+        failAt(at.offset(), path, what);
     }
     [[noreturn]] void failAt(std::size_t offset, const std::string& path, const std::string& what) const {
         throw SceneError(source_ + ":" + lineColumn(text_, offset) + ": " + path + ": " + what);
     }
 
-    static std::string describe(const JValue& v) {
-        switch (v.kind) {
-            case JValue::Number: return numText(v.num);
-            case JValue::String: return "the string " + quote(v.str.size() > 40 ? v.str.substr(0, 40) + "..." : v.str);
-            case JValue::Bool: return v.b ? "true" : "false";
+    // A value as the file writes it: a number by its own text (1.0 stays 1.0), a string quoted and cut.
+    std::string describe(const JValue& v) const {
+        switch (v.kind()) {
+            case JValue::Number: return numberText(v);
+            case JValue::String: return "the string " + quoteForMessage(v.str(), 40);
+            case JValue::Bool: return v.boolean() ? "true" : "false";
             default: return v.kindName();
         }
+    }
+
+    std::string numberText(const JValue& v) const {
+        std::size_t e = v.offset();
+        while (e < text_.size() && e - v.offset() < 40 &&
+               ((text_[e] >= '0' && text_[e] <= '9') || text_[e] == '-' || text_[e] == '+' || text_[e] == '.' ||
+                text_[e] == 'e' || text_[e] == 'E'))
+            ++e;
+        if (e == v.offset()) return numText(v.num());
+        std::string t = text_.substr(v.offset(), e - v.offset());
+        if (e < text_.size() && e - v.offset() == 40 && std::isdigit(static_cast<unsigned char>(text_[e]))) t += "...";
+        return t;
+    }
+
+    // A name from the file as a message shows it: as is when it is plain and short, else quoted, escaped and cut.
+    static std::string nameForMessage(std::string_view s) {
+        bool plain = !s.empty() && s.size() <= 60;
+        for (char c : s)
+            plain = plain && ((c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '-' || c == '_');
+        return plain ? std::string(s) : quoteForMessage(s, 60);
+    }
+    // A member of a JSON path: .name, or ["name"] when it is not plain.
+    static std::string pathName(std::string_view s) {
+        const std::string n = nameForMessage(s);
+        return n.size() && n[0] == '"' ? "[" + n + "]" : n;
     }
 
     static std::string join(const std::vector<const char*>& names) {
@@ -161,37 +197,48 @@ private:
 
     void allowOnly(const JValue& obj, const std::string& path, const std::vector<const char*>& names,
                    const std::string& what) const {
-        for (std::size_t i = 0; i < obj.members.size(); ++i) {
-            const std::string& k = obj.members[i].first;
+        for (const JValue::Member& m : obj.members()) {
+            const std::string_view k = m.key->str();
             bool ok = false;
             for (const char* n : names) ok = ok || k == n;
             if (!ok)
-                failAt(obj.keyOffsets[i], path, "unknown field " + quote(k) + " in " + what + " (expected: " + join(names) + ")");
+                failAt(m.key->offset(), path, "unknown field " + quote(k) + " in " + what + " (expected: " + join(names) + ")");
         }
     }
 
     std::string str(const JValue& v, const std::string& path, const std::string& expected) const {
-        if (v.kind != JValue::String) fail(v, path, "expected " + expected + ", got " + describe(v));
-        return v.str;
+        if (v.kind() != JValue::String) fail(v, path, "expected " + expected + ", got " + describe(v));
+        return std::string(v.str());
     }
 
     double number(const JValue& v, const std::string& path, const Range& r) const {
-        if (v.kind != JValue::Number) fail(v, path, "expected " + r.text() + ", got " + describe(v));
-        if (!r.contains(v.num)) fail(v, path, "expected " + r.text() + ", got " + describe(v));
-        return v.num;
+        if (v.kind() != JValue::Number) fail(v, path, "expected " + r.text() + ", got " + describe(v));
+        if (!r.contains(v.num())) fail(v, path, "expected " + r.text() + ", got " + describe(v));
+        floatHolds(v, path, r);
+        return v.num();
+    }
+    // Scene numbers become floats: one that a float holds only as 0 or a subnormal (which packets may
+    // flush to 0 and the scalar oracle keeps) is refused.
+    void floatHolds(const JValue& v, const std::string& path, const Range& r) const {
+        const double x = v.num();
+        if (x != 0 && std::fabs(x) < double(std::numeric_limits<float>::min()))
+            fail(v, path, "expected " + r.text() + ", got " + describe(v) + ", below the smallest normal float (" +
+                              numText(double(std::numeric_limits<float>::min())) + "): write 0 or a larger number");
     }
     float fnum(const JValue& v, const std::string& path, const Range& r) const { return float(number(v, path, r)); }
 
     Float3 vec3(const JValue& v, const std::string& path, const Range& r) const {
         const std::string expected = "an array of 3 numbers, each " + r.text().substr(r.text().find(' ') + 1);
-        if (v.kind != JValue::Array || v.items.size() != 3)
-            fail(v, path, "expected " + expected + ", got " + (v.kind == JValue::Array ? "an array of " + std::to_string(v.items.size()) : describe(v)));
+        if (v.kind() != JValue::Array || v.size() != 3)
+            fail(v, path, "expected " + expected + ", got " + (v.kind() == JValue::Array ? "an array of " + std::to_string(v.size()) : describe(v)));
         float c[3];
-        for (int k = 0; k < 3; ++k) {
-            const JValue& e = v.items[std::size_t(k)];
+        const JValue* item = v.first();
+        for (int k = 0; k < 3; ++k, item = item->next()) {
+            const JValue& e = *item;
             const std::string p = path + "[" + std::to_string(k) + "]";
-            if (e.kind != JValue::Number || !r.contains(e.num)) fail(e, p, "expected " + r.text() + ", got " + describe(e));
-            c[k] = float(e.num);
+            if (e.kind() != JValue::Number || !r.contains(e.num())) fail(e, p, "expected " + r.text() + ", got " + describe(e));
+            floatHolds(e, p, r);
+            c[k] = float(e.num());
         }
         return {c[0], c[1], c[2]};
     }
@@ -212,15 +259,16 @@ private:
     }
 
     void materials(const JValue& v, const std::string& path) {
-        if (v.kind != JValue::Object)
+        if (v.kind() != JValue::Object)
             fail(v, path, "expected an object of named materials, e.g. {\"ground\": {\"type\": \"checker\"}}, got " + describe(v));
         std::set<int> ids;
         int next = 0;
-        for (std::size_t i = 0; i < v.members.size(); ++i) {
-            const std::string& name = v.members[i].first;
-            const JValue& m = v.members[i].second;
-            const std::string p = path + "." + name;
-            if (name.empty()) failAt(v.keyOffsets[i], path, "a material needs a non-empty name");
+        for (const JValue::Member& member : v.members()) {
+            const std::string name(member.key->str());
+            const JValue& m = *member.value;
+            const std::string pn = pathName(name);
+            const std::string p = path + (pn[0] == '[' ? "" : ".") + pn;
+            if (name.empty()) failAt(member.key->offset(), path, "a material needs a non-empty name");
             MaterialDef d = material(m, p);
             d.name = name;
             if (const JValue* id = m.find("id")) {
@@ -238,7 +286,7 @@ private:
     }
 
     MaterialDef material(const JValue& m, const std::string& p) const {
-        if (m.kind != JValue::Object) fail(m, p, "expected a material object with a \"type\", got " + describe(m));
+        if (m.kind() != JValue::Object) fail(m, p, "expected a material object with a \"type\", got " + describe(m));
         const JValue& tv = need(m, "type", p, "a material", "solid, checker, stripes or palette");
         const std::string type = str(tv, p + ".type", "solid, checker, stripes or palette");
         MaterialDef d;
@@ -286,7 +334,7 @@ private:
     // ------------------------------------------------------------ camera, light, settings
 
     void camera(const JValue& v, const std::string& path) {
-        if (v.kind != JValue::Object) fail(v, path, "expected a camera object (orbit or look-at), got " + describe(v));
+        if (v.kind() != JValue::Object) fail(v, path, "expected a camera object (orbit or look-at), got " + describe(v));
         auto num = [&](const char* key, float def, const Range& r) {
             const JValue* x = v.find(key);
             return x ? fnum(*x, path + "." + key, r) : def;
@@ -317,7 +365,7 @@ private:
     }
 
     void light(const JValue& v, const std::string& path) {
-        if (v.kind != JValue::Object) fail(v, path, "expected a light object, got " + describe(v));
+        if (v.kind() != JValue::Object) fail(v, path, "expected a light object, got " + describe(v));
         allowOnly(v, path, {"direction", "color", "strength"}, "the light");
         if (const JValue* d = v.find("direction")) setting(*d, path + ".direction", "light-dir");
         if (const JValue* c = v.find("color")) setting(*c, path + ".color", "sun-col");
@@ -325,19 +373,19 @@ private:
     }
 
     void settings(const JValue& v, const std::string& path) {
-        if (v.kind != JValue::Object)
+        if (v.kind() != JValue::Object)
             fail(v, path, "expected an object of render settings by their command-line names, got " + describe(v));
         settingsValue_ = &v;
         // stages before shadows (a shadow mode applies to the stage list), then the rest in file order
         for (int pass = 0; pass < 3; ++pass)
-            for (std::size_t i = 0; i < v.members.size(); ++i) {
-                const std::string& name = v.members[i].first;
+            for (const JValue::Member& m : v.members()) {
+                const std::string name(m.key->str());
                 const int want = name == "stages" ? 0 : (name == "shadows" ? 1 : 2);
                 if (want != pass) continue;
                 if (!isSettingName(name))
-                    failAt(v.keyOffsets[i], path, "unknown setting " + quote(name) + " (expected a render option's name without --: " +
+                    failAt(m.key->offset(), path, "unknown setting " + quote(name) + " (expected a render option's name without --: " +
                                                       settingNames() + ")");
-                setting(v.members[i].second, path + "." + name, name);
+                setting(*m.value, path + "." + name, name);
             }
     }
 
@@ -346,16 +394,16 @@ private:
         std::string textValue;
         const SettingKind kind = settingKind(name);
         if (kind == SettingKind::Vec3) {
-            if (v.kind == JValue::Array) {
+            if (v.kind() == JValue::Array) {
                 const Float3 c = vec3(v, path, Range{-1e30, 1e30, false, false});
                 textValue = numText(c.x) + "," + numText(c.y) + "," + numText(c.z);
             } else {
                 textValue = str(v, path, "an array of 3 numbers");
             }
         } else if (kind == SettingKind::Number) {
-            if (v.kind != JValue::Number) fail(v, path, "expected a number, got " + describe(v));
-            if (!std::isfinite(v.num)) fail(v, path, "expected a finite number, got " + describe(v));
-            textValue = v.integer ? numText(v.num) : numText(v.num);
+            if (v.kind() != JValue::Number) fail(v, path, "expected a number, got " + describe(v));
+            if (!std::isfinite(v.num())) fail(v, path, "expected a finite number, got " + describe(v));
+            textValue = numText(v.num());
         } else {
             textValue = str(v, path, "a string");
         }
@@ -380,11 +428,15 @@ private:
 
     // ------------------------------------------------------------ nodes
 
-    int node(const JValue& v, const std::string& path, int depth, int inheritedMaterial) {
+    // `scale`: the product of the scale factors from the root down to v.
+    int node(const JValue& v, const std::string& path, int depth, int inheritedMaterial, double scale) {
         if (depth > kMaxNodeDepth)
             fail(v, path, "the tree is deeper than " + std::to_string(kMaxNodeDepth) + " nodes (nest fewer modifiers and combinations)");
-        if (g_.nodes.size() >= kMaxNodes) fail(v, path, "the scene has more than " + std::to_string(kMaxNodes) + " nodes");
-        if (v.kind != JValue::Object)
+        // Every node counts (combinations and modifiers too), in file order.
+        if (++nodesSeen_ > kMaxNodes)
+            fail(v, path, "the scene has more than " + std::to_string(kMaxNodes) + " nodes (this is node " +
+                              std::to_string(nodesSeen_) + ", counting every node in file order)");
+        if (v.kind() != JValue::Object)
             fail(v, path, "expected a node (an object with a \"type\"), got " + describe(v));
         const JValue* tv = v.find("type");
         if (!tv) fail(v, path, "a node needs \"type\" (one of " + typeList() + ")");
@@ -405,7 +457,14 @@ private:
             auto it = matIndex_.find(name);
             if (it == matIndex_.end()) {
                 std::string names;
-                for (const MaterialDef& d : g_.materials) names += (names.empty() ? "" : ", ") + d.name;
+                std::size_t listed = 0;
+                for (const MaterialDef& d : g_.materials) {
+                    if (names.size() > 200) break;
+                    names += (names.empty() ? "" : ", ") + nameForMessage(d.name);
+                    ++listed;
+                }
+                if (listed < g_.materials.size())
+                    names += " ... (" + std::to_string(g_.materials.size()) + " in all)";
                 fail(*m, path + ".material",
                      "unknown material " + quote(name) + ": " + (names.empty() ? "the file defines no \"materials\"" : "expected one of " + names));
             }
@@ -418,13 +477,16 @@ private:
         auto req = [&](const char* key, const std::string& expected) -> const JValue& {
             return need(v, key, path, what, expected);
         };
-        auto num = [&](const char* key, const Range& r) { return fnum(req(key, r.text()), path + "." + key, r); };
+        auto num = [&](const char* key, const Range& r) {
+            const JValue* x = v.find(key);
+            return fnum(x ? *x : req(key, r.text()), path + "." + key, r);
+        };
         auto vec = [&](const char* key, const Range& r) {
             return vec3(req(key, "an array of 3 numbers"), path + "." + key, r);
         };
         auto child = [&]() {
             const JValue& c = req("child", "a node");
-            return node(c, path + ".child", depth + 1, mat);
+            return node(c, path + ".child", depth + 1, mat, scale);
         };
         auto minOf = [](const Float3& a) { return std::fmin(a.x, std::fmin(a.y, a.z)); };
 
@@ -473,7 +535,7 @@ private:
                 n.f[0] = v.find("offset") ? fnum(*v.find("offset"), path + ".offset", kCoord) : 0.0f;
                 break;
             }
-            case NodeKind::Ellipsoid: n.v[0] = vec("radii", kLength); break;
+            case NodeKind::Ellipsoid: n.v[0] = vec("radii", kRadius); break;
             case NodeKind::SmoothUnion:
             case NodeKind::SmoothIntersection:
             case NodeKind::SmoothSubtraction:
@@ -483,11 +545,12 @@ private:
             case NodeKind::Intersection:
             case NodeKind::Subtraction: {
                 const JValue& cs = req("children", "an array of nodes");
-                if (cs.kind != JValue::Array || cs.items.empty())
+                if (cs.kind() != JValue::Array || cs.size() == 0)
                     fail(cs, path + ".children", "expected an array of one or more nodes, got " +
-                                                     (cs.kind == JValue::Array ? std::string("an empty array") : describe(cs)));
-                for (std::size_t i = 0; i < cs.items.size(); ++i)
-                    n.children.push_back(node(cs.items[i], path + ".children[" + std::to_string(i) + "]", depth + 1, mat));
+                                                     (cs.kind() == JValue::Array ? std::string("an empty array") : describe(cs)));
+                const JValue* c = cs.first();
+                for (std::size_t i = 0; i < cs.size(); ++i, c = c->next())
+                    n.children.push_back(node(*c, path + ".children[" + std::to_string(i) + "]", depth + 1, mat, scale));
                 break;
             }
             case NodeKind::Translate:
@@ -513,10 +576,17 @@ private:
                 n.children.push_back(child());
                 break;
             }
-            case NodeKind::Scale:
+            case NodeKind::Scale: {
                 n.f[0] = num("factor", kFactor);
+                // The tape folds a chain of scales into one map: the product must stay where a float can follow it.
+                scale *= double(n.f[0]);
+                if (!kFactor.contains(scale))
+                    fail(*v.find("factor"), path + ".factor",
+                         "the scale factors from the root down to here multiply to " + numText(scale) +
+                             ": expected a product in [1e-4, 1e4], as for one factor (a float cannot follow a larger or smaller scale)");
                 n.children.push_back(child());
                 break;
+            }
             case NodeKind::Mirror: {
                 const JValue& a = req("axes", "a string of x, y and z, e.g. \"xz\"");
                 const std::string s = str(a, path + ".axes", "a string of x, y and z, e.g. \"xz\"");
@@ -569,9 +639,10 @@ private:
 }  // namespace
 
 void loadProgram(const std::string& text, const std::string& source, SceneProgram& g) {
-    const JValue doc = parseJson(text, source);
+    const JDoc doc = parseJson(text, source);
     g.source = source;
-    Loader(text, source, g).load(doc);
+    g.nodes.reserve(std::min(doc.objectCount(), kMaxNodes));
+    Loader(text, source, g).load(doc.root());
 }
 
 }  // namespace sdfmarch::detail
