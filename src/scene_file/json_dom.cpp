@@ -236,11 +236,11 @@ struct JsonParser {
         const std::size_t len = std::char_traits<char>::length(word_);
         for (std::size_t k2 = 0; k2 < len; ++k2)
             if (i + k2 >= size || b[i + k2] != word_[k2])
-                fail(i + k2 < size ? i + k2 : size, std::string("syntax error while parsing ") + context + " - invalid literal " +
+                fail(at, std::string("syntax error while parsing ") + context + " - invalid literal " +
                                                         word(at) + "; expected " + word_);
         const std::size_t e = i + len;
         if (e < size && ((b[e] >= 'a' && b[e] <= 'z') || (b[e] >= 'A' && b[e] <= 'Z') || (b[e] >= '0' && b[e] <= '9')))
-            fail(e, std::string("syntax error while parsing ") + context + " - invalid literal " + word(at) + "; expected " +
+            fail(at, std::string("syntax error while parsing ") + context + " - invalid literal " + word(at) + "; expected " +
                         word_);
         JValue& v = push(k, at);
         v.n_ = n;
@@ -260,6 +260,9 @@ struct JsonParser {
             ++i;
         }
         const std::size_t intStart = i;
+        if (neg && i < size && (b[i] == 'I' || b[i] == 'N'))
+            fail(at, std::string("syntax error while parsing ") + context + " - invalid literal " + word(at) +
+                         " (JSON has no NaN or Infinity)");
         if (!digit(i)) bad("expected a digit after '-'");
         if (b[i] == '0') {
             ++i;

@@ -579,8 +579,9 @@ private:
             case NodeKind::Scale: {
                 n.f[0] = num("factor", kFactor);
                 // The tape folds a chain of scales into one map: the product must stay where a float can follow it.
-                scale *= double(n.f[0]);
-                if (!kFactor.contains(scale))
+                // (the file's numbers, not their floats: 1e-4 is a float a little below 1e-4)
+                scale *= v.find("factor")->num();
+                if (!(scale >= kFactor.lo * (1 - 1e-9) && scale <= kFactor.hi * (1 + 1e-9)))
                     fail(*v.find("factor"), path + ".factor",
                          "the scale factors from the root down to here multiply to " + numText(scale) +
                              ": expected a product in [1e-4, 1e4], as for one factor (a float cannot follow a larger or smaller scale)");

@@ -1,8 +1,15 @@
 // LoadedScene, its render entry points and the scene builder.
 #include "sdfmarch/scene_file.hpp"
 
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <algorithm>
 #include <atomic>
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <cstdio>
 #include <fstream>
 #include <sstream>
@@ -54,17 +61,58 @@ LoadedScene LoadedScene::fromString(const std::string& json, const std::string& 
     return LoadedScene(std::move(p));
 }
 
+namespace {
+// What a file that is not a regular file is, for the message refusing it.
+const char* fileKind(mode_t m) {
+    if (S_ISDIR(m)) return "a directory";
+    if (S_ISFIFO(m)) return "a FIFO (named pipe)";
+    if (S_ISCHR(m)) return "a character device";
+    if (S_ISBLK(m)) return "a block device";
+    if (S_ISSOCK(m)) return "a socket";
+    return "not a regular file";
+}
+
+struct Fd {
+    int fd;
+    ~Fd() {
+        if (fd >= 0) ::close(fd);
+    }
+};
+}  // namespace
+
 LoadedScene LoadedScene::fromFile(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw SceneError(path + ": cannot open the scene file (missing or unreadable)");
-    in.seekg(0, std::ios::end);
-    const std::streamoff size = in.tellg();
-    if (size < 0) throw SceneError(path + ": cannot read the scene file (not a regular file?)");
-    if (std::size_t(size) > kMaxFileBytes)
+    // Stat first and open without blocking: a FIFO or a device is refused, never waited on or read.
+    struct stat st;
+    if (::stat(path.c_str(), &st) != 0)
+        throw SceneError(path + ": cannot open the scene file (" + std::strerror(errno) + ")");
+    if (!S_ISREG(st.st_mode))
+        throw SceneError(path + ": not a scene file: " + fileKind(st.st_mode) + ", not a regular file");
+    const Fd f{::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC | O_NOCTTY)};
+    if (f.fd < 0) throw SceneError(path + ": cannot open the scene file (" + std::strerror(errno) + ")");
+    // The path may have changed between stat and open: check what was opened.
+    if (::fstat(f.fd, &st) != 0) throw SceneError(path + ": cannot read the scene file (" + std::strerror(errno) + ")");
+    if (!S_ISREG(st.st_mode))
+        throw SceneError(path + ": not a scene file: " + fileKind(st.st_mode) + ", not a regular file");
+    if (std::uint64_t(st.st_size) > kMaxFileBytes)
         throw SceneError(path + ": the file is larger than " + std::to_string(kMaxFileBytes >> 20) + " MB");
-    in.seekg(0, std::ios::beg);
-    std::string text(std::size_t(size), '\0');
-    if (size > 0 && !in.read(&text[0], size)) throw SceneError(path + ": cannot read the scene file");
+    // Read to the end (the file may have grown since fstat), never past the limit.
+    std::string text(std::size_t(st.st_size) + 1, '\0');
+    std::size_t got = 0;
+    for (;;) {
+        if (got == text.size()) {
+            if (text.size() > kMaxFileBytes)
+                throw SceneError(path + ": the file is larger than " + std::to_string(kMaxFileBytes >> 20) + " MB");
+            text.resize(std::min(text.size() * 2, kMaxFileBytes + 1));
+        }
+        const ssize_t r = ::read(f.fd, &text[got], text.size() - got);
+        if (r < 0) {
+            if (errno == EINTR) continue;
+            throw SceneError(path + ": cannot read the scene file (" + std::strerror(errno) + ")");
+        }
+        if (r == 0) break;
+        got += std::size_t(r);
+    }
+    text.resize(got);
     return fromString(text, path);
 }
 
