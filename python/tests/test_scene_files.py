@@ -87,6 +87,8 @@ BAD = [
     '{"sdfmarch": 1, "scene": {"type": "sphere" "radius": 1}}',
     '{"sdfmarch": 1, "scene": {"type": "sphere", "radius": 1}, "settings": {"tmin": 5, "tmax": 2}}',
     '{"sdfmarch": 1, "scene": {"type": "sphere", "radius": 1}, "camera": {"radius": 5, "pitch": 95}}',
+    # a NUL byte does not end the document: what follows it is not ignored
+    '{"sdfmarch": 1, "scene": {"type": "sphere", "radius": 1}}\0garbage',
 ]
 
 
@@ -101,6 +103,18 @@ def test_bad_scenes_raise_the_cli_s_text(tmp, text):
     with pytest.raises(ValueError) as e:
         sdfmarch.Scene.from_json(text, name=str(path))
     assert str(e.value) in expected
+
+
+def test_a_nul_byte_is_an_error_at_its_position():
+    with pytest.raises(ValueError, match=r"^<string>:1:58: invalid JSON: .*unexpected NUL byte; expected end of input$"):
+        sdfmarch.Scene.from_json('{"sdfmarch": 1, "scene": {"type": "sphere", "radius": 1}}\0garbage', name="<string>")
+
+
+def test_a_fifo_is_refused_without_blocking(tmp):
+    fifo = tmp / "scene.fifo"
+    os.mkfifo(fifo)
+    with pytest.raises(ValueError, match="a FIFO \\(named pipe\\), not a regular file"):
+        sdfmarch.Scene.from_file(str(fifo))
 
 
 def test_bad_dicts_and_missing_files():
