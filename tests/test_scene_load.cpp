@@ -217,6 +217,15 @@ TEST(SceneLoadMessages, FileTextIsCutAndEscaped) {
         EXPECT_NE(e.find("unknown node type \""), std::string::npos) << e;
         EXPECT_FALSE(hasControlBytes(e)) << e;
     }
+    // Values that other modules' messages quote (settings, the light) are cut and escaped too.
+    e = loadError(wrap(kSphere, "  \"settings\": {\"stages\": \"\\u001b[31m" + std::string(100000, 'x') + "\"},\n"));
+    EXPECT_NE(e.find("settings.stages: unknown stage '\\u001b[31mxxx"), std::string::npos) << e.substr(0, 300);
+    EXPECT_NE(e.find("(cut: 100"), std::string::npos) << e.substr(0, 300);
+    EXPECT_LT(e.size(), 600u);
+    EXPECT_FALSE(hasControlBytes(e)) << e;
+    e = loadError(wrap(kSphere, "  \"light\": {\"direction\": \"\\u001b]0;t\\u0007\"},\n"));
+    EXPECT_NE(e.find("light.direction: light-dir:"), std::string::npos) << e;
+    EXPECT_FALSE(hasControlBytes(e)) << e;
     e = loadError(wrap("{\"type\": \"\\u001b[31m\"}"));
     EXPECT_NE(e.find("unknown node type \"\\u001b[31m\""), std::string::npos) << e;
     // 70,000 material names are not all listed.

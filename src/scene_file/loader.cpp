@@ -27,6 +27,20 @@ std::string numText(double v) {
     return b;
 }
 
+// Another module's message, which may quote a value from the file whole: its
+// control characters escaped, and cut after about 300 bytes.
+std::string boundedMessage(const std::string& what) {
+    const std::string q = quoteForMessage(what, 300);  // "...", with \" and \\ escaped
+    std::string out;
+    const std::size_t close = q.rfind('"');
+    for (std::size_t i = 1; i < close; ++i) {
+        if (q[i] == '\\' && (q[i + 1] == '"' || q[i + 1] == '\\')) ++i;  // quotes and backslashes as they were
+        out += q[i];
+    }
+    if (close + 1 < q.size()) out += " ..." + q.substr(close + 1);
+    return out;
+}
+
 // Text from the file in a message: quoted, escaped and cut (json_dom.hpp).
 std::string quote(std::string_view s) { return quoteForMessage(s); }
 
@@ -359,7 +373,7 @@ private:
         } catch (const SceneError&) {
             throw;
         } catch (const std::exception& e) {
-            fail(v, path, std::string("not a usable camera: ") + e.what());
+            fail(v, path, "not a usable camera: " + boundedMessage(e.what()));
         }
         g_.hasCamera = true;
     }
@@ -411,7 +425,7 @@ private:
             RenderSettings probe;
             applySettingText(probe, name, textValue);
         } catch (const std::exception& e) {
-            fail(v, path, e.what());
+            fail(v, path, boundedMessage(e.what()));
         }
         g_.settings.push_back({name, textValue});
     }
@@ -422,7 +436,7 @@ private:
             for (const auto& kv : g_.settings) applySettingText(s, kv.first, kv.second);
             s.validate();
         } catch (const std::exception& e) {
-            fail(settingsValue_ ? *settingsValue_ : doc, settingsValue_ ? "settings" : "$", e.what());
+            fail(settingsValue_ ? *settingsValue_ : doc, settingsValue_ ? "settings" : "$", boundedMessage(e.what()));
         }
     }
 
