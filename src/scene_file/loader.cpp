@@ -2,6 +2,7 @@
 // checked against the format, and every error names the file, line, column
 // and JSON path of the value and what was expected there.
 #include <algorithm>
+#include <cctype>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
