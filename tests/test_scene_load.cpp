@@ -11,6 +11,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdio>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -339,16 +340,25 @@ TEST(SceneLoadFloat, NumbersAFloatCannotFollowAreRefused) {
               "");
 }
 
-// The extremes still accepted (the smallest composed scale, the flattest
-// ellipsoid) render alike on the scalar oracle and every packet backend.
+// The extremes still accepted (the smallest and largest composed scales, the
+// flattest ellipsoids) render alike on the scalar oracle and every packet
+// backend, with pruned tapes (31 primitives) as without.
 TEST(SceneLoadFloat, ExtremesStillAcceptedRenderAlike) {
-    const std::string scene = wrap(
-        "{\"type\": \"union\", \"children\": [{\"type\": \"plane\", \"offset\": 1},"
-        " {\"type\": \"scale\", \"factor\": 0.01, \"child\": {\"type\": \"scale\", \"factor\": 0.01, \"child\":"
-        "   {\"type\": \"translate\", \"offset\": [-10000, 0, 0], \"child\": {\"type\": \"ellipsoid\", \"radii\": [0.0001, 8000, 8000]}}}},"
-        " {\"type\": \"translate\", \"offset\": [1, 0, 0], \"child\": {\"type\": \"ellipsoid\", \"radii\": [0.8, 0.0001, 0.8]}}]}",
-        "  \"camera\": {\"eye\": [0.5, 2, 5], \"target\": [0, 0, 0]},\n");
+    std::string children = "{\"type\": \"plane\", \"offset\": 1}";
+    const char* kinds[3] = {
+        "{\"type\": \"scale\", \"factor\": 0.01, \"child\": {\"type\": \"scale\", \"factor\": 0.01, \"child\": "
+        "{\"type\": \"ellipsoid\", \"radii\": [0.0001, 4000, 4000]}}}",
+        "{\"type\": \"ellipsoid\", \"radii\": [0.4, 0.0001, 0.4]}",
+        "{\"type\": \"scale\", \"factor\": 10000, \"child\": {\"type\": \"ellipsoid\", \"radii\": [0.0001, 0.00013, 0.0001]}}"};
+    for (int i = 0; i < 30; ++i) {
+        char offset[64];
+        std::snprintf(offset, sizeof offset, "[%g, 0, %g]", (i % 6 - 2.5) * 1.2, (i / 6 - 2) * 1.2);
+        children += std::string(", {\"type\": \"translate\", \"offset\": ") + offset + ", \"child\": " + kinds[i % 3] + "}";
+    }
+    const std::string scene = wrap("{\"type\": \"union\", \"children\": [" + children + "]}",
+                                   "  \"camera\": {\"eye\": [0, 4, 7], \"target\": [0, 0, 0]},\n");
     const LoadedScene sc = LoadedScene::fromString(scene, "extreme.json");
+    ASSERT_EQ(sc.primitiveCount(), 31u);
     RenderSettings s;
     sc.applySettings(s);
     s.width = 96;
@@ -377,7 +387,9 @@ TEST(SceneLoadFloat, ExtremesStillAcceptedRenderAlike) {
     for (Isa isa : {Isa::Scalar, Isa::SSE4, Isa::AVX2, Isa::AVX512}) {
         if (!cpuHasIsa(isa)) continue;
         std::vector<float> d(x.size()), id(x.size());
-        sampleField(sc, isa, x.data(), y.data(), z.data(), x.size(), d.data(), id.data(), nullptr, false);
-        for (std::size_t k = 0; k < d.size(); ++k) ASSERT_TRUE(std::isfinite(d[k])) << isaName(isa) << " at " << k;
+        for (bool pruned : {false, true}) {
+            sampleField(sc, isa, x.data(), y.data(), z.data(), x.size(), d.data(), id.data(), nullptr, pruned);
+            for (std::size_t k = 0; k < d.size(); ++k) ASSERT_TRUE(std::isfinite(d[k])) << isaName(isa) << " at " << k;
+        }
     }
 }
