@@ -1,4 +1,4 @@
-// Scene files against compiled scenes (issue 9), included by bench_main.cpp.
+// Scene files against compiled scenes, included by bench_main.cpp.
 //   scene_file/<file>/<isa>/<W>x<H>/threads:1   every stage; the compiled twin (if the
 //        file is one of scenes/{hero,grid,rings}.json) is timed in the same benchmark,
 //        alternating with the file: counters ns_per_px, compiled_ns_per_px, vs_compiled;

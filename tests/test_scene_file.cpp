@@ -1,4 +1,4 @@
-// Scene files (issue 9): the shipped files against the compiled built-in
+// Scene files: the shipped files against the compiled built-in
 // scenes, the tape against the tree walk on every ISA, the renderers against
 // each other, and the loader's errors.
 #include <gtest/gtest.h>
