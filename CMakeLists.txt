@@ -85,9 +85,9 @@ set_target_properties(sdfmarch PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0
 # and the kernels were not instrumented before either. The objects are not
 # rebuilt from the sanitizer build dir: build target sdfmarch_kernels in the
 # other build first (scripts/sanitizers.sh does).
-# Longest first (CPU seconds at -O3 here: tape_bounds 278, tape_* 111-129,
-# packet_* 17-28; together 65% of a Release build's 1080): builds start them
-# in this order, and the longest started last would leave a core idle.
+# Longest first (tape_bounds, then the tape units, then the packet units;
+# docs/testing.md has their compile times): builds start them in this order,
+# and the longest started last would leave a core idle.
 set(SDFMARCH_KERNEL_SOURCES
   src/tape/tape_bounds.cpp
   src/tape/tape_sse4.cpp src/tape/tape_avx2.cpp src/tape/tape_avx512.cpp

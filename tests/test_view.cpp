@@ -472,10 +472,10 @@ TEST_F(Viewer, SceneFileReloadsOnChangeAndKeepsTheLastGoodSceneOnError) {
     EXPECT_GT(diff, 0u) << "the edit did not show";
 }
 
-// The README's Viewer section names every key of the controls.
+// The viewer guide's Controls section names every key of the controls.
 TEST(ViewerState, ReadmeListsEveryKey) {
-    const std::string readme = slurp(std::string(SDFMARCH_SOURCE_DIR) + "/README.md");
-    const std::size_t at = readme.find("## Viewer");
+    const std::string readme = slurp(std::string(SDFMARCH_SOURCE_DIR) + "/docs/viewer.md");
+    const std::size_t at = readme.find("## Controls");
     ASSERT_NE(at, std::string::npos);
     const std::string section = readme.substr(at, readme.find("\n## ", at + 1) - at);
     for (const viewer::KeyBinding& k : viewer::keyBindings()) {
