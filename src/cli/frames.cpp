@@ -268,8 +268,8 @@ bool eightBitName(const std::string& path) {
 
 // ------------------------------------------------------------ the two jobs
 
-int runAnimation(dist::Cluster& c, const Setup& su, const TestFailure& hook, const std::string& isaLine) {
-    dist::installStopReport("frame");
+int runAnimation(mpi::Cluster& c, const Setup& su, const TestFailure& hook, const std::string& isaLine) {
+    mpi::installStopReport("frame");
     const int W = su.s.width, H = su.s.height;
     const bool withAov = !su.aov.empty();
     int rendered = 0, skipped = 0, threadsSeen = su.opt.threads;
@@ -280,10 +280,10 @@ int runAnimation(dist::Cluster& c, const Setup& su, const TestFailure& hook, con
         const int frame = su.range.first + item;
         if (hook.matches("die", c.rank(), frame)) ::raise(SIGKILL);
         const auto t0 = Clock::now();  // the frame's time: the resume check, the render and the write
-        dist::ItemResult r;
+        mpi::ItemResult r;
         const std::string path = su.outPat.format(frame), aovPath = withAov ? su.aovPat.format(frame) : "";
         if (imageComplete(path, W, H) && (!withAov || imageComplete(aovPath, W, H))) {
-            r.status = dist::ItemResult::Skipped;
+            r.status = mpi::ItemResult::Skipped;
             r.seconds = since(t0);
             return r;
         }
@@ -296,10 +296,10 @@ int runAnimation(dist::Cluster& c, const Setup& su, const TestFailure& hook, con
         r.seconds = since(t0);
         return r;
     };
-    auto done = [&](int item, int rank, dist::ItemResult& r) {
+    auto done = [&](int item, int rank, mpi::ItemResult& r) {
         const int frame = su.range.first + item;
         frameSeconds += r.seconds;
-        if (r.status == dist::ItemResult::Skipped) {
+        if (r.status == mpi::ItemResult::Skipped) {
             ++skipped;
             std::cout << "frame " << frame << " rank " << rank << " skipped: " << su.outPat.format(frame)
                       << " is complete" << std::endl;
@@ -316,7 +316,7 @@ int runAnimation(dist::Cluster& c, const Setup& su, const TestFailure& hook, con
         std::cout << "frames " << su.range.first << ":" << su.range.last << " of " << su.sceneName << " " << W << "x"
                   << H << " aa" << su.s.aa << " on " << ranksText(c.size(), su.opt.threads) << ", " << isaLine << " -> "
                   << su.out << std::endl;
-    const dist::RunOutcome o = dist::runDynamic(c, su.range.count(), work, done);
+    const mpi::RunOutcome o = mpi::runDynamic(c, su.range.count(), work, done);
     if (!o.ok) {
         if (c.root()) {
             std::cout.flush();
@@ -336,8 +336,8 @@ int runAnimation(dist::Cluster& c, const Setup& su, const TestFailure& hook, con
     return kExitOk;
 }
 
-int runBands(dist::Cluster& c, const Setup& su, const FrameArgs& fa, const TestFailure& hook, const std::string& isaLine) {
-    dist::installStopReport("band");
+int runBands(mpi::Cluster& c, const Setup& su, const FrameArgs& fa, const TestFailure& hook, const std::string& isaLine) {
+    mpi::installStopReport("band");
     const int W = su.s.width, H = su.s.height;
     const bool withAov = !su.aov.empty();
     const bool withRgb = withAov || !eightBitName(su.out);
@@ -355,7 +355,7 @@ int runBands(dist::Cluster& c, const Setup& su, const FrameArgs& fa, const TestF
 
     auto work = [&](int band, bool onRoot) {
         if (hook.matches("die", c.rank(), band)) ::raise(SIGKILL);
-        dist::ItemResult r;
+        mpi::ItemResult r;
         const int y0 = band * rows, y1 = std::min(H, y0 + rows);
         const Tile tile{0, y0, W, y1};
         const auto t0 = Clock::now();
@@ -371,7 +371,7 @@ int runBands(dist::Cluster& c, const Setup& su, const FrameArgs& fa, const TestF
         r.seconds = since(t0);
         return r;
     };
-    auto done = [&](int band, int, dist::ItemResult& r) {
+    auto done = [&](int band, int, mpi::ItemResult& r) {
         bandSeconds += r.seconds;
         total.add(r.stats);
         if (r.payload.empty()) return;
@@ -385,7 +385,7 @@ int runBands(dist::Cluster& c, const Setup& su, const FrameArgs& fa, const TestF
         std::cout << su.sceneName << " " << W << "x" << H << " aa" << su.s.aa << " in " << bands << " bands of "
                   << rows << " rows on " << ranksText(c.size(), su.opt.threads) << ", " << isaLine << " -> " << su.out
                   << std::endl;
-    dist::RunOutcome o = dist::runDynamic(c, bands, work, done);
+    mpi::RunOutcome o = mpi::runDynamic(c, bands, work, done);
     double writeSeconds = 0;
     if (o.ok && c.root()) {
         const auto t0 = Clock::now();
@@ -534,11 +534,11 @@ void FrameArgs::add(CLI::App* app) {
 bool FrameArgs::wanted() const {
     const bool ends = (yawEndOpt && yawEndOpt->count()) || (pitchEndOpt && pitchEndOpt->count()) ||
                       (radiusEndOpt && radiusEndOpt->count());
-    return animation() || ends || dist::launchedByMpi();  // the end options alone: runFrames says they need --frames
+    return animation() || ends || mpi::launchedByMpi();  // the end options alone: runFrames says they need --frames
 }
 
 int runFrames(const RenderArgs& args, const FrameArgs& fa, const std::string& out, const std::string& aov) {
-    dist::Cluster& c = dist::Cluster::get();
+    mpi::Cluster& c = mpi::Cluster::get();
     const TestFailure hook = testFailure();
     if (!c.mpi()) {
         // One process: errors go straight to main ("error: ...", exit 2).

@@ -19,7 +19,7 @@
 #include <mpi.h>
 #endif
 
-namespace sdfmarch::dist {
+namespace sdfmarch::mpi {
 
 namespace {
 
@@ -465,4 +465,4 @@ RunOutcome runDynamic(Cluster& c, int items, const WorkFn& work, const DoneFn& d
     return out;
 }
 
-}  // namespace sdfmarch::dist
+}  // namespace sdfmarch::mpi

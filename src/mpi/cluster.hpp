@@ -19,7 +19,7 @@
 
 #include "sdfmarch/types.hpp"
 
-namespace sdfmarch::dist {
+namespace sdfmarch::mpi {
 
 class Cluster {
 public:
@@ -90,4 +90,4 @@ RunOutcome runDynamic(Cluster& c, int items, const WorkFn& work, const DoneFn& d
 // removes its own temp file on those signals (see writeImage).
 void installStopReport(const std::string& itemWord);
 
-}  // namespace sdfmarch::dist
+}  // namespace sdfmarch::mpi

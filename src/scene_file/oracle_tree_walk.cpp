@@ -4,7 +4,7 @@
 #include "tape/tape_interpreter.hpp"
 
 SDFMARCH_KERNEL_BEGIN
-namespace tape {
+namespace oracle {
 namespace {
 
 using detail::NodeKind;
@@ -105,5 +105,5 @@ Dist<float> walk(const SceneProgram& g, int index, const Vec3<float>& p) {
 Dist<float> walkMap(const SceneProgram& prog, const Vec3<float>& p) { return walk(prog, prog.root, p); }
 float walkDist(const SceneProgram& prog, const Vec3<float>& p) { return walk(prog, prog.root, p).d; }
 
-}  // namespace tape
+}  // namespace oracle
 SDFMARCH_KERNEL_END

@@ -29,11 +29,13 @@
 #endif
 
 SDFMARCH_KERNEL_BEGIN
-namespace tape {
-
-// The tree walk (defined once, in the base unit).
+// The scalar oracle's tree walk (src/scene_file/oracle_tree_walk.cpp, defined once, in the base unit).
+namespace oracle {
 Dist<float> walkMap(const detail::SceneProgram& prog, const Vec3<float>& p);
 float walkDist(const detail::SceneProgram& prog, const Vec3<float>& p);
+}  // namespace oracle
+
+namespace tape {
 
 // acc (d, id) = comb(acc, (v, vid)).
 template <bool WithId, class T>
@@ -464,7 +466,7 @@ struct TapeScene {
     template <class T>
     SDFMARCH_INLINE Dist<T> map(const Vec3<T>& p) const {
         if constexpr (std::is_same<T, ScalarLane>::value) {
-            const Dist<float> r = tape::walkMap(*prog, Vec3<float>(p.x.v, p.y.v, p.z.v));
+            const Dist<float> r = oracle::walkMap(*prog, Vec3<float>(p.x.v, p.y.v, p.z.v));
             return {T(r.d), T(r.id)};
         } else {
             Dist<T> r;
@@ -483,7 +485,7 @@ struct TapeScene {
     template <class T>
     SDFMARCH_INLINE T dist(const Vec3<T>& p) const {
         if constexpr (std::is_same<T, ScalarLane>::value) {
-            return T(tape::walkDist(*prog, Vec3<float>(p.x.v, p.y.v, p.z.v)));
+            return T(oracle::walkDist(*prog, Vec3<float>(p.x.v, p.y.v, p.z.v)));
         } else {
             T d, unused;
 #if defined(SDFMARCH_ARCH)
