@@ -12,10 +12,8 @@ SDFMARCH_KERNEL_BEGIN
 // x^e for x >= 0 on a batch (lanes.hpp's powPositive): 2^(e log2 x), with
 // x = 2^k m, m in [sqrt(1/2), sqrt(2)), log2 m = f P(f) for f = m - 1 (P of
 // degree 8), and 2^y = 2^n 2^r for n = y rounded to an integer, 2^r of
-// degree 6 on [-1/2, 1/2] (both fitted for relative error: 2.6e-8, 1.9e-9). Against
-// std::pow (double reference, 3.2 million random x): x^(1/2.2) on [1e-3,
-// 1.2] at most 3.6e-7 apart, 6 rounding changes of an 8-bit level (xsimd's
-// exp(e log x): 3.0e-7, 7); x^32 on [0.5, 1] 1.7e-6, 0 (xsimd 1.3e-6, 3).
+// degree 6 on [-1/2, 1/2] (both fitted for relative error: 2.6e-8, 1.9e-9);
+// its accuracy against std::pow is in docs/renderer.md ("Conventions").
 // x = 0 or NaN gives 0, x below FLT_MIN is taken as FLT_MIN, and 2^y is kept
 // in [2^-126, 2^127] (those results round to the same 8-bit levels).
 template <class Arch>

@@ -18,9 +18,8 @@ struct PacketStream {
 
     // Packets marched side by side: a march step is a chain of dependent
     // operations (t += d), so one packet alone leaves the core waiting on
-    // latencies; P independent packets in flight let it overlap them.
-    // Measured A/B (hero, every stage): 4 beats 3 by 2-3% on avx512 and ~1% on
-    // avx2 and sse4; 2 is 7% slower, 5 and 6 no better.
+    // latencies; P independent packets in flight let it overlap them. 4 was
+    // the fastest of 2 to 6 in A/B runs (docs/renderer.md 4.5).
     static constexpr int P = 4;
 
     // Runs f(integral_constant<int, p>) for p = 0..P-1 as straight-line code,
@@ -46,13 +45,9 @@ struct PacketStream {
     // of pixels, the hits of a block), whose points lie close together: the
     // bounds of the skipped parts, the shadow exit and the pruned tapes are
     // taken over the packet's points, and a tight packet has tight bounds.
-    // Measured (2026-12-18, one thread, frames after the first): packet
-    // refills against lane refills took hero -8% to -13% on every ISA
-    // (1280x720 two threads 19.6 -> 17.7 ms), rings -4% to -10%, grid -2%
-    // to -11%, field.json on pruned tapes -42% avx512, -54% avx2, -67% sse4,
-    // though fewer lanes are busy (hero primary march, avx512 640x360: 0.983
-    // -> 0.939). A lane count threshold between the two (refill once 4, 8 or
-    // 12 of 16 lanes are free) was slower than either. Finished lanes
+    // Whole-packet refills are faster though fewer lanes are busy, and a
+    // threshold between the two (refill once some lanes are free) was slower
+    // than either (docs/renderer.md 4.5 has the figures). Finished lanes
     // keep their state (steps only change active lanes), so they are retired
     // just before they are refilled, and the rest at the end: retiring inside
     // the refill's branch costs nothing on the steps where no lane finished

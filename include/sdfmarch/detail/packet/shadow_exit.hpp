@@ -49,15 +49,10 @@ using detail::FrameContext;
 struct ShadowExitTable {
     static constexpr int kMaxPieces = 64;
     // A cell is shadowExitCell / 2 to shadowExitCell pixels wide at its
-    // distance, its parent 4 cells. Measured with the default 64 (hero
-    // 1280x720, avx512, 2 threads; frame ms / shadow samples a pixel): cells
-    // of 4-8 px 74 ms / 3.95, 8-16 px 49 / 4.04, 16-32 px 34 / 4.20, 32-64 px
-    // 31.0 / 4.52, 64-128 px 31.0 / 5.10; the exit off 38.4 / 31.68. Small
-    // cells prove more but cost more interval evaluations than they save, on
-    // the hero; on scenes/field.json (2026-12-18, 640x360 avx512 one thread,
-    // pruned tapes) 64 px 156.5 ms, 32 px 130.4 ms, 16 px 118.5 ms, 8 px
-    // 2,284 ms (the kept cells overflow the table), at 1280x720 64 px 412 ms,
-    // 32 px 358 ms, 16 px 2,728 ms.
+    // distance, its parent 4 cells. Small cells prove more but cost more
+    // interval evaluations than they save on the hero, and below a point the
+    // kept cells overflow the table; the widths' figures per scene are in
+    // docs/bounds.md ("The exit's cell width per scene").
     static constexpr int kParentShift = 2;
     int base = 0, top = 0, pieces = 0;          // piece i: t's exponent bits == base + i (clamped to [base, top])
     const float* entries = nullptr;             // [row + piece]
@@ -109,7 +104,7 @@ inline Vec3<Interval> cellBox(const Cell& c) {
 // renders, and across frames of the same field and settings (Key): a cell's
 // row is a function of the cell, the field and the light alone, so a cell seen
 // by several tiles, or again in the next frame, is evaluated once (steady
-// frames: hero 1280x720 -3 to -4%, docs/bounds.md). Lives in threadScratch slot 1:
+// frames are faster: docs/bounds.md). Lives in threadScratch slot 1:
 // header, open-addressing slots (-1: empty), cells, parents' shared counts,
 // rows (row 0: all -inf, for hits that get no exit).
 struct FrameCells {
