@@ -44,6 +44,10 @@ function(sdfmarch_add_packet_scene target)
     message(FATAL_ERROR "sdfmarch_add_packet_scene(${target} HEADER <file> TYPE <type>): both are required")
   endif()
   get_filename_component(header "${ARG_HEADER}" ABSOLUTE BASE_DIR "${CMAKE_CURRENT_SOURCE_DIR}")
+  if(NOT EXISTS "${header}" OR IS_DIRECTORY "${header}")
+    message(FATAL_ERROR "sdfmarch_add_packet_scene(${target} HEADER ${ARG_HEADER} ...): no such file: ${header} "
+                        "(a relative HEADER is taken from ${CMAKE_CURRENT_SOURCE_DIR})")
+  endif()
   string(MAKE_C_IDENTIFIER "${ARG_TYPE}" id)
   # Portable copies of xsimd's plain inline functions, ahead of the per-ISA units
   # (see xsimd_baseline.cpp); once per target.

@@ -71,6 +71,18 @@ env -u LD_LIBRARY_PATH "$WORK/build/embed" | tee embed.txt || fail "embed failed
 grep -q "primary steps per pixel" embed.txt || fail "embed printed no statistic"
 [ -s embed.png ] || fail "embed did not write embed.png"
 
+echo "== a HEADER that does not exist stops the configure, naming it"
+margs=(-S "$SRC/tests/consumer/mistakes" -B "$WORK/mistake_no_header" -DCMAKE_PREFIX_PATH="$PREFIX" -DMISTAKE=no_header)
+[ -n "$CXX_COMPILER" ] && margs+=(-DCMAKE_CXX_COMPILER="$CXX_COMPILER")
+if "$CMAKE" "${margs[@]}" >"$WORK/mistake_no_header.configure.log" 2>&1; then
+    fail "mistake no_header configured: its build would stop later with 'No rule to make target'"
+fi
+# (CMake wraps a message's lines: read it as one line.)
+no_header_text=$(tr -s ' \n' '  ' <"$WORK/mistake_no_header.configure.log")
+grep -q "HEADER no_such_scene.hpp .*no such file: [^ ]*/no_such_scene.hpp" <<<"$no_header_text" ||
+    { cat "$WORK/mistake_no_header.configure.log"; fail "no_header failed without naming the missing header"; }
+echo "   no_header: $(grep -o "no such file: [^ ]*" <<<"$no_header_text" | head -1)"
+
 echo "== a packet scene's two declarations, each without the other, stop the build"
 for mistake in no_declaration no_cmake; do
     margs=(-S "$SRC/tests/consumer/mistakes" -B "$WORK/mistake_$mistake" -DCMAKE_BUILD_TYPE=Release
