@@ -66,6 +66,8 @@ target_include_directories(sdfmarch PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_compile_options(sdfmarch PRIVATE ${SDFMARCH_WARNINGS})
 target_link_libraries(sdfmarch PRIVATE TBB::tbb nlohmann_json::nlohmann_json)
 set_target_properties(sdfmarch PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0)
+# Exported: a consumer's compiler gets C++17 even where it defaults to C++14 (clang 14).
+target_compile_features(sdfmarch PUBLIC cxx_std_17)
 
 # The library's kernel units: the packet kernels of the built-in scenes and of
 # scene files once per ISA, and the tape run on intervals (tape_bounds.cpp: one

@@ -10,10 +10,3 @@ add_executable(consumer main.cpp)
 target_link_libraries(consumer PRIVATE sdfmarch::sdfmarch sdfmarch::image)
 # The scene's packet kernels, one translation unit per ISA.
 sdfmarch_add_packet_scene(consumer HEADER my_scene.hpp TYPE consumer::TwoSpheres)
-
-# The README's embedding example, compiled from the file the README shows.
-set(SDFMARCH_EMBED_EXAMPLE "" CACHE FILEPATH "path of examples/embed.cpp")
-if(SDFMARCH_EMBED_EXAMPLE)
-  add_executable(embed "${SDFMARCH_EMBED_EXAMPLE}")
-  target_link_libraries(embed PRIVATE sdfmarch::sdfmarch sdfmarch::image)
-endif()

@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # Installs an already-built sdfmarch tree into a scratch prefix, checks that the
-# install is complete, builds tests/consumer (and examples/embed.cpp) against it
-# with find_package, and runs both. Used by the ctest test in tests/consumer.cmake.
+# install is complete, builds tests/consumer against it with find_package, runs
+# it, and checks that a packet scene's mistakes stop the configure or the build.
+# Used by the ctest test in tests/consumer.cmake (examples/ is built by the
+# README's own commands: tests/readme.cmake).
 #
 #   run.sh <build dir> <source dir> <work dir> <libdir> [cmake] [c++ compiler] [isa leak checker]
 set -euo pipefail
@@ -52,8 +54,7 @@ env -u LD_LIBRARY_PATH "$PREFIX/bin/sdfmarch" render --width 32 --height 18 --ou
     fail "installed CLI could not write a PNG (the image library not found next to libsdfmarch?)"
 
 echo "== configure and build the consumer against the install"
-args=(-S "$SRC/tests/consumer" -B "$WORK/build" -DCMAKE_BUILD_TYPE=Release -DCMAKE_PREFIX_PATH="$PREFIX"
-      -DSDFMARCH_EMBED_EXAMPLE="$SRC/examples/embed.cpp")
+args=(-S "$SRC/tests/consumer" -B "$WORK/build" -DCMAKE_BUILD_TYPE=Release -DCMAKE_PREFIX_PATH="$PREFIX")
 [ -n "$CXX_COMPILER" ] && args+=(-DCMAKE_CXX_COMPILER="$CXX_COMPILER")
 "$CMAKE" "${args[@]}" >"$WORK/configure.log" || { cat "$WORK/configure.log"; fail "configure failed"; }
 grep -q "sdfmarch_DIR:PATH=$PREFIX/" "$WORK/build/CMakeCache.txt" || fail "find_package did not find the scratch install"
@@ -64,12 +65,6 @@ echo "== run the consumer"
 cd "$WORK/out"
 env -u LD_LIBRARY_PATH "$WORK/build/consumer" "$WORK/out" || fail "consumer failed"
 for f in consumer_scalar.png consumer_packet.png hero.png; do [ -s "$f" ] || fail "consumer did not write $f"; done
-
-echo "== run examples/embed.cpp"
-rm -f embed.png
-env -u LD_LIBRARY_PATH "$WORK/build/embed" | tee embed.txt || fail "embed failed"
-grep -q "primary steps per pixel" embed.txt || fail "embed printed no statistic"
-[ -s embed.png ] || fail "embed did not write embed.png"
 
 echo "== a HEADER that does not exist stops the configure, naming it"
 margs=(-S "$SRC/tests/consumer/mistakes" -B "$WORK/mistake_no_header" -DCMAKE_PREFIX_PATH="$PREFIX" -DMISTAKE=no_header)
