@@ -13,6 +13,12 @@ option(SDFMARCH_BUILD_BENCH "Build the benchmarks" ON)
 option(SDFMARCH_BUILD_PYTHON "Build the Python module (when pybind11 and NumPy are found)" ON)
 
 include(GNUInstallDirs)
+# The shared libraries' SOVERSION. The plain structs that cross them
+# (RenderSettings, RenderOptions, RenderTarget, RenderStats, Camera, ...) are
+# part of the ABI: a change to their layout needs a bump here, and
+# test_abi_layout checks it against the layout recorded for this SONAME in
+# tests/abi/ (docs/embedding.md, "ABI").
+set(SDFMARCH_SOVERSION 0)
 set(SDFMARCH_XSIMD_BASELINE_SOURCE ${CMAKE_CURRENT_SOURCE_DIR}/src/core/xsimd_baseline.cpp)
 include(cmake/sdfmarchPacketScene.cmake)
 
@@ -65,7 +71,7 @@ target_include_directories(sdfmarch PUBLIC
 target_include_directories(sdfmarch PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_compile_options(sdfmarch PRIVATE ${SDFMARCH_WARNINGS})
 target_link_libraries(sdfmarch PRIVATE TBB::tbb nlohmann_json::nlohmann_json)
-set_target_properties(sdfmarch PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0)
+set_target_properties(sdfmarch PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${SDFMARCH_SOVERSION})
 # Exported: a consumer's compiler gets C++17 even where it defaults to C++14 (clang 14).
 target_compile_features(sdfmarch PUBLIC cxx_std_17)
 
@@ -148,7 +154,7 @@ target_sources(sdfmarch PRIVATE $<TARGET_OBJECTS:sdfmarch_kernels>)
 # OpenImageIO pulls in some 260 shared libraries (0.3 s at every start).
 add_library(sdfmarch_image SHARED src/image/image_io.cpp)
 add_library(sdfmarch::image ALIAS sdfmarch_image)
-set_target_properties(sdfmarch_image PROPERTIES EXPORT_NAME image VERSION ${PROJECT_VERSION} SOVERSION 0)
+set_target_properties(sdfmarch_image PROPERTIES EXPORT_NAME image VERSION ${PROJECT_VERSION} SOVERSION ${SDFMARCH_SOVERSION})
 target_compile_options(sdfmarch_image PRIVATE ${SDFMARCH_WARNINGS})
 target_link_libraries(sdfmarch_image PUBLIC sdfmarch PRIVATE PkgConfig::OIIO)
 
@@ -159,6 +165,7 @@ add_executable(sdfmarch_cli src/cli/main.cpp src/cli/commands.cpp src/cli/option
 set_target_properties(sdfmarch_cli PROPERTIES OUTPUT_NAME sdfmarch)
 target_compile_options(sdfmarch_cli PRIVATE ${SDFMARCH_WARNINGS})
 target_link_libraries(sdfmarch_cli PRIVATE sdfmarch CLI11::CLI11 ${CMAKE_DL_LIBS})
+target_compile_definitions(sdfmarch_cli PRIVATE SDFMARCH_IMAGE_SONAME="$<TARGET_SONAME_FILE_NAME:sdfmarch_image>")
 add_dependencies(sdfmarch_cli sdfmarch_image)
 
 # MPI is optional: without it `render --frames` runs on one process.

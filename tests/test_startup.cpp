@@ -49,7 +49,7 @@ TEST(Startup, WritingAFileLoadsTheImageLibrary) {
     const std::string out = std::string(SDFMARCH_TEST_TMPDIR) + "/startup_" + std::to_string(::getpid()) + ".png";
     const Loaded r = loaderLog("render --width 16 --height 9 --threads 1 --out '" + out + "'");
     EXPECT_EQ(r.code, 0);
-    EXPECT_TRUE(loads(r.log, "libsdfmarch_image.so.0"));
+    EXPECT_TRUE(loads(r.log, SDFMARCH_IMAGE_SONAME));
     EXPECT_TRUE(loads(r.log, "libOpenImageIO"));
     EXPECT_TRUE(fs::exists(out));
     fs::remove(out);

@@ -16,7 +16,7 @@ namespace sdfmarch {
 
 namespace {
 
-constexpr const char* kLibrary = "libsdfmarch_image.so.0";
+constexpr const char* kLibrary = SDFMARCH_IMAGE_SONAME;  // libsdfmarch_image.so.<SOVERSION> (CMakeLists.txt)
 
 const detail::ImageApi& api() {
     static const detail::ImageApi* table = nullptr;

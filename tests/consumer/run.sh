@@ -20,11 +20,14 @@ echo "== cmake --install $BUILD --prefix $PREFIX"
 "$CMAKE" --install "$BUILD" --prefix "$PREFIX" >"$WORK/install.log" || { cat "$WORK/install.log"; fail "install failed"; }
 
 echo "== checking the install is complete"
+soname=$(readelf -d "$PREFIX/$LIBDIR/libsdfmarch.so" 2>/dev/null | sed -n 's/.*(SONAME).*\[\(.*\)\]/\1/p')
+[ -n "$soname" ] || fail "$LIBDIR/libsdfmarch.so is missing or has no SONAME"
+image_soname=${soname/libsdfmarch/libsdfmarch_image}
 missing=()
 for h in "$SRC"/include/sdfmarch/*.hpp; do
     [ -f "$PREFIX/include/sdfmarch/$(basename "$h")" ] || missing+=("include/sdfmarch/$(basename "$h")")
 done
-for f in "$LIBDIR/libsdfmarch.so" "$LIBDIR/libsdfmarch.so.0" "$LIBDIR/libsdfmarch_image.so" "$LIBDIR/libsdfmarch_image.so.0" \
+for f in "$LIBDIR/libsdfmarch.so" "$LIBDIR/$soname" "$LIBDIR/libsdfmarch_image.so" "$LIBDIR/$image_soname" \
          "$LIBDIR/cmake/sdfmarch/sdfmarchConfig.cmake" "$LIBDIR/cmake/sdfmarch/sdfmarchConfigVersion.cmake" \
          "$LIBDIR/cmake/sdfmarch/sdfmarchTargets.cmake" "$LIBDIR/cmake/sdfmarch/sdfmarchPacketScene.cmake" \
          "bin/sdfmarch"; do
@@ -43,13 +46,13 @@ ldd_out=$(env -u LD_LIBRARY_PATH ldd "$PREFIX/bin/sdfmarch")
 if readelf -d "$PREFIX/bin/sdfmarch" | grep -q 'NEEDED.*libsdfmarch\.so'; then
     resolved=$(awk '/libsdfmarch\.so/ {print $3}' <<<"$ldd_out")
     echo "   libsdfmarch -> $resolved"
-    [ "$(readlink -f "$resolved")" = "$(readlink -f "$PREFIX/$LIBDIR/libsdfmarch.so.0")" ] ||
-        fail "bin/sdfmarch loads $resolved, not the installed $PREFIX/$LIBDIR/libsdfmarch.so.0"
+    [ "$(readlink -f "$resolved")" = "$(readlink -f "$PREFIX/$LIBDIR/$soname")" ] ||
+        fail "bin/sdfmarch loads $resolved, not the installed $PREFIX/$LIBDIR/$soname"
 else
     echo "   note: bin/sdfmarch does not link libsdfmarch"
 fi
 env -u LD_LIBRARY_PATH "$PREFIX/bin/sdfmarch" --help >"$WORK/cli-help.txt" || fail "installed CLI --help failed"
-# It opens lib/libsdfmarch_image.so.0 on first use (dlopen through its RUNPATH).
+# It opens lib/libsdfmarch_image.so.<SOVERSION> on first use (dlopen through its RUNPATH).
 env -u LD_LIBRARY_PATH "$PREFIX/bin/sdfmarch" render --width 32 --height 18 --out "$WORK/out/cli.png" >/dev/null ||
     fail "installed CLI could not write a PNG (the image library not found next to libsdfmarch?)"
 
