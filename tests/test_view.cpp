@@ -419,7 +419,7 @@ TEST_F(Viewer, HelpListsTheControls) {
     EXPECT_NE(r.out.find("--shadow-k"), std::string::npos);  // the render settings apply
 }
 
-// Scene files (issue 9): the viewer shows one, its screenshot's command line
+// Scene files: the viewer shows one, its screenshot's command line
 // renders it, and an edit on disk is picked up while a broken edit keeps the
 // last good frame and reports the error.
 namespace {
