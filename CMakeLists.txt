@@ -13,6 +13,12 @@ option(SDFMARCH_BUILD_BENCH "Build the benchmarks" ON)
 option(SDFMARCH_BUILD_PYTHON "Build the Python module (when pybind11 and NumPy are found)" ON)
 
 include(GNUInstallDirs)
+# The shared libraries' SOVERSION. The plain structs that cross them
+# (RenderSettings, RenderOptions, RenderTarget, RenderStats, Camera, ...) are
+# part of the ABI: a change to their layout needs a bump here, and
+# test_abi_layout checks it against the layout recorded for this SONAME in
+# tests/abi/ (docs/embedding.md, "ABI").
+set(SDFMARCH_SOVERSION 0)
 set(SDFMARCH_XSIMD_BASELINE_SOURCE ${CMAKE_CURRENT_SOURCE_DIR}/src/core/xsimd_baseline.cpp)
 include(cmake/sdfmarchPacketScene.cmake)
 
@@ -65,7 +71,9 @@ target_include_directories(sdfmarch PUBLIC
 target_include_directories(sdfmarch PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_compile_options(sdfmarch PRIVATE ${SDFMARCH_WARNINGS})
 target_link_libraries(sdfmarch PRIVATE TBB::tbb nlohmann_json::nlohmann_json)
-set_target_properties(sdfmarch PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0)
+set_target_properties(sdfmarch PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${SDFMARCH_SOVERSION})
+# Exported: a consumer's compiler gets C++17 even where it defaults to C++14 (clang 14).
+target_compile_features(sdfmarch PUBLIC cxx_std_17)
 
 # The library's kernel units: the packet kernels of the built-in scenes and of
 # scene files once per ISA, and the tape run on intervals (tape_bounds.cpp: one
@@ -85,9 +93,9 @@ set_target_properties(sdfmarch PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0
 # and the kernels were not instrumented before either. The objects are not
 # rebuilt from the sanitizer build dir: build target sdfmarch_kernels in the
 # other build first (scripts/sanitizers.sh does).
-# Longest first (CPU seconds at -O3 here: tape_bounds 278, tape_* 111-129,
-# packet_* 17-28; together 65% of a Release build's 1080): builds start them
-# in this order, and the longest started last would leave a core idle.
+# Longest first (tape_bounds, then the tape units, then the packet units;
+# docs/testing.md has their compile times): builds start them in this order,
+# and the longest started last would leave a core idle.
 set(SDFMARCH_KERNEL_SOURCES
   src/tape/tape_bounds.cpp
   src/tape/tape_sse4.cpp src/tape/tape_avx2.cpp src/tape/tape_avx512.cpp
@@ -146,7 +154,7 @@ target_sources(sdfmarch PRIVATE $<TARGET_OBJECTS:sdfmarch_kernels>)
 # OpenImageIO pulls in some 260 shared libraries (0.3 s at every start).
 add_library(sdfmarch_image SHARED src/image/image_io.cpp)
 add_library(sdfmarch::image ALIAS sdfmarch_image)
-set_target_properties(sdfmarch_image PROPERTIES EXPORT_NAME image VERSION ${PROJECT_VERSION} SOVERSION 0)
+set_target_properties(sdfmarch_image PROPERTIES EXPORT_NAME image VERSION ${PROJECT_VERSION} SOVERSION ${SDFMARCH_SOVERSION})
 target_compile_options(sdfmarch_image PRIVATE ${SDFMARCH_WARNINGS})
 target_link_libraries(sdfmarch_image PUBLIC sdfmarch PRIVATE PkgConfig::OIIO)
 
@@ -157,6 +165,7 @@ add_executable(sdfmarch_cli src/cli/main.cpp src/cli/commands.cpp src/cli/option
 set_target_properties(sdfmarch_cli PROPERTIES OUTPUT_NAME sdfmarch)
 target_compile_options(sdfmarch_cli PRIVATE ${SDFMARCH_WARNINGS})
 target_link_libraries(sdfmarch_cli PRIVATE sdfmarch CLI11::CLI11 ${CMAKE_DL_LIBS})
+target_compile_definitions(sdfmarch_cli PRIVATE SDFMARCH_IMAGE_SONAME="$<TARGET_SONAME_FILE_NAME:sdfmarch_image>")
 add_dependencies(sdfmarch_cli sdfmarch_image)
 
 # MPI is optional: without it `render --frames` runs on one process.

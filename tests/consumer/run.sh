@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # Installs an already-built sdfmarch tree into a scratch prefix, checks that the
-# install is complete, builds tests/consumer (and examples/embed.cpp) against it
-# with find_package, and runs both. Used by the ctest test in tests/consumer.cmake.
+# install is complete, builds tests/consumer against it with find_package, runs
+# it, and checks that a packet scene's mistakes stop the configure or the build.
+# Used by the ctest test in tests/consumer.cmake (examples/ is built by the
+# README's own commands: tests/readme.cmake).
 #
 #   run.sh <build dir> <source dir> <work dir> <libdir> [cmake] [c++ compiler] [isa leak checker]
 set -euo pipefail
@@ -18,11 +20,14 @@ echo "== cmake --install $BUILD --prefix $PREFIX"
 "$CMAKE" --install "$BUILD" --prefix "$PREFIX" >"$WORK/install.log" || { cat "$WORK/install.log"; fail "install failed"; }
 
 echo "== checking the install is complete"
+soname=$(readelf -d "$PREFIX/$LIBDIR/libsdfmarch.so" 2>/dev/null | sed -n 's/.*(SONAME).*\[\(.*\)\]/\1/p')
+[ -n "$soname" ] || fail "$LIBDIR/libsdfmarch.so is missing or has no SONAME"
+image_soname=${soname/libsdfmarch/libsdfmarch_image}
 missing=()
 for h in "$SRC"/include/sdfmarch/*.hpp; do
     [ -f "$PREFIX/include/sdfmarch/$(basename "$h")" ] || missing+=("include/sdfmarch/$(basename "$h")")
 done
-for f in "$LIBDIR/libsdfmarch.so" "$LIBDIR/libsdfmarch.so.0" "$LIBDIR/libsdfmarch_image.so" "$LIBDIR/libsdfmarch_image.so.0" \
+for f in "$LIBDIR/libsdfmarch.so" "$LIBDIR/$soname" "$LIBDIR/libsdfmarch_image.so" "$LIBDIR/$image_soname" \
          "$LIBDIR/cmake/sdfmarch/sdfmarchConfig.cmake" "$LIBDIR/cmake/sdfmarch/sdfmarchConfigVersion.cmake" \
          "$LIBDIR/cmake/sdfmarch/sdfmarchTargets.cmake" "$LIBDIR/cmake/sdfmarch/sdfmarchPacketScene.cmake" \
          "bin/sdfmarch"; do
@@ -41,19 +46,18 @@ ldd_out=$(env -u LD_LIBRARY_PATH ldd "$PREFIX/bin/sdfmarch")
 if readelf -d "$PREFIX/bin/sdfmarch" | grep -q 'NEEDED.*libsdfmarch\.so'; then
     resolved=$(awk '/libsdfmarch\.so/ {print $3}' <<<"$ldd_out")
     echo "   libsdfmarch -> $resolved"
-    [ "$(readlink -f "$resolved")" = "$(readlink -f "$PREFIX/$LIBDIR/libsdfmarch.so.0")" ] ||
-        fail "bin/sdfmarch loads $resolved, not the installed $PREFIX/$LIBDIR/libsdfmarch.so.0"
+    [ "$(readlink -f "$resolved")" = "$(readlink -f "$PREFIX/$LIBDIR/$soname")" ] ||
+        fail "bin/sdfmarch loads $resolved, not the installed $PREFIX/$LIBDIR/$soname"
 else
     echo "   note: bin/sdfmarch does not link libsdfmarch"
 fi
 env -u LD_LIBRARY_PATH "$PREFIX/bin/sdfmarch" --help >"$WORK/cli-help.txt" || fail "installed CLI --help failed"
-# It opens lib/libsdfmarch_image.so.0 on first use (dlopen through its RUNPATH).
+# It opens lib/libsdfmarch_image.so.<SOVERSION> on first use (dlopen through its RUNPATH).
 env -u LD_LIBRARY_PATH "$PREFIX/bin/sdfmarch" render --width 32 --height 18 --out "$WORK/out/cli.png" >/dev/null ||
     fail "installed CLI could not write a PNG (the image library not found next to libsdfmarch?)"
 
 echo "== configure and build the consumer against the install"
-args=(-S "$SRC/tests/consumer" -B "$WORK/build" -DCMAKE_BUILD_TYPE=Release -DCMAKE_PREFIX_PATH="$PREFIX"
-      -DSDFMARCH_EMBED_EXAMPLE="$SRC/examples/embed.cpp")
+args=(-S "$SRC/tests/consumer" -B "$WORK/build" -DCMAKE_BUILD_TYPE=Release -DCMAKE_PREFIX_PATH="$PREFIX")
 [ -n "$CXX_COMPILER" ] && args+=(-DCMAKE_CXX_COMPILER="$CXX_COMPILER")
 "$CMAKE" "${args[@]}" >"$WORK/configure.log" || { cat "$WORK/configure.log"; fail "configure failed"; }
 grep -q "sdfmarch_DIR:PATH=$PREFIX/" "$WORK/build/CMakeCache.txt" || fail "find_package did not find the scratch install"
@@ -65,11 +69,17 @@ cd "$WORK/out"
 env -u LD_LIBRARY_PATH "$WORK/build/consumer" "$WORK/out" || fail "consumer failed"
 for f in consumer_scalar.png consumer_packet.png hero.png; do [ -s "$f" ] || fail "consumer did not write $f"; done
 
-echo "== run examples/embed.cpp"
-rm -f embed.png
-env -u LD_LIBRARY_PATH "$WORK/build/embed" | tee embed.txt || fail "embed failed"
-grep -q "primary steps per pixel" embed.txt || fail "embed printed no statistic"
-[ -s embed.png ] || fail "embed did not write embed.png"
+echo "== a HEADER that does not exist stops the configure, naming it"
+margs=(-S "$SRC/tests/consumer/mistakes" -B "$WORK/mistake_no_header" -DCMAKE_PREFIX_PATH="$PREFIX" -DMISTAKE=no_header)
+[ -n "$CXX_COMPILER" ] && margs+=(-DCMAKE_CXX_COMPILER="$CXX_COMPILER")
+if "$CMAKE" "${margs[@]}" >"$WORK/mistake_no_header.configure.log" 2>&1; then
+    fail "mistake no_header configured: its build would stop later with 'No rule to make target'"
+fi
+# (CMake wraps a message's lines: read it as one line.)
+no_header_text=$(tr -s ' \n' '  ' <"$WORK/mistake_no_header.configure.log")
+grep -q "HEADER no_such_scene.hpp .*no such file: [^ ]*/no_such_scene.hpp" <<<"$no_header_text" ||
+    { cat "$WORK/mistake_no_header.configure.log"; fail "no_header failed without naming the missing header"; }
+echo "   no_header: $(grep -o "no such file: [^ ]*" <<<"$no_header_text" | head -1)"
 
 echo "== a packet scene's two declarations, each without the other, stop the build"
 for mistake in no_declaration no_cmake; do
