@@ -24,7 +24,7 @@ source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
 WHICH="${1:-all}"
 # The GoogleTest executables run under ASan + UBSan (see below).
 # (Longest first: two at a time, they then end close together.)
-ASAN_TESTS="${ASAN_TESTS:-test_cli test_failsafe test_scene_file test_pruned_tapes test_frames test_validation test_sdf_vocab test_image_io test_setting_names test_memory test_settings test_camera test_sdf test_lanes test_scenes test_public_api}"
+ASAN_TESTS="${ASAN_TESTS:-test_cli test_failsafe test_scene_file test_scene_load test_pruned_tapes test_frames test_validation test_sdf_vocab test_image_io test_setting_names test_memory test_settings test_camera test_sdf test_lanes test_scenes test_public_api}"
 JOBS="$(nproc 2>/dev/null || echo 2)"
 LAUNCHER=()
 command -v ccache >/dev/null && LAUNCHER=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
