@@ -1,9 +1,11 @@
 #pragma once
 // Plain data shared by every backend and by callers. Nothing here has inline
 // code that depends on the instruction set.
+#include <atomic>
 #include <cstddef>
 #include <cstdint>
 #include <functional>
+#include <stdexcept>
 #include <string>
 
 namespace sdfmarch {
@@ -115,6 +117,19 @@ struct RenderOptions {
     PacketMode packets = PacketMode::Stream;
     // Called after each tile with (tiles done, tiles total); may be called from worker threads.
     std::function<void(int, int)> progress;
+    // Stops a render between tiles. When *cancel is true (set it from any
+    // thread, or from progress), no further tile starts; once the tiles in
+    // flight finish, render() and renderTile() throw RenderCancelled and the
+    // target holds only the tiles that were done. nullptr (the default), or a
+    // flag that stays false: the render runs to the end, byte for byte as
+    // without it. The flag must outlive the call. (Kept last: RenderOptions
+    // crosses the shared library, so fields are only ever added at the end.)
+    const std::atomic<bool>* cancel = nullptr;
+};
+
+// Thrown by a render whose RenderOptions::cancel was set (see there).
+struct RenderCancelled : std::runtime_error {
+    RenderCancelled() : std::runtime_error("render cancelled") {}
 };
 
 const char* isaName(Isa isa);

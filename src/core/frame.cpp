@@ -133,7 +133,12 @@ RenderStats runFrame(const FrameContext& ctx, const RenderOptions& opt, Isa isa,
     const int total = nx * ny;
     std::vector<RenderStats> perTile(static_cast<std::size_t>(total));
     std::atomic<int> done{0};
+    std::atomic<bool> cancelled{false};
     auto runOne = [&](int k) {
+        if (opt.cancel && opt.cancel->load(std::memory_order_acquire)) {  // between tiles only
+            cancelled.store(true, std::memory_order_relaxed);
+            return;
+        }
         Tile t{region.x0 + (k % nx) * ts, region.y0 + (k / nx) * ts, 0, 0};
         t.x1 = std::min(t.x0 + ts, region.x1);
         t.y1 = std::min(t.y0 + ts, region.y1);
@@ -148,7 +153,7 @@ RenderStats runFrame(const FrameContext& ctx, const RenderOptions& opt, Isa isa,
     };
     int threads = 1;
     if (opt.threads == 1 || total == 1) {
-        for (int k = 0; k < total; ++k) runOne(k);
+        for (int k = 0; k < total && !cancelled.load(std::memory_order_relaxed); ++k) runOne(k);
     } else if (opt.threads == 0) {
         threads = tbb::this_task_arena::max_concurrency();
         runAll();
@@ -157,6 +162,7 @@ RenderStats runFrame(const FrameContext& ctx, const RenderOptions& opt, Isa isa,
         tbb::task_arena arena(opt.threads);
         arena.execute(runAll);
     }
+    if (cancelled.load()) throw RenderCancelled();
     RenderStats st;
     for (const RenderStats& t : perTile) st.add(t);
     st.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
