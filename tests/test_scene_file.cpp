@@ -517,3 +517,17 @@ TEST(SceneFileCli, RenderCheckAndErrors) {
 }
 
 }  // namespace
+
+// A moved-from LoadedScene holds no program: camera() says so instead of
+// dereferencing nothing.
+TEST(SceneFile, AMovedFromSceneThrowsFromCamera) {
+    LoadedScene a = LoadedScene::fromString(R"({"sdfmarch": 1, "scene": {"type": "sphere", "radius": 1}})");
+    const LoadedScene b = std::move(a);
+    EXPECT_NO_THROW(b.camera());
+    try {
+        (void)a.camera();  // the case under test
+        ADD_FAILURE() << "no exception";
+    } catch (const std::logic_error& e) {
+        EXPECT_NE(std::string(e.what()).find("moved from"), std::string::npos) << e.what();
+    }
+}

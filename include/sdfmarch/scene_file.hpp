@@ -51,7 +51,7 @@ public:
     const std::string& name() const;        // the file's "name" (else the file name without .json)
     const std::string& source() const;      // the file name given to fromFile / fromString
     bool hasCamera() const;                 // the file has a "camera"
-    Camera camera() const;                  // the file's camera, or a default orbit (Camera::heroDefault())
+    Camera camera() const;                  // the file's camera, or a default orbit (Camera::heroDefault()); std::logic_error on a moved-from scene
     // The file's settings ("settings" and "light"), applied over `s` in a fixed
     // order (stages before shadows). Values were checked when the file loaded.
     void applySettings(RenderSettings& s) const;

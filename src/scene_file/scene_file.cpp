@@ -71,7 +71,10 @@ LoadedScene LoadedScene::fromFile(const std::string& path) {
 const std::string& LoadedScene::name() const { return p_->name; }
 const std::string& LoadedScene::source() const { return p_->source; }
 bool LoadedScene::hasCamera() const { return p_->hasCamera; }
-Camera LoadedScene::camera() const { return p_->hasCamera ? p_->camera : Camera::heroDefault(); }
+Camera LoadedScene::camera() const {
+    if (!p_) throw std::logic_error("LoadedScene::camera(): the scene was moved from (it holds no scene any more)");
+    return p_->hasCamera ? p_->camera : Camera::heroDefault();
+}
 void LoadedScene::applySettings(RenderSettings& s) const {
     for (const auto& kv : p_->settings) detail::applySettingText(s, kv.first, kv.second);
 }
