@@ -119,7 +119,7 @@ class Viewer {
 public:
     Viewer(ViewState state, SceneSource scene, const ViewCmd& cmd)
         : cmd_(cmd), state_(std::move(state)), scene_(std::move(scene)), watch_(scene_.path()) {
-        watch_.changed();  // records the contents loaded
+        watch_.poll();  // records the file as loaded
     }
     ~Viewer() { close(); }
 
@@ -280,9 +280,12 @@ void Viewer::resizeTo(int w, int h) {
 // A scene file that changed on disk is loaded again; a broken one keeps the
 // last good scene on screen and shows the error until the file is fixed.
 void Viewer::checkReload() {
-    if (!scene_.isFile() || !watch_.changed()) return;
+    if (!scene_.isFile()) return;
+    const FileWatch::Change change = watch_.poll();
+    if (change == FileWatch::Change::None) return;
     try {
-        SceneSource fresh = SceneSource::file(scene_.path());
+        if (change == FileWatch::Change::Problem) throw std::runtime_error(watch_.problem());
+        SceneSource fresh = SceneSource::fileText(scene_.path(), watch_.text());
         RenderSettings before, after;
         scene_.applySettings(before);
         fresh.applySettings(after);
