@@ -209,14 +209,43 @@ private:
     double lastUploadMs_ = 0, lastOverlayMs_ = 0, lastPresentMs_ = 0, lastWindowCpuMs_ = 0;
 };
 
+// With no driver asked for, no WAYLAND_DISPLAY and no XDG_RUNTIME_DIR, Wayland
+// cannot connect, and probing it only prints libwayland's "XDG_RUNTIME_DIR is
+// invalid" as if it were ours: SDL then tries every other driver it has.
+void skipHopelessWayland() {
+    auto unset = [](const char* v) {
+        const char* e = SDL_getenv(v);
+        return !e || !*e;
+    };
+    if (!unset("SDL_VIDEODRIVER") || !unset("WAYLAND_DISPLAY") || !unset("XDG_RUNTIME_DIR")) return;
+    std::string drivers;
+    for (int i = 0; i < SDL_GetNumVideoDrivers(); ++i) {
+        const std::string d = SDL_GetVideoDriver(i) ? SDL_GetVideoDriver(i) : "";
+        if (!d.empty() && d != "wayland") drivers += (drivers.empty() ? "" : ",") + d;
+    }
+    if (!drivers.empty()) SDL_SetHint(SDL_HINT_VIDEODRIVER, drivers.c_str());
+}
+
 void Viewer::open() {
     SDL_SetHint(SDL_HINT_RENDER_SCALE_QUALITY, "0");  // nearest: the low-resolution frames stay crisp and exact
+    skipHopelessWayland();
     if (SDL_Init(SDL_INIT_VIDEO) != 0)
         throw std::runtime_error(
             "view: cannot open a window: no display and no usable video driver (SDL: " + sdlError() +
             "). On a desktop, run it inside an X11 or Wayland session; without a display, set "
             "SDL_VIDEODRIVER=offscreen (or dummy) or run it under xvfb-run -a");
     sdlUp_ = true;
+    // SDL falls back to a driver without a screen when it finds no display: a
+    // window nobody sees that runs until killed. Fine when asked for by name or
+    // for a run that ends on its own; else it is the no-display error.
+    const char* asked = SDL_getenv("SDL_VIDEODRIVER");
+    const std::string picked = SDL_GetCurrentVideoDriver() ? SDL_GetCurrentVideoDriver() : "";
+    if (!(asked && *asked) && (picked == "offscreen" || picked == "dummy") && cmd_.script.empty() && cmd_.bench == 0)
+        throw std::runtime_error(
+            "view: cannot open a window: no display (DISPLAY and WAYLAND_DISPLAY are not usable; SDL fell back to its "
+            "'" + picked + "' video driver, which shows nothing). On a desktop, run it inside an X11 or Wayland "
+            "session; without a display, use --script or --bench (with SDL_VIDEODRIVER=offscreen or dummy) or run it "
+            "under xvfb-run -a");
     const int w = state_.settings.width, h = state_.settings.height;
     window_ = SDL_CreateWindow(("sdfmarch view: " + scene_.name()).c_str(), SDL_WINDOWPOS_CENTERED,
                                SDL_WINDOWPOS_CENTERED, w, h, SDL_WINDOW_RESIZABLE);
@@ -485,6 +514,7 @@ void Viewer::writeShot(const std::string& path) {
         std::cout << "screenshot: " << path << " (command line in " << txt << ")\n" << cmdLine << std::endl;
         message_ = "screenshot: " + path;
     } catch (const std::exception& e) {
+        if (scripted_) throw;  // a script's screenshot that fails fails the run (exit 2)
         std::cerr << "error: " << e.what() << std::endl;
         message_.clear();
         error_ = std::string("screenshot failed: ") + e.what();
