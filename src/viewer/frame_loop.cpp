@@ -6,12 +6,13 @@
 
 namespace sdfmarch::viewer {
 
-void renderFrame(const FrameRequest& r, Frame& f) {
+void renderFrame(const FrameRequest& r, Frame& f, const std::atomic<bool>* cancel) {
     f.serial = r.serial;
     f.scale = r.scale;
     f.state = r.state;
     f.scene = r.scene;
     f.error.clear();
+    f.cancelled = false;
     RenderSettings s = r.state.settings;
     s.width = scaledSize(s.width, r.scale);
     s.height = scaledSize(s.height, r.scale);
@@ -21,11 +22,14 @@ void renderFrame(const FrameRequest& r, Frame& f) {
         t.rgba8 = f.rgba.data();
         RenderOptions o = r.state.options;
         o.progress = {};
+        o.cancel = cancel;
         const auto t0 = std::chrono::steady_clock::now();
         f.stats = r.scene.render(r.state.orbit.camera(), s, t, o);
         f.ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
         f.width = s.width;
         f.height = s.height;
+    } catch (const RenderCancelled&) {
+        f.cancelled = true;
     } catch (const std::exception& e) {
         f.error = e.what();
     }
@@ -47,6 +51,7 @@ FrameWorker::~FrameWorker() {
 void FrameWorker::post(FrameRequest r) {
     {
         std::lock_guard<std::mutex> lock(m_);
+        if (busy_ && r.scale > busyScale_) cancel_.store(true, std::memory_order_release);
         pending_ = std::move(r);
         hasPending_ = true;
     }
@@ -73,6 +78,16 @@ void FrameWorker::waitTake(Frame& out) {
     hasDone_ = false;
 }
 
+bool FrameWorker::busy() {
+    std::lock_guard<std::mutex> lock(m_);
+    return busy_;
+}
+
+int FrameWorker::dropped() {
+    std::lock_guard<std::mutex> lock(m_);
+    return dropped_;
+}
+
 void FrameWorker::loop() {
     std::unique_lock<std::mutex> lock(m_);
     for (;;) {
@@ -81,15 +96,21 @@ void FrameWorker::loop() {
         FrameRequest r = std::move(pending_);
         hasPending_ = false;
         busy_ = true;
+        busyScale_ = r.scale;
+        cancel_.store(false, std::memory_order_relaxed);  // under the lock: a post() for the frame before cannot reach this one
         lock.unlock();
-        renderFrame(r, spare_);
+        renderFrame(r, spare_, &cancel_);
         lock.lock();
-        std::swap(spare_, done_);  // the older finished frame (if never taken) is dropped
-        hasDone_ = true;
+        const bool dropped = spare_.cancelled;
+        if (dropped) ++dropped_;  // a newer request is pending: no frame to show, nothing to wake for
+        else {
+            std::swap(spare_, done_);  // the older finished frame (if never taken) is dropped
+            hasDone_ = true;
+        }
         busy_ = false;
         lock.unlock();
         cv_.notify_all();
-        if (onFrame_) onFrame_();
+        if (onFrame_ && !dropped) onFrame_();
         lock.lock();
     }
 }

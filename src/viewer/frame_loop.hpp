@@ -2,6 +2,7 @@
 // The viewer's frame loop without a window: one frame rendered from a
 // snapshot of the state, and a worker thread that renders the newest request
 // while the event thread goes on taking input (it never waits for a frame).
+#include <atomic>
 #include <condition_variable>
 #include <cstdint>
 #include <functional>
@@ -32,19 +33,24 @@ struct Frame {
     ViewState state;
     SceneSource scene;
     std::string error;          // non-empty when the render threw (rgba is then untouched)
-    bool full() const { return scale == 1 && error.empty(); }
+    bool cancelled = false;     // the render was stopped between tiles (rgba is then partial)
+    bool full() const { return scale == 1 && error.empty() && !cancelled; }
 };
 
 // The rendered size of a full size at a scale.
 inline int scaledSize(int full, int scale) { return full / scale > 0 ? full / scale : 1; }
 
-// Renders the request into `f` (its buffer is reused); never throws.
-void renderFrame(const FrameRequest& r, Frame& f);
+// Renders the request into `f` (its buffer is reused); never throws. A
+// `cancel` flag set meanwhile stops the render between tiles (f.cancelled).
+void renderFrame(const FrameRequest& r, Frame& f, const std::atomic<bool>* cancel = nullptr);
 
 // One render thread. post() replaces a request that has not started yet, so
 // the worker always starts on the newest state; take() hands over the newest
 // finished frame. onFrame runs on the worker after each frame (to wake the
-// event loop).
+// event loop). A request coarser than the frame in flight (the camera starts
+// moving while a full-resolution frame renders) drops that frame between two
+// tiles, so the moving frame starts at once; a request at the same or a finer
+// scale lets the frame in flight finish (a steady drag still shows frames).
 class FrameWorker {
 public:
     explicit FrameWorker(std::function<void()> onFrame = {});
@@ -56,6 +62,8 @@ public:
     bool take(Frame& out);  // swaps the newest finished frame into `out`; false when none came since the last take
     void waitIdle();        // until nothing is pending or rendering (scripted runs)
     void waitTake(Frame& out);  // blocks until a finished frame is there, then take()s it (benchmark)
+    bool busy();                // a frame is rendering now
+    int dropped();              // frames dropped in flight so far
 
 private:
     void loop();
@@ -64,6 +72,8 @@ private:
     std::condition_variable cv_;
     FrameRequest pending_;
     bool hasPending_ = false, busy_ = false, hasDone_ = false, stop_ = false;
+    int busyScale_ = 1, dropped_ = 0;
+    std::atomic<bool> cancel_{false};  // set by post() for the frame in flight
     Frame done_, spare_;
     std::thread thread_;
 };
