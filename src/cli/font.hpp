@@ -112,7 +112,6 @@ inline const Glyph& glyphFor(char c) {
 inline int textWidth(const std::string& text, int scale) {
     return text.empty() ? 0 : int(text.size()) * (kGlyphW + 1) * scale - scale;
 }
-inline int textHeight(int scale) { return kGlyphH * scale; }
 
 // Draws `text` with its top-left corner at (x, y) into an RGBA8 image of
 // w x h pixels (stride w*4), clipped to [clipX0, clipX1) horizontally and the

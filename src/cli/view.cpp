@@ -15,7 +15,6 @@
 #include <memory>
 #include <stdexcept>
 #include <string>
-#include <type_traits>
 #include <utility>
 
 #include "options.hpp"
@@ -35,32 +34,6 @@ namespace {
 
 using namespace sdfmarch::viewer;
 
-// Whether this tree's RenderArgs carries --scene-file itself (issue 9's CLI)
-// and can resolve settings over a scene file's: then the viewer uses those,
-// else it adds the option and merges the settings on its own.
-template <class A, class = void>
-struct HasSceneFile : std::false_type {};
-template <class A>
-struct HasSceneFile<A, std::void_t<decltype(std::declval<A&>().sceneFile)>> : std::true_type {};
-template <class A, class = void>
-struct HasResolveOver : std::false_type {};
-template <class A>
-struct HasResolveOver<A, std::void_t<decltype(std::declval<const A&>().resolveSettings(RenderSettings{}))>>
-    : std::true_type {};
-
-template <class A>
-std::string* argsSceneFile(A& a) {
-    if constexpr (HasSceneFile<A>::value) return &a.sceneFile;
-    else return nullptr;
-}
-
-// args.resolveSettings(base) where RenderArgs has it, else `manual()`.
-template <class A, class F>
-RenderSettings settingsOver(const A& a, const RenderSettings& base, F manual) {
-    if constexpr (HasResolveOver<A>::value) return a.resolveSettings(base);
-    else return manual();
-}
-
 const char* kViewExitText =
     "Exit status: 0 the window was closed (or the script or benchmark finished); 2 bad arguments, invalid "
     "settings, no display and no headless video driver, a viewer-less build, or any other error.";
@@ -74,8 +47,7 @@ std::string controlsFooter() {
 
 struct ViewCmd {
     RenderArgs args;
-    CLI::App* app = nullptr;
-    std::string script, shotDir = ".", sceneFile;
+    std::string script, shotDir = ".";
     int bench = 0;
     bool noLowRes = false;
     int lowResScale = 2;
@@ -734,28 +706,12 @@ int ViewCmd::run() {
     SceneSource scene = SceneSource::builtin(args.sceneId());
     ViewState st;
     st.settings = args.resolveSettings();
-    const std::string file = argsSceneFile(args) ? *argsSceneFile(args) : sceneFile;
-    if (!file.empty()) {
-        scene = SceneSource::file(file);
+    if (!args.sceneFile.empty()) {
+        scene = SceneSource::file(args.sceneFile);
         // The file's settings, then the ones given on the command line over them.
         RenderSettings base = args.settings;
         scene.applySettings(base);
-        st.settings = settingsOver(args, base, [&] {
-            const RenderSettings cli = st.settings;
-            auto given = [&](const std::string& name) { return app->count("--" + name) > 0; };
-            for (const SettingField& f : settingFields()) {
-                if (!given(f.name) && std::string(f.name) != "width" && std::string(f.name) != "height") continue;
-                if (f.kind == SettingField::Int) base.*(f.intField) = cli.*(f.intField);
-                else if (f.kind == SettingField::Float) base.*(f.floatField) = cli.*(f.floatField);
-                else base.*(f.vecField) = cli.*(f.vecField);
-            }
-            if (given("view")) base.view = cli.view;
-            if (given("stages") || given("shadows")) base.stages = cli.stages;
-            if (given("normals")) base.normals = cli.normals;
-            if (given("march")) base.march = cli.march;
-            base.validate();
-            return base;
-        });
+        st.settings = args.resolveSettings(base);
     }
     st.options = args.resolveOptions();
     if (st.options.isaAuto) {  // explicit, so the screenshot's command line names it and the ISA key cycles from it
@@ -792,7 +748,7 @@ Command addView(CLI::App& root) {
     auto cmd = std::make_shared<ViewCmd>();
     CLI::App* app = root.add_subcommand(
         "view",
-        "Open an interactive window on a built-in scene: drag to orbit, toggle the stages, watch the cost. Every "
+        "Open an interactive window on a built-in scene or a scene file (reloaded when it changes on disk): drag to orbit, toggle the stages, watch the cost. Every "
         "render option applies (--width/--height give the window's starting size). Rendering runs off the event "
         "thread and the window shows the newest finished frame; while the camera moves frames render at 1/2 "
         "resolution and refine when it stops (--no-lowres turns that off). The screenshot key writes a PNG and the "
@@ -817,18 +773,9 @@ Command addView(CLI::App& root) {
                     "milliseconds the camera must be still before the full-resolution frame (default 150)")
         ->check(CLI::Range(0.0, 60000.0))
         ->group("Viewer");
-    cmd->app = app;
     app->add_option("--shot-dir", cmd->shotDir, "directory for the screenshot key's files (default .)")->group("Viewer");
     cmd->args.add(app, kSceneOpt | kLookOpt | kNormalsOpt | kCameraOpt | kIsaOpt | kRunOpt | kSettingsOpt,
                   builtinOrbits());
-    if (!argsSceneFile(cmd->args)) {  // else RenderArgs has added it
-        app->add_option("--scene-file", cmd->sceneFile,
-                        "a scene file (docs/scene-format.md) instead of a built-in scene; reloaded when it changes on "
-                        "disk (a broken file keeps the last good scene on screen and shows the error)")
-            ->check(CLI::ExistingFile)
-            ->excludes(app->get_option("--scene"))
-            ->group("Scene and look");
-    }
     app->footer(controlsFooter());
     return {app, [cmd] { return cmd->run(); }};
 }

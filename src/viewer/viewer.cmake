@@ -1,4 +1,4 @@
-# The interactive viewer, `sdfmarch view` (issue 11).
+# The interactive viewer, `sdfmarch view`.
 # sdfmarch_viewer_core: its state, controls, frame loop, overlay and script
 # parser, free of any window library (the CLI and the frame-loop benchmark
 # use it). The window itself (src/cli/view.cpp) needs SDL2; without SDL2 at
