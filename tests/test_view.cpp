@@ -5,8 +5,12 @@
 // screenshot printed, each stage key changes exactly that stage, and the
 // window's exits are the documented ones.
 #include <gtest/gtest.h>
+#include <sys/resource.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -15,9 +19,12 @@
 #include <map>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "cli_support.hpp"
+#include "../src/viewer/frame_loop.hpp"
+#include "../src/viewer/scene_source.hpp"
 #include "../src/viewer/view_state.hpp"
 #include "sdfmarch/image.hpp"
 
@@ -419,7 +426,7 @@ TEST_F(Viewer, HelpListsTheControls) {
     EXPECT_NE(r.out.find("--shadow-k"), std::string::npos);  // the render settings apply
 }
 
-// Scene files (issue 9): the viewer shows one, its screenshot's command line
+// Scene files: the viewer shows one, its screenshot's command line
 // renders it, and an edit on disk is picked up while a broken edit keeps the
 // last good frame and reports the error.
 namespace {
@@ -485,4 +492,246 @@ TEST(ViewerState, ReadmeListsEveryKey) {
     }
     EXPECT_NE(section.find("`1` .. `7`"), std::string::npos);
     EXPECT_NE(section.find("0.25 deg per pixel"), std::string::npos);
+}
+
+// ---------------------------------------------------------------- the file watch
+//
+// It polls the scene file four times a second on the event thread: one stat()
+// each, a read only after a change, and never of a FIFO, a device or a file
+// over the loader's limit. Each case runs in a child process with a time and
+// memory limit, so a watch that blocks or reads without end fails the test
+// instead of hanging it.
+
+namespace {
+
+using Change = viewer::FileWatch::Change;
+
+std::string watchDir(const std::string& name) {
+    const std::string d = (fs::path(SDFMARCH_TEST_TMPDIR) / ("watch_" + name)).string();
+    fs::remove_all(d);
+    fs::create_directories(d);
+    return d;
+}
+
+// Fails the child: the exit code says which check.
+#define WATCH_CHECK(cond, code) \
+    if (!(cond)) std::exit(code)
+
+void limitChild() {
+    alarm(20);
+    rlimit r{};
+    r.rlim_cur = r.rlim_max = rlim_t(4) << 30;  // address space: 4 GB
+    setrlimit(RLIMIT_AS, &r);
+}
+
+}  // namespace
+
+TEST(ViewerWatch, AnUnchangedFileIsNotReadAgainAndAnEditIsSeen) {
+    const std::string p = watchDir("edit") + "/scene.json";
+    std::ofstream(p) << ballScene(1.0f);
+    viewer::FileWatch w(p);
+    EXPECT_EQ(w.poll(), Change::None);  // the first poll records the file
+    EXPECT_EQ(w.reads(), 1);
+    for (int k = 0; k < 20; ++k) EXPECT_EQ(w.poll(), Change::None);
+    EXPECT_EQ(w.reads(), 1) << "an unchanged file was read again";
+    // Written back as it was (a new modification time): read, but no change.
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    std::ofstream(p) << ballScene(1.0f);
+    EXPECT_EQ(w.poll(), Change::None);
+    EXPECT_EQ(w.reads(), 2);
+    std::ofstream(p) << ballScene(0.5f);
+    EXPECT_EQ(w.poll(), Change::Contents);
+    EXPECT_EQ(w.text(), ballScene(0.5f));
+    EXPECT_EQ(w.poll(), Change::None);
+    fs::remove(p);
+    EXPECT_EQ(w.poll(), Change::Problem);
+    EXPECT_NE(w.problem().find(p + ": the scene file is missing"), std::string::npos) << w.problem();
+    EXPECT_EQ(w.poll(), Change::None);  // reported once
+    std::ofstream(p) << ballScene(0.5f);
+    EXPECT_EQ(w.poll(), Change::Contents);  // back, with the contents it had: loaded again
+}
+
+TEST(ViewerWatch, ALinkToDevZeroIsReportedNotRead) {
+    GTEST_FLAG_SET(death_test_style, "threadsafe");
+    const std::string p = watchDir("zero") + "/scene.json";
+    std::ofstream(p) << ballScene(1.0f);
+    EXPECT_EXIT(
+        {
+            limitChild();
+            viewer::FileWatch w(p);
+            WATCH_CHECK(w.poll() == Change::None, 3);
+            fs::remove(p);
+            fs::create_symlink("/dev/zero", p);
+            WATCH_CHECK(w.poll() == Change::Problem, 4);
+            WATCH_CHECK(w.problem() == p + ": not a regular file (it is not read)", 5);
+            WATCH_CHECK(w.poll() == Change::None, 6);
+            WATCH_CHECK(w.reads() == 1, 7);
+            std::exit(0);
+        },
+        ::testing::ExitedWithCode(0), "");
+}
+
+TEST(ViewerWatch, AFifoIsReportedWithoutBlocking) {
+    GTEST_FLAG_SET(death_test_style, "threadsafe");
+    const std::string p = watchDir("fifo") + "/scene.json";
+    std::ofstream(p) << ballScene(1.0f);
+    EXPECT_EXIT(
+        {
+            limitChild();
+            viewer::FileWatch w(p);
+            WATCH_CHECK(w.poll() == Change::None, 3);
+            fs::remove(p);
+            WATCH_CHECK(mkfifo(p.c_str(), 0600) == 0, 4);
+            WATCH_CHECK(w.poll() == Change::Problem, 5);  // without a writer, open() would wait for one
+            WATCH_CHECK(w.problem() == p + ": not a regular file (it is not read)", 6);
+            std::exit(0);
+        },
+        ::testing::ExitedWithCode(0), "");
+}
+
+TEST(ViewerWatch, AFileOverTheLoadersLimitIsReportedNotRead) {
+    GTEST_FLAG_SET(death_test_style, "threadsafe");
+    const std::string p = watchDir("big") + "/scene.json";
+    std::ofstream(p) << ballScene(1.0f);
+    EXPECT_EXIT(
+        {
+            limitChild();
+            viewer::FileWatch w(p);
+            WATCH_CHECK(w.poll() == Change::None, 3);
+            WATCH_CHECK(truncate(p.c_str(), off_t(viewer::kMaxSceneFileBytes) + 1) == 0, 4);  // sparse: no disk used
+            WATCH_CHECK(w.poll() == Change::Problem, 5);
+            WATCH_CHECK(w.problem() == p + ": the file is larger than 64 MB", 6);
+            WATCH_CHECK(w.reads() == 1, 7);
+            WATCH_CHECK(truncate(p.c_str(), off_t(viewer::kMaxSceneFileBytes)) == 0, 8);  // exactly the limit: read
+            WATCH_CHECK(w.poll() == Change::Contents, 9);
+            WATCH_CHECK(w.text().size() == viewer::kMaxSceneFileBytes, 10);
+            std::exit(0);
+        },
+        ::testing::ExitedWithCode(0), "");
+}
+
+// The running viewer: the scene file becomes a link to /dev/zero, or a FIFO;
+// the viewer says so, keeps the last good scene, and Ctrl-C still quits it.
+TEST_F(Viewer, AWatchedFileThatBecomesADeviceOrAFifoDoesNotHangTheViewer) {
+    for (const std::string kind : {"zero", "fifo"}) {
+        const std::string scene = path(kind + ".json");
+        std::ofstream(scene) << ballScene(1.0f);
+        const std::string replace =
+            kind == "zero" ? "ln -sf /dev/zero '" + scene + "'" : "rm '" + scene + "' && mkfifo '" + scene + "'";
+        const std::string sh = path(kind + ".sh");
+        // set -m: a background job of a shell without job control would ignore SIGINT.
+        std::ofstream(sh) << "set -m\nulimit -v 4000000\n"
+                             "SDL_VIDEODRIVER=offscreen '" << SDFMARCH_CLI_PATH
+                          << "' view --width 32 --height 18 --scene-file '" << scene << "' &\n"
+                             "pid=$!\n"
+                             "sleep 1.5\n" << replace << "\n"
+                             "sleep 1.5\n"
+                             "kill -INT $pid\n"
+                             "for i in $(seq 100); do kill -0 $pid 2>/dev/null || break; sleep 0.1; done\n"
+                             "if kill -0 $pid 2>/dev/null; then echo STUCK; kill -KILL $pid; fi\n"
+                             "wait $pid\n"
+                             "echo rc=$?\n";
+        const RunResult r = shell("bash '" + sh + "'");
+        EXPECT_EQ(r.out.find("STUCK"), std::string::npos) << kind << ": SIGINT did not quit the viewer\n" << r.err;
+        EXPECT_NE(r.out.find("rc=0"), std::string::npos) << kind << ": " << r.out << r.err;
+        EXPECT_NE(r.err.find("error: reload: " + scene + ": not a regular file (it is not read) (the last good scene "
+                             "stays on screen)"),
+                  std::string::npos)
+            << kind << ": " << r.err;
+    }
+}
+
+// ---------------------------------------------------------------- no display
+
+TEST_F(Viewer, NoDisplayIsAnErrorNotAnInvisibleWindow) {
+    const std::string env = "env -u DISPLAY -u WAYLAND_DISPLAY -u SDL_VIDEODRIVER -u XDG_RUNTIME_DIR timeout -s KILL 20";
+    RunResult r = run("view --width 32 --height 18", env);
+    EXPECT_EQ(r.code, 2) << "(137: still running after 20 s) " << r.err;
+    EXPECT_NE(r.err.find("error: view: cannot open a window: no display"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("--script or --bench"), std::string::npos) << r.err;
+    EXPECT_EQ(r.err.find("XDG_RUNTIME_DIR"), std::string::npos) << "libwayland's warning is not ours: " << r.err;
+    // A run that ends on its own may use the fallback; so may a driver asked for by name.
+    r = script("0 quit\n", 32, 18, "", env);
+    EXPECT_EQ(r.code, 0) << r.err;
+    r = run("view --bench 1 --width 32 --height 18", env);
+    EXPECT_EQ(r.code, 0) << r.err;
+}
+
+TEST_F(Viewer, AScriptWhoseScreenshotFailsExits2) {
+    const RunResult r = script("0 screenshot " + path("missing-dir/shot.png") + "\n10 state\n", 32, 18);
+    EXPECT_EQ(r.code, 2) << r.out << r.err;
+    EXPECT_NE(r.err.find("error: "), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("missing-dir"), std::string::npos) << r.err;
+    EXPECT_TRUE(linesWith(r.out, "state: ").empty()) << "the script went on: " << r.out;
+    EXPECT_FALSE(fs::exists(path("missing-dir/shot.txt")));
+}
+
+TEST_F(Viewer, HelpSaysItTakesSceneFiles) {
+    const RunResult r = run("view --help");
+    EXPECT_EQ(r.code, 0);
+    EXPECT_NE(r.out.find("on a built-in scene or a scene file"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("--scene-file"), std::string::npos) << r.out;
+}
+
+// ---------------------------------------------------------------- frames dropped in flight
+
+namespace {
+viewer::FrameRequest request(uint64_t serial, int w, int h, int aa, int scale) {
+    viewer::FrameRequest r;
+    r.serial = serial;
+    r.scene = viewer::SceneSource::builtin(SceneId::Hero);
+    r.state.settings.width = w;
+    r.state.settings.height = h;
+    r.state.settings.aa = aa;
+    r.state.options.isaAuto = false;
+    r.state.options.isa = Isa::Scalar;
+    r.state.options.threads = 1;
+    r.state.orbit.target = {0, 0.8f, 0};
+    r.state.orbit.radius = 7;
+    r.state.orbit.yaw = 35;
+    r.state.orbit.pitch = 18;
+    r.scale = scale;
+    return r;
+}
+void waitBusy(viewer::FrameWorker& w) {
+    while (!w.busy()) std::this_thread::sleep_for(std::chrono::microseconds(200));
+}
+}  // namespace
+
+TEST(ViewerFrames, ACoarserRequestDropsTheFullFrameInFlight) {
+    viewer::FrameWorker w;
+    w.post(request(1, 640, 360, 3, 1));  // a full-resolution frame of seconds (scalar, one thread, aa 3)
+    waitBusy(w);
+    const auto t0 = std::chrono::steady_clock::now();
+    w.post(request(2, 640, 360, 3, 8));  // the camera moves: a frame at 1/8 of the size
+    viewer::Frame f;
+    w.waitTake(f);
+    const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    EXPECT_EQ(f.serial, 2u) << "the frame in flight was shown first (" << ms << " ms)";
+    EXPECT_EQ(f.scale, 8);
+    EXPECT_EQ(f.width, 80);
+    EXPECT_TRUE(f.error.empty()) << f.error;
+    EXPECT_FALSE(f.cancelled);
+    EXPECT_EQ(w.dropped(), 1);
+    // The moving frame is the one an undisturbed worker renders.
+    viewer::Frame ref;
+    viewer::renderFrame(request(2, 640, 360, 3, 8), ref);
+    EXPECT_TRUE(ref.rgba == f.rgba);
+    w.waitIdle();
+    EXPECT_FALSE(w.take(f)) << "the dropped frame was handed over";
+}
+
+TEST(ViewerFrames, ARequestAtTheSameScaleLetsTheFrameInFlightFinish) {
+    viewer::FrameWorker w;
+    w.post(request(1, 320, 180, 2, 1));
+    waitBusy(w);
+    w.post(request(2, 320, 180, 2, 1));
+    viewer::Frame f;
+    w.waitTake(f);
+    EXPECT_EQ(f.serial, 1u);
+    EXPECT_TRUE(f.full());
+    w.waitIdle();
+    EXPECT_TRUE(w.take(f));
+    EXPECT_EQ(f.serial, 2u);
+    EXPECT_EQ(w.dropped(), 0);
 }
