@@ -11,6 +11,8 @@ def write_png(path, image):
     if a.dtype != np.uint8 or a.ndim != 3 or a.shape[2] not in (3, 4):
         raise ValueError("write_png: expected a uint8 array of shape (height, width, 3 or 4)")
     h, w, c = a.shape
+    if h == 0 or w == 0:
+        raise ValueError("write_png: the image is empty (%d x %d pixels); PNG needs at least 1 x 1" % (w, h))
     raw = b"".join(b"\x00" + a[y].tobytes() for y in range(h))
 
     def chunk(kind, data):
@@ -22,26 +24,54 @@ def write_png(path, image):
 
 
 def read_png(path):
-    """Reads an 8-bit, non-interlaced greyscale, RGB or RGBA PNG into a uint8 array (height, width, channels)."""
+    """Reads an 8-bit, non-interlaced greyscale, RGB or RGBA PNG into a uint8 array (height, width, channels).
+
+    A file that is not such a PNG, or is truncated or corrupt, raises ValueError naming the file and the fault."""
     with open(path, "rb") as f:
         data = f.read()
     if data[:8] != b"\x89PNG\r\n\x1a\n":
         raise ValueError("%s: not a PNG file" % path)
+
+    def corrupt(what):
+        return ValueError("%s: corrupt PNG file: %s" % (path, what))
+
     pos, idat, head = 8, [], None
     while pos < len(data):
+        if pos + 12 > len(data):
+            raise corrupt("truncated chunk header at byte %d" % pos)
         (n,) = struct.unpack(">I", data[pos:pos + 4])
         kind, body = data[pos + 4:pos + 8], data[pos + 8:pos + 8 + n]
+        if pos + 12 + n > len(data):
+            raise corrupt("chunk %r at byte %d is truncated (%d bytes announced)" % (kind.decode("latin-1"), pos, n))
+        (crc,) = struct.unpack(">I", data[pos + 8 + n:pos + 12 + n])
+        if zlib.crc32(kind + body) & 0xFFFFFFFF != crc:
+            raise corrupt("chunk %r at byte %d fails its CRC" % (kind.decode("latin-1"), pos))
         if kind == b"IHDR":
+            if n != 13:
+                raise corrupt("IHDR of %d bytes (13 expected)" % n)
             head = struct.unpack(">IIBBBBB", body)
         elif kind == b"IDAT":
             idat.append(body)
+        elif kind == b"IEND":
+            break
         pos += 12 + n
+    if head is None:
+        raise corrupt("no IHDR chunk")
+    if not idat:
+        raise corrupt("no IDAT chunk")
     w, h, depth, ctype, _, _, interlace = head
+    if w == 0 or h == 0:
+        raise corrupt("empty image (%d x %d)" % (w, h))
     channels = {0: 1, 2: 3, 4: 2, 6: 4}.get(ctype)
     if depth != 8 or channels is None or interlace:
         raise ValueError("%s: only 8-bit non-interlaced grey/RGB/RGBA PNG is read" % path)
-    raw = zlib.decompress(b"".join(idat))
+    try:
+        raw = zlib.decompress(b"".join(idat))
+    except zlib.error as e:
+        raise corrupt("the image data does not decompress (%s)" % e) from None
     stride = w * channels
+    if len(raw) != h * (stride + 1):
+        raise corrupt("the image data holds %d bytes, %d x %d pixels need %d" % (len(raw), w, h, h * (stride + 1)))
     out = np.zeros((h, stride), dtype=np.int32)
     prev = np.zeros(stride, dtype=np.int32)
     for y in range(h):

@@ -1,7 +1,9 @@
 """The module's arrays are the CLI's images: PNG byte for byte, EXR value for value."""
 import os
+import struct
 import subprocess
 import sys
+import zlib
 
 import numpy as np
 import pytest
@@ -115,3 +117,51 @@ def test_import_does_not_load_openimageio():
             "import sdfmarch.image\n"
             "assert 'OpenImageIO' in maps()\n")
     subprocess.run([sys.executable, "-c", code], check=True, env=os.environ.copy())
+
+
+def _png_bytes(tmp, a):
+    sdfmarch.write_png(tmp / "ok.png", a)
+    return (tmp / "ok.png").read_bytes()
+
+
+def test_write_png_refuses_an_empty_image(tmp):
+    for shape in [(0, 4, 4), (4, 0, 3), (0, 0, 4)]:
+        with pytest.raises(ValueError, match=r"write_png: the image is empty"):
+            sdfmarch.write_png(tmp / "e.png", np.zeros(shape, dtype=np.uint8))
+        assert not (tmp / "e.png").exists()
+
+
+def test_read_png_says_a_corrupt_file_is_corrupt(tmp):
+    a = (np.arange(6 * 5 * 4) % 251).astype(np.uint8).reshape(6, 5, 4)
+    good = _png_bytes(tmp, a)
+    assert np.array_equal(sdfmarch.read_png(tmp / "ok.png"), a)
+    ihdr_end = 8 + 12 + 13
+    idat_at = ihdr_end
+    (idat_len,) = struct.unpack(">I", good[idat_at:idat_at + 4])
+    flipped = bytearray(good)
+    flipped[idat_at + 8 + 2] ^= 0xFF  # a byte of the compressed data: its CRC no longer holds
+    no_ihdr = good[:8] + good[ihdr_end:]
+    cases = {
+        "truncated in the image data": good[:idat_at + 8 + idat_len // 2],
+        "truncated in a chunk header": good[:ihdr_end + 5],
+        "a flipped byte": bytes(flipped),
+        "no IHDR": no_ihdr,
+        "only the signature": good[:8],
+    }
+    for what, data in cases.items():
+        (tmp / "bad.png").write_bytes(data)
+        with pytest.raises(ValueError, match=r"bad\.png: corrupt PNG file: ") as e:
+            sdfmarch.read_png(tmp / "bad.png")
+        assert "corrupt PNG file" in str(e.value), what
+    # Data that decompresses to the wrong size, with valid CRCs.
+    raw = zlib.compress(b"\x00" * 7)
+    idat = struct.pack(">I", len(raw)) + b"IDAT" + raw + struct.pack(">I", zlib.crc32(b"IDAT" + raw) & 0xFFFFFFFF)
+    (tmp / "bad.png").write_bytes(good[:ihdr_end] + idat + good[-12:])
+    with pytest.raises(ValueError, match=r"corrupt PNG file: the image data holds 7 bytes"):
+        sdfmarch.read_png(tmp / "bad.png")
+    # Not zlib data at all.
+    junk = b"not zlib"
+    idat = struct.pack(">I", len(junk)) + b"IDAT" + junk + struct.pack(">I", zlib.crc32(b"IDAT" + junk) & 0xFFFFFFFF)
+    (tmp / "bad.png").write_bytes(good[:ihdr_end] + idat + good[-12:])
+    with pytest.raises(ValueError, match=r"corrupt PNG file: the image data does not decompress"):
+        sdfmarch.read_png(tmp / "bad.png")
