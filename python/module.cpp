@@ -8,12 +8,20 @@
 #include <pybind11/stl.h>
 
 #include <algorithm>
+#include <atomic>
+#include <cctype>
+#include <chrono>
 #include <cmath>
+#include <condition_variable>
 #include <cstdio>
 #include <cstdlib>
+#include <exception>
 #include <memory>
+#include <mutex>
+#include <optional>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "sdfmarch/scene_file.hpp"
@@ -28,17 +36,75 @@ using namespace sdfmarch;
 namespace sdfpy {
 namespace {
 
-// Settings by name are the library's (settings.hpp), so every message is the CLI's.
-void setSetting(RenderSettings& s, const std::string& name, const std::string& value) { applySetting(s, name, value); }
-
 constexpr double kPi = 3.14159265358979323846;
+
+std::string typeName(const py::handle& h) { return py::str(py::type::handle_of(h).attr("__name__")).cast<std::string>(); }
+
+// Setting name -> Python keyword spelling: shadow-k -> shadow_k.
+std::string pyName(std::string n) {
+    std::replace(n.begin(), n.end(), '-', '_');
+    return n;
+}
+
+// Settings by name are the library's (settings.hpp), so every message is the
+// CLI's, with the setting names in the keywords' spelling (shadow_k, not
+// shadow-k): each whole-word setting name in `msg` is rewritten.
+std::string pySpelling(std::string msg) {
+    auto word = [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_'; };
+    for (const SettingName& sn : settingNames()) {
+        const std::string& n = sn.name;
+        if (n.find('-') == std::string::npos) continue;
+        for (std::size_t at = msg.find(n); at != std::string::npos; at = msg.find(n, at + n.size())) {
+            const bool before = at == 0 || !word(msg[at - 1]);
+            const bool after = at + n.size() == msg.size() || !word(msg[at + n.size()]);
+            if (before && after) msg.replace(at, n.size(), pyName(n));
+        }
+    }
+    return msg;
+}
+
+// Runs f(), raising the library's std::invalid_argument as ValueError in the keywords' spelling.
+template <class F>
+auto pySettingErrors(F&& f) -> decltype(f()) {
+    try {
+        return f();
+    } catch (const std::invalid_argument& e) {
+        throw py::value_error(pySpelling(e.what()));
+    }
+}
+
+bool knownSetting(const std::string& name) {
+    for (const SettingName& n : settingNames())
+        if (n.name == name) return true;
+    return false;
+}
+
+[[noreturn]] void unknownSetting(const std::string& given) {
+    std::string names;
+    for (const SettingName& n : settingNames()) names += (names.empty() ? "" : ", ") + pyName(n.name);
+    throw py::value_error("unknown setting '" + given + "': expected one of " + names);
+}
+
+// Python keyword spelling -> setting name: shadow_k -> shadow-k.
+std::string settingName(std::string n) {
+    std::replace(n.begin(), n.end(), '_', '-');
+    return n;
+}
+
+// Sets the setting the user called `given` (shadow_k or shadow-k).
+void setSetting(RenderSettings& s, const std::string& given, const std::string& value) {
+    const std::string name = settingName(given);
+    if (!knownSetting(name)) unknownSetting(given);
+    pySettingErrors([&] { applySetting(s, name, value); });
+}
 
 // ---------------------------------------------------------------- values <-> setting text
 
 // The text the CLI would be given for a Python value: str as is, int in
 // decimal, float as Python's repr (shortest round trip), a sequence as its
 // items joined by commas ("x,y,z", or a stage list).
-std::string valueText(const py::handle& v, const std::string& name) {
+std::string valueText(const py::handle& v, const std::string& cliName) {
+    const std::string name = pyName(cliName);
     if (py::isinstance<py::bool_>(v))
         throw py::type_error("setting " + name + ": expected a number, a string or a sequence, got a bool");
     if (py::isinstance<py::str>(v)) return v.cast<std::string>();
@@ -49,7 +115,7 @@ std::string valueText(const py::handle& v, const std::string& name) {
         for (const py::handle& item : v) {
             if (!py::isinstance<py::str>(item) && py::isinstance<py::sequence>(item))
                 throw py::type_error("setting " + name + ": expected a flat sequence");
-            out += (out.empty() ? "" : ",") + valueText(item, name);
+            out += (out.empty() ? "" : ",") + valueText(item, cliName);
         }
         return out;
     }
@@ -57,14 +123,7 @@ std::string valueText(const py::handle& v, const std::string& name) {
         return py::str(py::int_(o)).cast<std::string>();     // ints, numpy integers
     if (isFloat || py::hasattr(v, "__float__"))
         return py::repr(py::float_(o)).cast<std::string>();  // floats, numpy floats
-    throw py::type_error("setting " + name + ": expected a number, a string or a sequence, got " +
-                         py::str(py::type::handle_of(v).attr("__name__")).cast<std::string>());
-}
-
-// Python keyword spelling -> setting name: shadow_k -> shadow-k.
-std::string settingName(std::string n) {
-    std::replace(n.begin(), n.end(), '_', '-');
-    return n;
+    throw py::type_error("setting " + name + ": expected a number, a string or a sequence, got " + typeName(v));
 }
 
 const SettingField* findField(const std::string& name) {
@@ -102,14 +161,19 @@ py::object settingValue(const RenderSettings& s, const std::string& name) {
         const Float3 v = s.*(f->vecField);
         return py::make_tuple(shortFloat(v.x), shortFloat(v.y), shortFloat(v.z));
     }
-    return py::str(settingText(s, name));  // an enumeration, or the library's "unknown setting" message
+    if (!knownSetting(name)) unknownSetting(pyName(name));
+    return py::str(settingText(s, name));  // an enumeration
 }
 
 // Applies a dict of settings in the canonical order (so the result does not
 // depend on the order of keywords, exactly like the CLI's options).
 void applyAll(RenderSettings& s, const py::dict& kw) {
     std::vector<std::pair<std::string, py::handle>> items;
-    for (const auto& kv : kw) items.emplace_back(settingName(kv.first.cast<std::string>()), kv.second);
+    for (const auto& kv : kw) {
+        const std::string given = kv.first.cast<std::string>();
+        if (!knownSetting(settingName(given))) unknownSetting(given);
+        items.emplace_back(settingName(given), kv.second);
+    }
     const std::vector<std::string>& order = allNames();
     auto rank = [&](const std::string& n) {
         return std::size_t(std::find(order.begin(), order.end(), n) - order.begin());
@@ -156,7 +220,7 @@ PyScene builtinScene(const std::string& name) {
     if (!parseScene(name, s.id)) {
         std::string names;
         for (const SceneInfo& i : builtinScenes()) names += (names.empty() ? "" : ", ") + std::string(i.name);
-        throw py::value_error("unknown scene '" + name + "': expected one of " + names + " (see `sdfmarch scenes`)");
+        throw py::value_error("unknown scene '" + name + "': expected one of " + names + " (see sdfmarch.scenes())");
     }
     return s;
 }
@@ -164,9 +228,82 @@ PyScene builtinScene(const std::string& name) {
 PyScene sceneArg(const py::handle& h) {
     if (py::isinstance<py::str>(h)) return builtinScene(h.cast<std::string>());
     if (!py::isinstance<PyScene>(h))
-        throw py::type_error("scene: expected a sdfmarch.Scene or a built-in scene name, got " +
-                             py::str(py::type::handle_of(h).attr("__name__")).cast<std::string>());
+        throw py::type_error("scene: expected a sdfmarch.Scene or a built-in scene name, got " + typeName(h));
     return h.cast<PyScene>();
+}
+
+Camera cameraArg(const py::object& o, const PyScene& scene) {
+    if (o.is_none()) return scene.camera();
+    if (!py::isinstance<Camera>(o))
+        throw py::type_error("camera: expected a sdfmarch.Camera or None, got " + typeName(o));
+    return o.cast<Camera>();
+}
+
+RenderSettings settingsArg(const py::object& o, const PyScene& scene) {
+    if (o.is_none()) return scene.settings();
+    if (!py::isinstance<RenderSettings>(o))
+        throw py::type_error("settings: expected a sdfmarch.Settings or None, got " + typeName(o));
+    return o.cast<RenderSettings>();
+}
+
+// A number argument (radius, yaw, ...): TypeError naming it when it is not one.
+float floatArg(const py::object& o, const char* what) {
+    if (py::isinstance<py::bool_>(o) || py::isinstance<py::str>(o) || !py::hasattr(o, "__float__"))
+        throw py::type_error(std::string(what) + ": expected a number, got " + typeName(o));
+    return float(py::float_(o).cast<double>());
+}
+
+// A file name: str, or os.PathLike (pathlib.Path), or bytes.
+std::string pathArg(const py::object& o, const char* what) {
+    if (!py::isinstance<py::str>(o) && !py::isinstance<py::bytes>(o) && !py::hasattr(o, "__fspath__"))
+        throw py::type_error(std::string(what) + ": expected a str or an os.PathLike, got " + typeName(o));
+    return py::module_::import("os").attr("fsdecode")(o).cast<std::string>();
+}
+
+// Runs work() (a render honouring `cancel`) on a thread of its own while the
+// calling thread waits with the GIL released and checks for signals every
+// 10 ms: a signal whose handler raises (Ctrl-C: KeyboardInterrupt) sets the
+// flag, the render stops after the tiles in flight, and that exception is
+// raised here. A render thread is needed because Python runs signal handlers
+// only on the main thread, which must therefore stay free to run them.
+template <class F>
+auto interruptible(std::atomic<bool>& cancel, F&& work) -> decltype(work()) {
+    using R = decltype(work());
+    std::optional<R> result;
+    std::exception_ptr failure;
+    bool interrupted = false;
+    {
+        py::gil_scoped_release nogil;
+        std::mutex m;
+        std::condition_variable cv;
+        bool done = false;
+        std::thread t([&] {
+            try {
+                result.emplace(work());
+            } catch (...) {
+                failure = std::current_exception();
+            }
+            std::lock_guard<std::mutex> lock(m);
+            done = true;
+            cv.notify_all();
+        });
+        std::unique_lock<std::mutex> lock(m);
+        while (!cv.wait_for(lock, std::chrono::milliseconds(10), [&] { return done; })) {
+            if (interrupted) continue;
+            lock.unlock();
+            {
+                py::gil_scoped_acquire gil;
+                interrupted = PyErr_CheckSignals() != 0;  // the handler's exception stays set
+            }
+            if (interrupted) cancel.store(true);
+            lock.lock();
+        }
+        lock.unlock();
+        t.join();
+    }
+    if (interrupted) throw py::error_already_set();
+    if (failure) std::rethrow_exception(failure);
+    return std::move(*result);
 }
 
 // ---------------------------------------------------------------- cameras
@@ -211,13 +348,13 @@ Camera checked(const Camera& c) {
 // ---------------------------------------------------------------- options
 
 RenderOptions makeOptions(const std::string& isa, int threads, int tile, const std::string& packets,
-                          const char* isaWhat = "--isa") {
+                          const char* isaWhat = "isa") {
     RenderOptions o;
     if (!parseIsa(isa, o.isaAuto, o.isa))
         throw py::value_error("unknown ISA '" + isa + "': expected auto, scalar, sse4, avx2 or avx512");
     if (!o.isaAuto && !cpuHasIsa(o.isa))
         throw py::value_error(std::string(isaWhat) + " " + isa +
-                              ": not available on this CPU or in this build (see `sdfmarch info`)");
+                              ": not available on this CPU or in this build (see sdfmarch.info())");
     if (!parsePacketMode(packets, o.packets))
         throw py::value_error("unknown packet mode '" + packets + "': expected stream or plain");
     o.threads = threads;
@@ -282,10 +419,10 @@ struct Job {
 Job makeJob(const py::handle& sceneObj, const py::object& camera, const py::object& settings, const py::dict& kw) {
     Job j;
     j.scene = sceneArg(sceneObj);
-    j.s = settings.is_none() ? j.scene.settings() : settings.cast<RenderSettings>();
+    j.s = settingsArg(settings, j.scene);
     applyAll(j.s, kw);
-    j.s.validate();
-    j.cam = checked(camera.is_none() ? j.scene.camera() : camera.cast<Camera>());
+    pySettingErrors([&] { j.s.validate(); });
+    j.cam = checked(cameraArg(camera, j.scene));
     return j;
 }
 
@@ -321,10 +458,11 @@ PyRender renderPy(const py::handle& sceneObj, const py::object& camera, const py
         }
         r.aovs = d;
     }
-    {
-        py::gil_scoped_release nogil;
-        r.stats.st = j.scene.visit([&](const auto& sc) { return render(sc, j.cam, j.s, target, j.opt); });
-    }
+    std::atomic<bool> cancel{false};
+    j.opt.cancel = &cancel;
+    r.stats.st = interruptible(cancel, [&] {
+        return j.scene.visit([&](const auto& sc) { return render(sc, j.cam, j.s, target, j.opt); });
+    });
     r.rgba = rgba;
     r.rgb = rgb;
     r.stats.scene = j.scene.name();
@@ -344,12 +482,12 @@ py::dict comparePy(const py::handle& sceneObj, const py::object& camera, const p
         if (o.isaAuto) o.isaAuto = false, o.isa = bestIsa();
         return o;
     };
-    const RenderOptions a = pinned(isaA, "--isa-a"), b = pinned(isaB, "--isa-b");
-    CompareReport rep;
-    {
-        py::gil_scoped_release nogil;
-        rep = j.scene.visit([&](const auto& sc) { return compareBackends(sc, j.cam, j.s, a, b); });
-    }
+    RenderOptions a = pinned(isaA, "isa_a"), b = pinned(isaB, "isa_b");
+    std::atomic<bool> cancel{false};
+    a.cancel = b.cancel = &cancel;
+    const CompareReport rep = interruptible(cancel, [&] {
+        return j.scene.visit([&](const auto& sc) { return compareBackends(sc, j.cam, j.s, a, b); });
+    });
     py::dict d;
     d["isa_a"] = isaName(a.isa), d["isa_b"] = isaName(b.isa);
     d["samples"] = rep.samples, d["hit_id_mismatch"] = rep.hitIdMismatch, d["step_mismatch"] = rep.stepMismatch;
@@ -406,7 +544,7 @@ PYBIND11_MODULE(_core, m) {
                  setSetting(s, n, valueText(v, n));
              })
         .def("update", [](RenderSettings& s, const py::kwargs& kw) { applyAll(s, kw); })
-        .def("validate", &RenderSettings::validate,
+        .def("validate", [](const RenderSettings& s) { pySettingErrors([&] { s.validate(); }); },
              "Checks the relations between settings (tmax > tmin, ...): ValueError with the CLI's message.")
         .def("copy", [](const RenderSettings& s) { return s; })
         .def("to_dict",
@@ -482,13 +620,13 @@ PYBIND11_MODULE(_core, m) {
         .def_static("builtin", &builtinScene, py::arg("name"), "One of sdfmarch.scenes(): hero, grid, rings.")
         .def_static(
             "from_file",
-            [](const std::string& path) {
+            [](const py::object& path) {
                 PyScene s;
                 s.builtin = false;
-                s.loaded = std::make_shared<LoadedScene>(LoadedScene::fromFile(path));
+                s.loaded = std::make_shared<LoadedScene>(LoadedScene::fromFile(pathArg(path, "path")));
                 return s;
             },
-            py::arg("path"), "Loads a scene file (docs/scene-format.md); ValueError with file:line:column on a bad one.")
+            py::arg("path"), "Loads a scene file (a str or an os.PathLike such as pathlib.Path; docs/scene-format.md); ValueError with file:line:column on a bad one.")
         .def_static(
             "from_json",
             [](const std::string& json, const std::string& name) {
@@ -527,10 +665,10 @@ PYBIND11_MODULE(_core, m) {
                 if (target.is_none() && radius.is_none() && yaw.is_none() && pitch.is_none() && fov.is_none())
                     return checked(sc.camera());
                 return checked(Camera::orbit(target.is_none() ? o.target : vec3Arg(target, "target"),
-                                             radius.is_none() ? o.radius : radius.cast<float>(),
-                                             yaw.is_none() ? o.yaw : yaw.cast<float>(),
-                                             pitch.is_none() ? o.pitch : pitch.cast<float>(),
-                                             fov.is_none() ? o.fov : fov.cast<float>()));
+                                             radius.is_none() ? o.radius : floatArg(radius, "radius"),
+                                             yaw.is_none() ? o.yaw : floatArg(yaw, "yaw"),
+                                             pitch.is_none() ? o.pitch : floatArg(pitch, "pitch"),
+                                             fov.is_none() ? o.fov : floatArg(fov, "fov")));
             },
             py::kw_only(), py::arg("target") = py::none(), py::arg("radius") = py::none(), py::arg("yaw") = py::none(),
             py::arg("pitch") = py::none(), py::arg("fov") = py::none(),

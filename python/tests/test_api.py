@@ -30,7 +30,7 @@ def test_numpy_values():
     s = sdfmarch.Settings(light_dir=np.array([1, 2, 0.5]), width=np.int64(64), shadow_k=np.float32(4.5),
                           fog_col=np.float32([0.25, 0.5, 1]), aa=np.array(2))
     assert (s.light_dir, s.width, s.shadow_k, s.fog_col, s.aa) == ((1, 2, 0.5), 64, 4.5, (0.25, 0.5, 1), 2)
-    with pytest.raises(ValueError, match="light-dir: expected three comma-separated numbers"):
+    with pytest.raises(ValueError, match="^light_dir: expected three comma-separated numbers"):
         sdfmarch.Settings(light_dir=np.zeros(4))
 
 

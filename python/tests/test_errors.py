@@ -1,5 +1,6 @@
 """Every bad input is a Python exception with the CLI's text (its "error: ..." line minus the prefix)."""
 import concurrent.futures
+import re
 
 import pytest
 
@@ -53,20 +54,70 @@ def cli_messages(tmp_path_factory):
         return [r.result() for r in runs]
 
 
+DASHED = [n for n in sdfmarch.Settings.names() if "-" in n]
+
+
+def python_spelling(cli_text):
+    """The CLI's message as Python words: setting names as keywords (shadow_k,
+    not shadow-k), and the module's functions where the CLI names a command."""
+    out = cli_text.replace("(see `sdfmarch scenes`)", "(see sdfmarch.scenes())")
+    for n in DASHED:
+        out = re.sub(r"(?<![\w-])" + re.escape(n) + r"(?![\w-])", n.replace("-", "_"), out)
+    return out
+
+
 @pytest.mark.parametrize("case", range(len(CASES)), ids=[" ".join(a) for a, _ in CASES])
 def test_value_error_with_the_cli_text(cli_messages, case):
     with pytest.raises(ValueError) as e:
         CASES[case][1]()
-    assert str(e.value) in cli_messages[case]
+    assert str(e.value) in {python_spelling(m) for m in cli_messages[case]}
+    for n in DASHED:  # no CLI spelling is left
+        assert not re.search(r"(?<![\w-])" + re.escape(n) + r"(?![\w-])", str(e.value)), (n, str(e.value))
 
 
-def test_unknown_setting_names_the_choices():
+def test_unknown_setting_names_the_choices_as_keywords():
     with pytest.raises(ValueError) as e:
         sdfmarch.Settings(shadow_kk=3)
     msg = str(e.value)
-    assert msg.startswith("unknown setting 'shadow-kk': expected one of width, height, aa, ")
+    assert msg.startswith("unknown setting 'shadow_kk': expected one of width, height, aa, ")
     for n in sdfmarch.Settings.names():
-        assert n in msg
+        assert n.replace("-", "_") in msg.split(": expected one of ")[1].split(", ")
+    with pytest.raises(ValueError) as e:
+        sdfmarch.render("hero", width=8, height=8, shadowk=3)
+    assert str(e.value).startswith("unknown setting 'shadowk': expected one of ")
+    assert ", shadow_k, " in str(e.value) and "shadow-k" not in str(e.value)
+    with pytest.raises(ValueError, match=r"^invalid setting shadow_k = -1: allowed"):
+        sdfmarch.Settings().shadow_k = -1
+    with pytest.raises(ValueError, match=r"^invalid setting max_steps = 0: allowed"):
+        sdfmarch.Settings().set("max-steps", 0)
+    with pytest.raises(TypeError, match=r"^setting light_dir: expected a flat sequence"):
+        sdfmarch.Settings(light_dir=[[1, 2, 3]])
+
+
+def test_a_bad_scene_name_points_at_the_module():
+    for f in (lambda: sdfmarch.render("nope"), lambda: sdfmarch.Scene.builtin("nope"), lambda: sdfmarch.compare("nope")):
+        with pytest.raises(ValueError) as e:
+            f()
+        assert str(e.value) == "unknown scene 'nope': expected one of hero, grid, rings (see sdfmarch.scenes())"
+    assert [n for n, _ in sdfmarch.scenes()] == ["hero", "grid", "rings"]
+
+
+def test_wrong_types_are_type_errors():
+    cases = [
+        (lambda: sdfmarch.render("hero", "not a camera", width=8, height=8),
+         "camera: expected a sdfmarch.Camera or None, got str"),
+        (lambda: sdfmarch.render("hero", camera=42, width=8, height=8), "camera: expected a sdfmarch.Camera or None, got int"),
+        (lambda: sdfmarch.render("hero", settings={"width": 8}), "settings: expected a sdfmarch.Settings or None, got dict"),
+        (lambda: sdfmarch.render("hero", None, sdfmarch.Camera.orbit((0, 0, 0), 5, 0, 0)),
+         "settings: expected a sdfmarch.Settings or None, got Camera"),
+        (lambda: sdfmarch.compare("hero", camera="x", width=8, height=8), "camera: expected a sdfmarch.Camera or None, got str"),
+        (lambda: sdfmarch.Scene.builtin("hero").orbit(yaw="left"), "yaw: expected a number, got str"),
+        (lambda: sdfmarch.Scene.from_file(42), "path: expected a str or an os.PathLike, got int"),
+    ]
+    for f, text in cases:
+        with pytest.raises(TypeError) as e:
+            f()
+        assert str(e.value) == text
     with pytest.raises(ValueError, match="unknown setting 'foo'"):
         sdfmarch.Settings()["foo"]
     with pytest.raises(ValueError, match="unknown setting 'foo'"):

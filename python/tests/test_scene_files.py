@@ -139,3 +139,16 @@ def test_pruned_tapes_by_name_give_the_same_image():
     assert off.rgba.std() > 10  # a picture, not a blank frame
     with pytest.raises(ValueError):
         sdfmarch.render(s, prune_tapes="sometimes", **SMALL)
+
+
+def test_from_file_takes_a_path_like():
+    import pathlib
+
+    path = pathlib.Path(SCENES) / "rings.json"
+    a = sdfmarch.Scene.from_file(path)
+    b = sdfmarch.Scene.from_file(str(path))
+    c = sdfmarch.Scene.from_file(os.fsencode(str(path)))
+    assert a.name == b.name == c.name == "rings"
+    _same(sdfmarch.render(a, **SMALL), sdfmarch.render(b, **SMALL))
+    with pytest.raises(ValueError, match="no-such-file.json: cannot open the scene file"):
+        sdfmarch.Scene.from_file(pathlib.Path("/nonexistent/no-such-file.json"))
