@@ -517,8 +517,15 @@ std::string watchDir(const std::string& name) {
 #define WATCH_CHECK(cond, code) \
     if (!(cond)) std::exit(code)
 
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+constexpr bool kSanitized = true;  // their shadow memory is far more address space than any limit here
+#else
+constexpr bool kSanitized = false;
+#endif
+
 void limitChild() {
     alarm(20);
+    if (kSanitized) return;
     rlimit r{};
     r.rlim_cur = r.rlim_max = rlim_t(4) << 30;  // address space: 4 GB
     setrlimit(RLIMIT_AS, &r);
@@ -620,8 +627,8 @@ TEST_F(Viewer, AWatchedFileThatBecomesADeviceOrAFifoDoesNotHangTheViewer) {
             kind == "zero" ? "ln -sf /dev/zero '" + scene + "'" : "rm '" + scene + "' && mkfifo '" + scene + "'";
         const std::string sh = path(kind + ".sh");
         // set -m: a background job of a shell without job control would ignore SIGINT.
-        std::ofstream(sh) << "set -m\nulimit -v 4000000\n"
-                             "SDL_VIDEODRIVER=offscreen '" << SDFMARCH_CLI_PATH
+        std::ofstream(sh) << "set -m\n" << (kSanitized ? "" : "ulimit -v 4000000\n")
+                          << "SDL_VIDEODRIVER=offscreen '" << SDFMARCH_CLI_PATH
                           << "' view --width 32 --height 18 --scene-file '" << scene << "' &\n"
                              "pid=$!\n"
                              "sleep 1.5\n" << replace << "\n"
