@@ -15,7 +15,6 @@
 #include <memory>
 #include <stdexcept>
 #include <string>
-#include <type_traits>
 #include <utility>
 
 #include "options.hpp"
@@ -35,32 +34,6 @@ namespace {
 
 using namespace sdfmarch::viewer;
 
-// Whether this tree's RenderArgs carries --scene-file itself (issue 9's CLI)
-// and can resolve settings over a scene file's: then the viewer uses those,
-// else it adds the option and merges the settings on its own.
-template <class A, class = void>
-struct HasSceneFile : std::false_type {};
-template <class A>
-struct HasSceneFile<A, std::void_t<decltype(std::declval<A&>().sceneFile)>> : std::true_type {};
-template <class A, class = void>
-struct HasResolveOver : std::false_type {};
-template <class A>
-struct HasResolveOver<A, std::void_t<decltype(std::declval<const A&>().resolveSettings(RenderSettings{}))>>
-    : std::true_type {};
-
-template <class A>
-std::string* argsSceneFile(A& a) {
-    if constexpr (HasSceneFile<A>::value) return &a.sceneFile;
-    else return nullptr;
-}
-
-// args.resolveSettings(base) where RenderArgs has it, else `manual()`.
-template <class A, class F>
-RenderSettings settingsOver(const A& a, const RenderSettings& base, F manual) {
-    if constexpr (HasResolveOver<A>::value) return a.resolveSettings(base);
-    else return manual();
-}
-
 const char* kViewExitText =
     "Exit status: 0 the window was closed (or the script or benchmark finished); 2 bad arguments, invalid "
     "settings, no display and no headless video driver, a viewer-less build, or any other error.";
@@ -74,8 +47,7 @@ std::string controlsFooter() {
 
 struct ViewCmd {
     RenderArgs args;
-    CLI::App* app = nullptr;
-    std::string script, shotDir = ".", sceneFile;
+    std::string script, shotDir = ".";
     int bench = 0;
     bool noLowRes = false;
     int lowResScale = 2;
@@ -119,7 +91,7 @@ class Viewer {
 public:
     Viewer(ViewState state, SceneSource scene, const ViewCmd& cmd)
         : cmd_(cmd), state_(std::move(state)), scene_(std::move(scene)), watch_(scene_.path()) {
-        watch_.changed();  // records the contents loaded
+        watch_.poll();  // records the file as loaded
     }
     ~Viewer() { close(); }
 
@@ -209,14 +181,43 @@ private:
     double lastUploadMs_ = 0, lastOverlayMs_ = 0, lastPresentMs_ = 0, lastWindowCpuMs_ = 0;
 };
 
+// With no driver asked for, no WAYLAND_DISPLAY and no XDG_RUNTIME_DIR, Wayland
+// cannot connect, and probing it only prints libwayland's "XDG_RUNTIME_DIR is
+// invalid" as if it were ours: SDL then tries every other driver it has.
+void skipHopelessWayland() {
+    auto unset = [](const char* v) {
+        const char* e = SDL_getenv(v);
+        return !e || !*e;
+    };
+    if (!unset("SDL_VIDEODRIVER") || !unset("WAYLAND_DISPLAY") || !unset("XDG_RUNTIME_DIR")) return;
+    std::string drivers;
+    for (int i = 0; i < SDL_GetNumVideoDrivers(); ++i) {
+        const std::string d = SDL_GetVideoDriver(i) ? SDL_GetVideoDriver(i) : "";
+        if (!d.empty() && d != "wayland") drivers += (drivers.empty() ? "" : ",") + d;
+    }
+    if (!drivers.empty()) SDL_SetHint(SDL_HINT_VIDEODRIVER, drivers.c_str());
+}
+
 void Viewer::open() {
     SDL_SetHint(SDL_HINT_RENDER_SCALE_QUALITY, "0");  // nearest: the low-resolution frames stay crisp and exact
+    skipHopelessWayland();
     if (SDL_Init(SDL_INIT_VIDEO) != 0)
         throw std::runtime_error(
             "view: cannot open a window: no display and no usable video driver (SDL: " + sdlError() +
             "). On a desktop, run it inside an X11 or Wayland session; without a display, set "
             "SDL_VIDEODRIVER=offscreen (or dummy) or run it under xvfb-run -a");
     sdlUp_ = true;
+    // SDL falls back to a driver without a screen when it finds no display: a
+    // window nobody sees that runs until killed. Fine when asked for by name or
+    // for a run that ends on its own; else it is the no-display error.
+    const char* asked = SDL_getenv("SDL_VIDEODRIVER");
+    const std::string picked = SDL_GetCurrentVideoDriver() ? SDL_GetCurrentVideoDriver() : "";
+    if (!(asked && *asked) && (picked == "offscreen" || picked == "dummy") && cmd_.script.empty() && cmd_.bench == 0)
+        throw std::runtime_error(
+            "view: cannot open a window: no display (DISPLAY and WAYLAND_DISPLAY are not usable; SDL fell back to its "
+            "'" + picked + "' video driver, which shows nothing). On a desktop, run it inside an X11 or Wayland "
+            "session; without a display, use --script or --bench (with SDL_VIDEODRIVER=offscreen or dummy) or run it "
+            "under xvfb-run -a");
     const int w = state_.settings.width, h = state_.settings.height;
     window_ = SDL_CreateWindow(("sdfmarch view: " + scene_.name()).c_str(), SDL_WINDOWPOS_CENTERED,
                                SDL_WINDOWPOS_CENTERED, w, h, SDL_WINDOW_RESIZABLE);
@@ -280,9 +281,12 @@ void Viewer::resizeTo(int w, int h) {
 // A scene file that changed on disk is loaded again; a broken one keeps the
 // last good scene on screen and shows the error until the file is fixed.
 void Viewer::checkReload() {
-    if (!scene_.isFile() || !watch_.changed()) return;
+    if (!scene_.isFile()) return;
+    const FileWatch::Change change = watch_.poll();
+    if (change == FileWatch::Change::None) return;
     try {
-        SceneSource fresh = SceneSource::file(scene_.path());
+        if (change == FileWatch::Change::Problem) throw std::runtime_error(watch_.problem());
+        SceneSource fresh = SceneSource::fileText(scene_.path(), watch_.text());
         RenderSettings before, after;
         scene_.applySettings(before);
         fresh.applySettings(after);
@@ -482,6 +486,7 @@ void Viewer::writeShot(const std::string& path) {
         std::cout << "screenshot: " << path << " (command line in " << txt << ")\n" << cmdLine << std::endl;
         message_ = "screenshot: " + path;
     } catch (const std::exception& e) {
+        if (scripted_) throw;  // a script's screenshot that fails fails the run (exit 2)
         std::cerr << "error: " << e.what() << std::endl;
         message_.clear();
         error_ = std::string("screenshot failed: ") + e.what();
@@ -701,28 +706,12 @@ int ViewCmd::run() {
     SceneSource scene = SceneSource::builtin(args.sceneId());
     ViewState st;
     st.settings = args.resolveSettings();
-    const std::string file = argsSceneFile(args) ? *argsSceneFile(args) : sceneFile;
-    if (!file.empty()) {
-        scene = SceneSource::file(file);
+    if (!args.sceneFile.empty()) {
+        scene = SceneSource::file(args.sceneFile);
         // The file's settings, then the ones given on the command line over them.
         RenderSettings base = args.settings;
         scene.applySettings(base);
-        st.settings = settingsOver(args, base, [&] {
-            const RenderSettings cli = st.settings;
-            auto given = [&](const std::string& name) { return app->count("--" + name) > 0; };
-            for (const SettingField& f : settingFields()) {
-                if (!given(f.name) && std::string(f.name) != "width" && std::string(f.name) != "height") continue;
-                if (f.kind == SettingField::Int) base.*(f.intField) = cli.*(f.intField);
-                else if (f.kind == SettingField::Float) base.*(f.floatField) = cli.*(f.floatField);
-                else base.*(f.vecField) = cli.*(f.vecField);
-            }
-            if (given("view")) base.view = cli.view;
-            if (given("stages") || given("shadows")) base.stages = cli.stages;
-            if (given("normals")) base.normals = cli.normals;
-            if (given("march")) base.march = cli.march;
-            base.validate();
-            return base;
-        });
+        st.settings = args.resolveSettings(base);
     }
     st.options = args.resolveOptions();
     if (st.options.isaAuto) {  // explicit, so the screenshot's command line names it and the ISA key cycles from it
@@ -759,7 +748,7 @@ Command addView(CLI::App& root) {
     auto cmd = std::make_shared<ViewCmd>();
     CLI::App* app = root.add_subcommand(
         "view",
-        "Open an interactive window on a built-in scene: drag to orbit, toggle the stages, watch the cost. Every "
+        "Open an interactive window on a built-in scene or a scene file (reloaded when it changes on disk): drag to orbit, toggle the stages, watch the cost. Every "
         "render option applies (--width/--height give the window's starting size). Rendering runs off the event "
         "thread and the window shows the newest finished frame; while the camera moves frames render at 1/2 "
         "resolution and refine when it stops (--no-lowres turns that off). The screenshot key writes a PNG and the "
@@ -784,18 +773,9 @@ Command addView(CLI::App& root) {
                     "milliseconds the camera must be still before the full-resolution frame (default 150)")
         ->check(CLI::Range(0.0, 60000.0))
         ->group("Viewer");
-    cmd->app = app;
     app->add_option("--shot-dir", cmd->shotDir, "directory for the screenshot key's files (default .)")->group("Viewer");
     cmd->args.add(app, kSceneOpt | kLookOpt | kNormalsOpt | kCameraOpt | kIsaOpt | kRunOpt | kSettingsOpt,
                   builtinOrbits());
-    if (!argsSceneFile(cmd->args)) {  // else RenderArgs has added it
-        app->add_option("--scene-file", cmd->sceneFile,
-                        "a scene file (docs/scene-format.md) instead of a built-in scene; reloaded when it changes on "
-                        "disk (a broken file keeps the last good scene on screen and shows the error)")
-            ->check(CLI::ExistingFile)
-            ->excludes(app->get_option("--scene"))
-            ->group("Scene and look");
-    }
     app->footer(controlsFooter());
     return {app, [cmd] { return cmd->run(); }};
 }
