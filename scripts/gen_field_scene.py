@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
-"""Writes scenes/field.json: the large scene of issue 9, a field of repeated
-and varied objects (a few hundred primitives) that stresses the tape.
+"""Writes scenes/field.json: the large scene, a field of repeated and
+varied objects (a few hundred primitives) that stresses the tape.
 
 A 12 x 12 grid of plinths (round boxes), each carrying one of eight kinds of
 object (sphere, torus, capsule, cone, octahedron, box frame, ellipsoid, a

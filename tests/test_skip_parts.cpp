@@ -48,7 +48,7 @@ void expectSame(const Result& on, const Result& off, const std::string& what) {
 }  // namespace
 
 TEST(SkipParts, IsANamedSettingOnByDefault) {
-    // Bit-identical, so on (issue rule: a skip that changes no bit is the default).
+    // Bit-identical, so on (a skip that changes no bit is the default).
     rnd::expectOnOffSetting("skip-parts", &RenderSettings::skipParts, true);
 }
 

@@ -379,7 +379,7 @@ Pending rgba8File(const std::string& path, int width, int height, const uint8_t*
     f.spec = OIIO::ImageSpec(width, height, 3, OIIO::TypeDesc::UINT8);
     // zlib's fastest level: at 1280x720 it encodes in 27 ms of CPU against
     // 61 ms at the default 6, for a file 1.4x larger (251 against 177 kB);
-    // the frame renders in about 40 ms (README, Outputs).
+    // the frame renders in about 40 ms (docs/outputs.md).
     f.spec.attribute("png:compressionLevel", kPngCompressionLevel);
     f.type = OIIO::TypeDesc::UINT8;
     f.data = f.bytes.data();

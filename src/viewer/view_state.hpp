@@ -12,7 +12,7 @@
 
 namespace sdfmarch::viewer {
 
-// Documented control constants (README "Viewer", `sdfmarch view --help`).
+// Documented control constants (docs/viewer.md "Controls", `sdfmarch view --help`).
 constexpr float kOrbitDegPerPixel = 0.25f;  // left drag: yaw -= 0.25 * dx, pitch += 0.25 * dy (degrees)
 constexpr float kPitchLimit = 89.0f;        // pitch is clamped to [-89, 89]
 constexpr float kZoomPerNotch = 0.9f;       // wheel: radius *= 0.9 per notch toward the scene, / 0.9 away
