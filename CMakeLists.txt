@@ -18,7 +18,7 @@ include(GNUInstallDirs)
 # part of the ABI: a change to their layout needs a bump here, and
 # test_abi_layout checks it against the layout recorded for this SONAME in
 # tests/abi/ (docs/embedding.md, "ABI").
-set(SDFMARCH_SOVERSION 0)
+set(SDFMARCH_SOVERSION 1)
 set(SDFMARCH_XSIMD_BASELINE_SOURCE ${CMAKE_CURRENT_SOURCE_DIR}/src/core/xsimd_baseline.cpp)
 include(cmake/sdfmarchPacketScene.cmake)
 

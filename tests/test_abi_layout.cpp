@@ -111,7 +111,7 @@ std::string publicLayout() {
     {
         Layout<RenderOptions> l(out, "RenderOptions");
         SDFMARCH_FIELD(isaAuto), SDFMARCH_FIELD(isa), SDFMARCH_FIELD(threads), SDFMARCH_FIELD(tileSize);
-        SDFMARCH_FIELD(packets), SDFMARCH_FIELD(progress);
+        SDFMARCH_FIELD(packets), SDFMARCH_FIELD(progress), SDFMARCH_FIELD(cancel);
     }
     {
         Layout<SampleRecord> l(out, "SampleRecord");
@@ -177,7 +177,7 @@ TEST(AbiLayout, CountsEveryInitialiserSlot) {
     };
     static_assert(sizeof(A) == 8 && initSlots<A>() == 2);
     static_assert(initSlots<B>() == 7);  // i, b, c, f[0..2], v
-    static_assert(initSlots<RenderOptions>() == 6);
+    static_assert(initSlots<RenderOptions>() == 7);
     SUCCEED();
 }
 

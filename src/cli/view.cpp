@@ -755,7 +755,7 @@ Command addView(CLI::App& root) {
         "`sdfmarch render` command line that reproduces it (printed and saved beside it as .txt).");
     app->add_option("--script", cmd->script,
                     "drive the window from a file of timed events (drag, wheel, key, resize, screenshot, readback, "
-                    "state, copy, quit; see README), in script time, then exit")
+                    "state, copy, quit; see docs/viewer.md), in script time, then exit")
         ->group("Viewer");
     CLI::Option* scriptOpt = app->get_option("--script");
     app->add_option("--bench", cmd->bench,
