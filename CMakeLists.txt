@@ -42,6 +42,7 @@ add_library(sdfmarch SHARED
   src/core/isa.cpp
   src/core/memory.cpp
   src/core/settings.cpp
+  src/core/testing_hooks.cpp
   src/core/transform.cpp
   src/builtin/builtin.cpp
   src/builtin/builtin_packet_scenes.cpp

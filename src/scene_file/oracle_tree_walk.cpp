@@ -1,6 +1,7 @@
 // The scalar oracle's view of a loaded scene: the node tree walked by plain
 // recursion with the vocabulary's functions (sdf.hpp), sharing no control
 // flow with the tape. Built for the portable baseline (no ISA flags).
+#include "sdfmarch/detail/testing_hooks.hpp"
 #include "tape/tape_interpreter.hpp"
 
 SDFMARCH_KERNEL_BEGIN
@@ -43,7 +44,10 @@ Dist<float> walk(const SceneProgram& g, int index, const Vec3<float>& p) {
             for (std::size_t i = 1; i < n.children.size(); ++i) {
                 const Dist<float> b = walk(g, n.children[i], p);
                 switch (n.kind) {
-                    case NodeKind::Union: acc = opU(acc, b); break;
+                    case NodeKind::Union:
+                        if (::sdfmarch::detail::testing::oracleTieToLater && b.d == acc.d) acc = b;  // unsound: tests only
+                        else acc = opU(acc, b);
+                        break;
                     case NodeKind::Intersection:
                         if (b.d > acc.d) acc = b;
                         break;
@@ -51,7 +55,8 @@ Dist<float> walk(const SceneProgram& g, int index, const Vec3<float>& p) {
                         if (-b.d > acc.d) acc = {-b.d, b.id};
                         break;
                     case NodeKind::SmoothUnion:
-                        acc = {smin(acc.d, b.d, k), b.d < acc.d ? b.id : acc.id};
+                        acc = {smin(acc.d, b.d, k),
+                               b.d < acc.d || (::sdfmarch::detail::testing::oracleTieToLater && b.d == acc.d) ? b.id : acc.id};
                         break;
                     case NodeKind::SmoothIntersection:
                         acc = {smax(acc.d, b.d, k), b.d > acc.d ? b.id : acc.id};

@@ -13,6 +13,7 @@
 #include "loader.hpp"
 #include "settings_by_name.hpp"
 #include "sdfmarch/detail/packet/packet_scene_units.hpp"
+#include "tape/prune_trace.hpp"
 #include "tape/tape_interpreter.hpp"
 
 // The tape scene's packet kernels are the library's own units (tape_*.cpp).
@@ -149,6 +150,23 @@ void sampleField(const LoadedScene& scene, Isa isa, const float* x, const float*
         id[i] = r.id;
         if (dist) dist[i] = fieldDistance(ts, p);
     }
+}
+
+void detail::sampleTape(const detail::SceneProgram& prog, const std::vector<detail::TapeInstr>& tape, Isa isa,
+                        const float* x, const float* y, const float* z, std::size_t n, float* d, float* id, float* dist) {
+    if (tape.empty() || tape.back().op != detail::OpEnd) throw std::invalid_argument("sampleTape: a tape ends in OpEnd");
+    needIsa(isa);
+    detail::SceneProgram p;  // the tapes and materials alone: what the tape scene reads
+    p.tape = tape;
+    p.distTape = detail::distanceOnly(tape);
+    p.materials = prog.materials;
+    switch (isa) {
+        case Isa::SSE4: return isa_sse4::tapeSample(p, x, y, z, n, d, id, dist, false);
+        case Isa::AVX2: return isa_avx2::tapeSample(p, x, y, z, n, d, id, dist, false);
+        case Isa::AVX512: return isa_avx512::tapeSample(p, x, y, z, n, d, id, dist, false);
+        case Isa::Scalar: break;
+    }
+    throw std::invalid_argument("sampleTape: a packet ISA");
 }
 
 void sampleAlbedo(const LoadedScene& scene, Isa isa, const float* x, const float* y, const float* z, const float* id,

@@ -10,6 +10,8 @@
 #include <stdexcept>
 
 #include "scene_file/program.hpp"
+#include "sdfmarch/detail/testing_hooks.hpp"
+#include "tape/prune_trace.hpp"
 
 namespace sdfmarch::detail {
 namespace {
@@ -77,6 +79,10 @@ struct Compiler {
     // The ranges of one-instruction children, by node index (each node has one
     // path, so one frame and one box per compile; shared with sub-compiles).
     std::vector<TapeRange>* simpleRanges = nullptr;
+    // Optional: every fold's decision (compilePrunedTapesTraced), and the fold
+    // whose bound unionBound is (-1: none).
+    std::vector<PruneFold>* trace = nullptr;
+    int enclosingFold = -1;
     static bool has(const std::vector<uint64_t>& bits, int i) { return (bits[std::size_t(i) >> 6] >> (i & 63)) & 1u; }
 
     Compiler(const SceneProgram& prog, std::vector<int>& ids) : g(prog), constId(ids) {}
@@ -325,6 +331,12 @@ struct Compiler {
         TapeInstr end;
         end.op = OpEnd;
         std::vector<bool> keep(count, true);
+        std::vector<float> upper(count, std::numeric_limits<float>::infinity());
+        int fold = -1;
+        if (trace) {  // the fold's place, before the folds inside it
+            fold = int(trace->size());
+            trace->emplace_back();
+        }
         // A union's result is at most this everywhere: the enclosing unions'
         // bound and what its children's one-instruction leaves promise, so the
         // unions among its children prune against all of it.
@@ -332,8 +344,10 @@ struct Compiler {
         if (n.kind == NodeKind::Union) {
             bound = unionBound;
             for (std::size_t c = 0; c < count; ++c)
-                if (!parentKept || has(*parentKept, n.children[c]))
-                    bound = std::fmin(bound, unionUpperBound(n.children[c], xf, c == 0 ? depth : depth + 1, pdepth));
+                if (!parentKept || has(*parentKept, n.children[c])) {
+                    upper[c] = unionUpperBound(n.children[c], xf, c == 0 ? depth : depth + 1, pdepth);
+                    bound = std::fmin(bound, upper[c]);
+                }
         }
         for (std::size_t c = 0; c < count; ++c) {
             if (parentKept && !has(*parentKept, n.children[c])) {  // dominated in the larger region already
@@ -352,6 +366,8 @@ struct Compiler {
             sub.kept = kept;
             sub.unionBound = bound;
             sub.simpleRanges = simpleRanges;
+            sub.trace = trace;
+            sub.enclosingFold = fold;
             // The first child's code sits at this depth in the full compile, the others one deeper (after a push).
             sub.into(n.children[c], xf, CSet + 1, 0, c == 0 ? depth : depth + 1, pdepth);
             if (sub.out.empty()) {
@@ -367,22 +383,26 @@ struct Compiler {
         }
         // The values that fold: the children's, negated for subtraction's
         // cutters. Children left out by the larger region take no part.
+        // (margin: 0, except in the tests' unsound variant, testing_hooks.hpp.)
+        const float margin = testing::pruneMargin;
+        const std::vector<bool> examined = keep;
         if (n.kind == NodeKind::Union) {
             float m = bound;  // the result (and the enclosing unions') is at most this everywhere
             for (std::size_t c = 0; c < count; ++c)
                 if (keep[c]) m = std::fmin(m, range[c].hi);
-            for (std::size_t c = 0; c < count; ++c) keep[c] = keep[c] && !(range[c].lo > m);
+            for (std::size_t c = 0; c < count; ++c) keep[c] = keep[c] && !(range[c].lo > m - margin);
         } else if (n.kind == NodeKind::Intersection) {
             float m = -std::numeric_limits<float>::infinity();  // the result is at least this everywhere
             for (std::size_t c = 0; c < count; ++c)
                 if (keep[c]) m = std::fmax(m, range[c].lo);
-            for (std::size_t c = 0; c < count; ++c) keep[c] = keep[c] && !(range[c].hi < m);
+            for (std::size_t c = 0; c < count; ++c) keep[c] = keep[c] && !(range[c].hi < m + margin);
         } else {  // subtraction: max(base, -cutter, ...); the base always stays (it is the fold's start)
             float m = range[0].lo;
             for (std::size_t c = 1; c < count; ++c)
                 if (keep[c]) m = std::fmax(m, -range[c].hi);
-            for (std::size_t c = 1; c < count; ++c) keep[c] = keep[c] && !(-range[c].lo < m);
+            for (std::size_t c = 1; c < count; ++c) keep[c] = keep[c] && !(-range[c].lo < m + margin);
         }
+        if (trace) traceFold(fold, n, xf, depth, pdepth, examined, keep, range, upper, code);
         if (kept)
             for (std::size_t c = 0; c < count; ++c)
                 if (keep[c]) (*kept)[std::size_t(n.children[c]) >> 6] |= uint64_t(1) << (n.children[c] & 63);
@@ -410,6 +430,41 @@ struct Compiler {
             }
             if (!sameId) acc = -1;
         }
+    }
+
+    // Records a fold's decision (compilePrunedTapesTraced).
+    void traceFold(int fold, const TreeNode& n, const Xf& xf, int depth, int pdepth, const std::vector<bool>& examined,
+                   const std::vector<bool>& keep, const std::vector<TapeRange>& range, const std::vector<float>& upper,
+                   const std::vector<std::vector<TapeInstr>>& code) {
+        PruneFold f;
+        f.node = int(&n - g.nodes.data());
+        f.kind = n.kind;
+        f.lo = boxLo;
+        f.hi = boxHi;
+        f.outer = n.kind == NodeKind::Union ? unionBound : std::numeric_limits<float>::infinity();
+        f.enclosing = f.outer < std::numeric_limits<float>::infinity() ? enclosingFold : -1;
+        TapeInstr end;
+        end.op = OpEnd;
+        for (std::size_t c = 0; c < n.children.size(); ++c) {
+            PruneFold::Child ch;
+            ch.node = n.children[c];
+            ch.examined = examined[c];
+            ch.kept = keep[c];
+            ch.range = range[c];
+            ch.upper = upper[c];
+            if (examined[c]) {
+                if (simple(ch.node)) {
+                    Compiler one(g, constId);
+                    one.into(ch.node, xf, CSet + 1, 0, c == 0 ? depth : depth + 1, pdepth);
+                    ch.code = std::move(one.out);
+                } else {
+                    ch.code = code[c];
+                }
+                if (!ch.code.empty()) ch.code.push_back(end);
+            }
+            f.children.push_back(std::move(ch));
+        }
+        (*trace)[std::size_t(fold)] = std::move(f);
     }
 
     // Maps the point once for a subtree that cannot take the map into its primitives.
@@ -474,15 +529,20 @@ void finish(Compiler& c, std::vector<TapeInstr>& tape, std::vector<TapeInstr>& d
     end.op = OpEnd;
     c.out.push_back(end);
     tape = c.out;
-    distTape = c.out;
+    distTape = distanceOnly(c.out);
+}
+}  // namespace
+
+std::vector<TapeInstr> distanceOnly(const std::vector<TapeInstr>& tape) {
+    std::vector<TapeInstr> distTape = tape;
     for (TapeInstr& in : distTape) {
         in.comb = uint8_t(in.comb & ~1u);
         in.id = 0;
         if (in.op <= OpPrimLast && opcodeJoin(in.op) == JUnionId)
             in.op = primOpcode(opcodePrim(in.op), opcodeVariant(in.op), JUnion);
     }
+    return distTape;
 }
-}  // namespace
 
 void compileTape(SceneProgram& prog) {
     std::vector<int> ids(prog.nodes.size(), -2);
@@ -491,11 +551,13 @@ void compileTape(SceneProgram& prog) {
     finish(c, prog.tape, prog.distTape);
 }
 
-void compilePrunedTapes(const SceneProgram& prog, const Float3& lo, const Float3& hi, std::vector<TapeInstr>& tape,
-                        std::vector<TapeInstr>& distTape, const std::vector<uint64_t>* parentKept,
-                        std::vector<uint64_t>* kept) {
+namespace {
+void compilePruned(const SceneProgram& prog, const Float3& lo, const Float3& hi, std::vector<TapeInstr>& tape,
+                   std::vector<TapeInstr>& distTape, const std::vector<uint64_t>* parentKept, std::vector<uint64_t>* kept,
+                   std::vector<PruneFold>* trace) {
     std::vector<int> ids(prog.nodes.size(), -2);
     Compiler c(prog, ids);
+    c.trace = trace;
     c.prune = true;
     c.boxLo = lo;
     c.boxHi = hi;
@@ -506,6 +568,19 @@ void compilePrunedTapes(const SceneProgram& prog, const Float3& lo, const Float3
     c.simpleRanges = &simpleRanges;
     c.value(prog.root, Xf{}, 0, 0);
     finish(c, tape, distTape);
+}
+}  // namespace
+
+void compilePrunedTapes(const SceneProgram& prog, const Float3& lo, const Float3& hi, std::vector<TapeInstr>& tape,
+                        std::vector<TapeInstr>& distTape, const std::vector<uint64_t>* parentKept,
+                        std::vector<uint64_t>* kept) {
+    compilePruned(prog, lo, hi, tape, distTape, parentKept, kept, nullptr);
+}
+
+void compilePrunedTapesTraced(const SceneProgram& prog, const Float3& lo, const Float3& hi, std::vector<TapeInstr>& tape,
+                              std::vector<TapeInstr>& distTape, std::vector<PruneFold>& trace) {
+    trace.clear();
+    compilePruned(prog, lo, hi, tape, distTape, nullptr, nullptr, &trace);
 }
 
 }  // namespace sdfmarch::detail

@@ -8,6 +8,7 @@
 #include "sdfmarch/detail/shading/shading.hpp"
 #include "sdfmarch/detail/shading/pixel_out.hpp"  // materialIdInt
 #include "sdfmarch/detail/packet/shadow_exit.hpp"
+#include "sdfmarch/detail/testing_hooks.hpp"
 
 SDFMARCH_KERNEL_BEGIN
 namespace packet {
@@ -120,8 +121,10 @@ struct PacketKernel {
         // kErr (1 + |p|_1) is within the margin plus the growth of t.
         const Float3& ro = ctx.cam.ro;
         const float roSize = std::fabs(ro.x) + std::fabs(ro.y) + std::fabs(ro.z);
+        const float farScale = ::sdfmarch::detail::testing::partGateFarScale;  // 1 (tests only: < 1 is unsound)
         return {B(ctx.s.surfEps), B(ctx.s.tmax), B(float(ctx.s.maxSteps)), B(ctx.s.relaxRecover), B(ctx.s.relaxOmega),
-                B(PartGate::kGrow), B(2.0f * PartGate::kErr * (1.0f + roSize)), ctx.s.march == MarchMode::Relaxed};
+                B(PartGate::kGrow * farScale), B(2.0f * PartGate::kErr * (1.0f + roSize) * farScale),
+                ctx.s.march == MarchMode::Relaxed};
     }
     // The march's gate is for the plain march of scenes with parts (the relaxed march can step back).
     bool skipParts() const { return NP > 0 && ctx.s.skipParts && ctx.s.march == MarchMode::Plain; }
@@ -252,9 +255,10 @@ struct PacketKernel {
             if (s.skipParts) {
                 PartBounds pb;
                 pb.forget(M(true));
-                const B margin = B(2.0f * PartGate::kErr) * (B(2.0f) + abs(p.x) + abs(p.y) + abs(p.z));
+                const float farScale = ::sdfmarch::detail::testing::partGateFarScale;  // 1 (tests only: < 1 is unsound)
+                const B margin = B(2.0f * PartGate::kErr * farScale) * (B(2.0f) + abs(p.x) + abs(p.y) + abs(p.z));
                 stages([&](const Vec3<B>& q, float sp) SDFMARCH_LAMBDA_INLINE {
-                    PartGate gate(pb, B(sp), B(sp * PartGate::kGrow) + margin, M(true));
+                    PartGate gate(pb, B(sp), B(sp * PartGate::kGrow * farScale) + margin, M(true));
                     return gatedDistance(scene, q, gate);
                 });
                 stats.partsEvaluated += pb.evaluated;

@@ -41,6 +41,7 @@
 #include "sdfmarch/bounds.hpp"
 #include "sdfmarch/detail/frame_context.hpp"
 #include "sdfmarch/detail/packet/lane_ops.hpp"
+#include "sdfmarch/detail/testing_hooks.hpp"
 
 SDFMARCH_KERNEL_BEGIN
 namespace packet {
@@ -273,7 +274,10 @@ bool buildShadowExit(const Scene& scene, const FrameContext& ctx, const float* o
         const float b = i == P - 1 ? s.shadowTmax : ShadowExitTable::keyStart(x.base + i + 1);
         const Interval span(a, b);
         const Vec3<Interval> box{o.x + lig.x * span, o.y + lig.y * span, o.z + lig.z * span};
-        const float L = fieldDistance(scene, box).lo;
+        float L = fieldDistance(scene, box).lo;
+        const ::sdfmarch::detail::testing::ShadowExitHooks& hook = ::sdfmarch::detail::testing::shadowExit;
+        if (hook.boundScale != 1.0f) L = L > 0.0f ? L * hook.boundScale : L / hook.boundScale;  // unsound: tests only
+        if (hook.probe) hook.probe(hook.user, {box.x.lo, box.y.lo, box.z.lo}, {box.x.hi, box.y.hi, box.z.hi}, L);
         return hard ? L : (L > 0.0f ? (k * Interval(L) / Interval(b)).lo : minusInf);
     };
     // A pixel's angle (screen v spans 2 / fl over the height), times the cell's width in pixels.
