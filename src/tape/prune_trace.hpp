@@ -25,6 +25,9 @@ struct PruneFold {
         TapeRange range{0, 0};  // the child's value over the box (examined children)
         float upper = 0;        // union: what its one-instruction leaves promise (+inf: nothing)
         std::vector<TapeInstr> code;  // the child's code for the box, ending in OpEnd (empty: nothing kept)
+        // Its code unpruned (its value: the pruned code can be larger where
+        // the enclosing unions' bound dropped its leaves), ending in OpEnd.
+        std::vector<TapeInstr> fullCode;
     };
     std::vector<Child> children;
 };

@@ -461,6 +461,10 @@ struct Compiler {
                     ch.code = code[c];
                 }
                 if (!ch.code.empty()) ch.code.push_back(end);
+                Compiler full(g, constId);
+                full.into(ch.node, xf, CSet + 1, 0, c == 0 ? depth : depth + 1, pdepth);
+                ch.fullCode = std::move(full.out);
+                ch.fullCode.push_back(end);
             }
             f.children.push_back(std::move(ch));
         }
