@@ -352,10 +352,10 @@ std::string nearScene() {
         {"type": "translate", "offset": [0, 1.5, 0], "material": "b", "child": {"type": "box", "half-size": [2, 1, 2]}}]}}]})");
 }
 // Boxes on those surfaces (x = 0 for the two pairs; for the box and its
-// cutter, where -cutter = base), widths 1e-5 to 1e-2.
+// cutter, where -cutter = base), widths 1e-7 to 1e-2.
 std::vector<std::pair<Float3, Float3>> nearBoxes() {
     std::mt19937 rng(31);
-    std::uniform_real_distribution<float> u(-0.8f, 0.8f), lw(-5.0f, -2.0f);
+    std::uniform_real_distribution<float> u(-0.8f, 0.8f), lw(-7.0f, -2.0f);
     std::vector<std::pair<Float3, Float3>> v;
     for (int i = 0; i < 60; ++i) {
         const float w = std::pow(10.0f, lw(rng));
