@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdlib>
 #include <cstring>
 
 namespace sdfmarch::detail {
@@ -60,7 +59,6 @@ RegionTapes::RegionTapes(const SceneProgram& prog, const Float3& origin, float s
     : prog_(prog), size_(size), maxInstructions_(maxInstructions) {
     maxLevel_ = std::min(std::max(maxLevel, int(kDenseLevels)), int(kMaxLevels));
     leaves_ = float(1 << maxLevel_);
-    if (const char* e = std::getenv("SDFMARCH_TUNE_BOUND_LEVEL")) boundLevel_ = std::atoi(e);
     scale_ = leaves_ / size;
     origin_[0] = origin.x;
     origin_[1] = origin.y;

@@ -118,7 +118,8 @@ public:
     float origin(int axis) const { return origin_[axis]; }
     float scale() const { return scale_; }  // leaves of maxLevel() per unit length
     int maxLevel() const { return maxLevel_; }
-    // Bounds over boxes (the shadow exit) use cells of this level or deeper.
+    // Bounds over boxes (the shadow exit) use cells of this level or deeper
+    // (0: any; a coarse cell's tape is never longer than the full tape).
     int boundLevel() const { return boundLevel_; }
 
     // The box a cell's tape is valid in: its cube, grown by a margin that

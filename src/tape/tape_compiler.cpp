@@ -11,6 +11,8 @@
 #include <stdexcept>
 
 #include "scene_file/program.hpp"
+#include "sdfmarch/detail/testing_hooks.hpp"
+#include "tape/prune_trace.hpp"
 
 namespace sdfmarch::detail {
 namespace {
@@ -105,6 +107,10 @@ struct Compiler {
     // The ranges of one-instruction children, by node index (each node has one
     // path, so one frame and one box per compile; shared with sub-compiles).
     RangeMemo* simpleRanges = nullptr;
+    // Optional: every fold's decision (compilePrunedTapesTraced), and the fold
+    // whose bound unionBound is (-1: none).
+    std::vector<PruneFold>* trace = nullptr;
+    int enclosingFold = -1;
 
     Compiler(const SceneProgram& prog, std::vector<int32_t>& ids) : g(prog), constId(ids) {}
 
@@ -377,6 +383,12 @@ struct Compiler {
         TapeInstr end;
         end.op = OpEnd;
         std::vector<char> keep(count, 1);
+        std::vector<float> upper(count, std::numeric_limits<float>::infinity());
+        int fold = -1;
+        if (trace) {  // the fold's place, before the folds inside it
+            fold = int(trace->size());
+            trace->emplace_back();
+        }
         auto child = [&](std::size_t c) { return n.children[std::size_t(pos[c])]; };
         // The first child's code sits at this depth in the full compile, the others one deeper (after a push).
         auto depthOf = [&](std::size_t c) { return pos[c] == 0 ? depth : depth + 1; };
@@ -386,7 +398,10 @@ struct Compiler {
         float bound = std::numeric_limits<float>::infinity();
         if (n.kind == NodeKind::Union) {
             bound = unionBound;
-            for (std::size_t c = 0; c < count; ++c) bound = std::fmin(bound, unionUpperBound(child(c), xf, depthOf(c), pdepth));
+            for (std::size_t c = 0; c < count; ++c) {
+                upper[c] = unionUpperBound(child(c), xf, depthOf(c), pdepth);
+                bound = std::fmin(bound, upper[c]);
+            }
         }
         for (std::size_t c = 0; c < count; ++c) {
             if (simple(child(c))) {
@@ -401,6 +416,8 @@ struct Compiler {
             sub.kept = kept;
             sub.unionBound = bound;
             sub.simpleRanges = simpleRanges;
+            sub.trace = trace;
+            sub.enclosingFold = fold;
             sub.into(child(c), xf, CSet + 1, 0, depthOf(c), pdepth);
             if (sub.out.empty()) {
                 // A union every child of which stays above the enclosing bound:
@@ -415,19 +432,34 @@ struct Compiler {
         }
         // The values that fold: the children's, negated for subtraction's
         // cutters. Children left out by the larger region take no part.
+        // (margin: 0, except in the tests' unsound variant, testing_hooks.hpp.)
+        const float margin = testing::pruneMargin;
         if (n.kind == NodeKind::Union) {
             float m = bound;  // the result (and the enclosing unions') is at most this everywhere
             for (std::size_t c = 0; c < count; ++c) m = std::fmin(m, range[c].hi);
-            for (std::size_t c = 0; c < count; ++c) keep[c] = !(range[c].lo > m);
+            for (std::size_t c = 0; c < count; ++c) keep[c] = !(range[c].lo > m - margin);
         } else if (n.kind == NodeKind::Intersection) {
             float m = -std::numeric_limits<float>::infinity();  // the result is at least this everywhere
             for (std::size_t c = 0; c < count; ++c) m = std::fmax(m, range[c].lo);
-            for (std::size_t c = 0; c < count; ++c) keep[c] = !(range[c].hi < m);
+            for (std::size_t c = 0; c < count; ++c) keep[c] = !(range[c].hi < m + margin);
         } else {  // subtraction: max(base, -cutter, ...); the base always stays (it is the fold's start)
             // (A subtraction's base is always kept, so it is always position 0 here.)
             float m = range[0].lo;
             for (std::size_t c = 1; c < count; ++c) m = std::fmax(m, -range[c].hi);
-            for (std::size_t c = 1; c < count; ++c) keep[c] = !(-range[c].lo < m);
+            for (std::size_t c = 1; c < count; ++c) keep[c] = !(-range[c].lo < m + margin);
+        }
+        if (trace) {  // by position in n.children: the candidates examined, the others not
+            const std::size_t all = n.children.size();
+            std::vector<bool> examinedAt(all, false), keepAt(all, false);
+            std::vector<TapeRange> rangeAt(all, TapeRange{0, 0});
+            std::vector<float> upperAt(all, std::numeric_limits<float>::infinity());
+            std::vector<std::vector<TapeInstr>> codeAt(all);
+            for (std::size_t c = 0; c < count; ++c) {
+                const std::size_t at = std::size_t(pos[c]);
+                examinedAt[at] = true, keepAt[at] = keep[c] != 0, rangeAt[at] = range[c], upperAt[at] = upper[c];
+                codeAt[at] = code[c];
+            }
+            traceFold(fold, n, xf, depth, pdepth, examinedAt, keepAt, rangeAt, upperAt, codeAt);
         }
         if (kept)
             for (std::size_t c = 0; c < count; ++c)
@@ -456,6 +488,45 @@ struct Compiler {
             }
             if (!sameId) acc = -1;
         }
+    }
+
+    // Records a fold's decision (compilePrunedTapesTraced).
+    void traceFold(int fold, const TreeNode& n, const Xf& xf, int depth, int pdepth, const std::vector<bool>& examined,
+                   const std::vector<bool>& keep, const std::vector<TapeRange>& range, const std::vector<float>& upper,
+                   const std::vector<std::vector<TapeInstr>>& code) {
+        PruneFold f;
+        f.node = int(&n - g.nodes.data());
+        f.kind = n.kind;
+        f.lo = boxLo;
+        f.hi = boxHi;
+        f.outer = n.kind == NodeKind::Union ? unionBound : std::numeric_limits<float>::infinity();
+        f.enclosing = f.outer < std::numeric_limits<float>::infinity() ? enclosingFold : -1;
+        TapeInstr end;
+        end.op = OpEnd;
+        for (std::size_t c = 0; c < n.children.size(); ++c) {
+            PruneFold::Child ch;
+            ch.node = n.children[c];
+            ch.examined = examined[c];
+            ch.kept = keep[c];
+            ch.range = range[c];
+            ch.upper = upper[c];
+            if (examined[c]) {
+                if (simple(ch.node)) {
+                    Compiler one(g, constId);
+                    one.into(ch.node, xf, CSet + 1, 0, c == 0 ? depth : depth + 1, pdepth);
+                    ch.code = std::move(one.out);
+                } else {
+                    ch.code = code[c];
+                }
+                if (!ch.code.empty()) ch.code.push_back(end);
+                Compiler full(g, constId);
+                full.into(ch.node, xf, CSet + 1, 0, c == 0 ? depth : depth + 1, pdepth);
+                ch.fullCode = std::move(full.out);
+                ch.fullCode.push_back(end);
+            }
+            f.children.push_back(std::move(ch));
+        }
+        (*trace)[std::size_t(fold)] = std::move(f);
     }
 
     // Maps the point once for a subtree that cannot take the map into its primitives.
@@ -520,15 +591,20 @@ void finish(Compiler& c, std::vector<TapeInstr>& tape, std::vector<TapeInstr>& d
     end.op = OpEnd;
     c.out.push_back(end);
     tape = c.out;
-    distTape = c.out;
+    distTape = distanceOnly(c.out);
+}
+}  // namespace
+
+std::vector<TapeInstr> distanceOnly(const std::vector<TapeInstr>& tape) {
+    std::vector<TapeInstr> distTape = tape;
     for (TapeInstr& in : distTape) {
         in.comb = uint8_t(in.comb & ~1u);
         in.id = 0;
         if (in.op <= OpPrimLast && opcodeJoin(in.op) == JUnionId)
             in.op = primOpcode(opcodePrim(in.op), opcodeVariant(in.op), JUnion);
     }
+    return distTape;
 }
-}  // namespace
 
 void compileTape(SceneProgram& prog) {
     const std::size_t n = prog.nodes.size();
@@ -550,11 +626,13 @@ void compileTape(SceneProgram& prog) {
     finish(c, prog.tape, prog.distTape);
 }
 
-void compilePrunedTapes(const SceneProgram& prog, const Float3& lo, const Float3& hi, std::vector<TapeInstr>& tape,
-                        std::vector<TapeInstr>& distTape, const std::vector<int32_t>* parentKept,
-                        std::vector<int32_t>* kept) {
+namespace {
+void compilePruned(const SceneProgram& prog, const Float3& lo, const Float3& hi, std::vector<TapeInstr>& tape,
+                   std::vector<TapeInstr>& distTape, const std::vector<int32_t>* parentKept, std::vector<int32_t>* kept,
+                   std::vector<PruneFold>* trace) {
     if (prog.constIds.size() != prog.nodes.size()) throw std::logic_error("compilePrunedTapes: compileTape first");
     Compiler c(prog, const_cast<std::vector<int32_t>&>(prog.constIds));  // read only: every id is known
+    c.trace = trace;
     c.prune = true;
     c.boxLo = lo;
     c.boxHi = hi;
@@ -570,6 +648,19 @@ void compilePrunedTapes(const SceneProgram& prog, const Float3& lo, const Float3
         std::sort(kept->begin(), kept->end());
         kept->erase(std::unique(kept->begin(), kept->end()), kept->end());
     }
+}
+}  // namespace
+
+void compilePrunedTapes(const SceneProgram& prog, const Float3& lo, const Float3& hi, std::vector<TapeInstr>& tape,
+                        std::vector<TapeInstr>& distTape, const std::vector<int32_t>* parentKept,
+                        std::vector<int32_t>* kept) {
+    compilePruned(prog, lo, hi, tape, distTape, parentKept, kept, nullptr);
+}
+
+void compilePrunedTapesTraced(const SceneProgram& prog, const Float3& lo, const Float3& hi, std::vector<TapeInstr>& tape,
+                              std::vector<TapeInstr>& distTape, std::vector<PruneFold>& trace) {
+    trace.clear();
+    compilePruned(prog, lo, hi, tape, distTape, nullptr, nullptr, &trace);
 }
 
 }  // namespace sdfmarch::detail
