@@ -115,9 +115,9 @@ TEST(SettingNames, StagesAndShadowsCombineInEitherOrder) {
 
 TEST(SettingNames, MessagesNameTheProblem) {
     EXPECT_EQ(message("width", "0"), "invalid setting width = 0: allowed integer [1, 16384]");
-    EXPECT_EQ(message("width", "abc"), "invalid setting width = abc: allowed integer [1, 16384]");
-    EXPECT_EQ(message("width", "12.5"), "invalid setting width = 12.5: allowed integer [1, 16384]");
-    EXPECT_EQ(message("width", " 12"), "invalid setting width =  12: allowed integer [1, 16384]");
+    EXPECT_EQ(message("width", "abc"), "invalid setting width = abc: allowed integer [1, 16384] (a whole decimal number)");
+    EXPECT_EQ(message("width", "12.5"), "invalid setting width = 12.5: allowed integer [1, 16384] (a whole decimal number)");
+    EXPECT_EQ(message("width", " 12"), "invalid setting width =  12: allowed integer [1, 16384] (a whole decimal number)");
     std::string kRange, colRange;  // validate()'s range texts
     for (const SettingField& f : settingFields()) {
         if (std::string(f.name) == "shadow-k") kRange = f.rangeText();
@@ -126,7 +126,9 @@ TEST(SettingNames, MessagesNameTheProblem) {
     EXPECT_EQ(kRange.substr(0, 3), "(0,");
     EXPECT_EQ(message("shadow-k", "-1"), "invalid setting shadow-k = -1: allowed " + kRange);
     EXPECT_EQ(message("shadow-k", "0"), "invalid setting shadow-k = 0: allowed " + kRange);
-    EXPECT_EQ(message("shadow-k", "nan"), "invalid setting shadow-k = nan: allowed " + kRange);
+    // Text that is not a plain decimal number also says what one looks like.
+    EXPECT_EQ(message("shadow-k", "nan"),
+              "invalid setting shadow-k = nan: allowed " + kRange + " (a decimal number such as 2, -0.5 or 1e-3)");
     EXPECT_EQ(message("shadow-k", "1e39"), "invalid setting shadow-k = 1e39: allowed " + kRange);
     EXPECT_EQ(message("shadow-k", "1e-3"), "(accepted)");
     EXPECT_EQ(message("sun-col", "-1,0,0"), "invalid setting sun-col = -1,0,0: allowed " + colRange + ", finite");
