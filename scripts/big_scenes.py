@@ -91,14 +91,21 @@ def plot(rs, png):
         old = os.path.join(tmp, "before.dat")
         with open(old, "w") as f:
             for s, p, ns in before():
-                f.write(f"{p} {ns}\n")
+                if s.startswith("field"):
+                    f.write(f"{p} {ns}\n")
+        olds = os.path.join(tmp, "before_scatter.dat")
+        with open(olds, "w") as f:
+            for s, p, ns in before():
+                if s.startswith("scatter"):
+                    f.write(f"{p} {ns}\n")
         g = ["set terminal pngcairo size 900,560 font 'Sans,10' noenhanced", f"set output '{os.path.abspath(png)}'",
              "set logscale xy", "set grid", "set key top left", "set xlabel 'primitives'",
              "set ylabel 'ns per field sample (steady frame, 640x360, one thread)'",
              "set title 'sdfmarch: cost of a field sample against the scene size'",
              f"plot '{old}' with linespoints lw 2 pt 7 lc rgb '#d62728' title 'field, before (fixed octree)', "
              f"'{now}' with linespoints lw 2 pt 7 lc rgb '#2ca02c' title 'field, adaptive octree', "
-             f"'{scat}' with linespoints lw 2 pt 5 lc rgb '#1f77b4' title 'scatter, adaptive octree'"]
+             f"'{scat}' with linespoints lw 2 pt 5 lc rgb '#1f77b4' title 'scatter, adaptive octree', "
+             f"'{olds}' with linespoints lw 2 pt 5 dt 2 lc rgb '#ff7f0e' title 'scatter, before'"]
         script = os.path.join(tmp, "big.gp")
         with open(script, "w") as f:
             f.write("\n".join(g) + "\n")

@@ -46,7 +46,7 @@ std::shared_ptr<RegionTapes> RegionTapes::forScene(const SceneProgram& prog) {
         return Float3{centre.x - 0.5f * side, centre.y - 0.5f * side, centre.z - 0.5f * side};
     };
     const int levels = maxLevelFor(prog.primitives);
-    const std::size_t cap = kMaxInstructions + 32 * prog.tape.size();
+    const std::size_t cap = kMaxInstructions + 128 * prog.tape.size();
     auto r = std::make_shared<RegionTapes>(prog, corner(size), size, levels, cap);
     const float outer = kOuterScale * size;
     r->outer_ = std::make_unique<RegionTapes>(prog, corner(outer), outer, std::max(kDenseLevels, levels - 3), cap / 4);

@@ -65,7 +65,7 @@ public:
     static constexpr std::size_t kShortTape = 16;
 
     // Cells stop being built past this many instructions in all (96 bytes
-    // each: about 100 MB, and a quarter of it for the outer octree), plus 32
+    // each: about 100 MB, and a quarter of it for the outer octree), plus 128
     // per instruction of the full tape, so the cap grows with the scene;
     // coarser cells serve then.
     static constexpr std::size_t kMaxInstructions = std::size_t(1) << 20;

@@ -424,35 +424,45 @@ struct TapeScene {
         std::size_t groupCost = ~std::size_t(0);
         if (!common->final && ct->tape.size() > 2 * kRunCost) {
             int base[3];
-            unsigned ext = 0;  // the box's extent in leaves, as bits
+            int span = 0;  // the box's extent in leaves, the largest over the axes
             for (int a = 0; a < 3; ++a) {
                 base[a] = int((lo[a] - R.origin(a)) * R.scale());  // find()'s own arithmetic
-                ext |= unsigned(int((hi[a] - R.origin(a)) * R.scale()) - base[a]);
+                const int e = int((hi[a] - R.origin(a)) * R.scale()) - base[a];
+                span = e > span ? e : span;
             }
-            const int up = ext ? 32 - __builtin_clz(ext) : 0;  // 2^up leaves a cell: the box spans at most two
-            const int G = R.maxLevel() - up;
-            const T inv(1.0f / float(1 << up));  // leaves to cells of level G: exact
-            for (int a = 0; a < 3; ++a) base[a] >>= up;
-            const T rx = floor((p.x - T(R.origin(0))) * T(R.scale()) * inv) - T(float(base[0])),
-                    ry = floor((p.y - T(R.origin(1))) * T(R.scale()) * inv) - T(float(base[1])),
-                    rz = floor((p.z - T(R.origin(2))) * T(R.scale()) * inv) - T(float(base[2]));
-            const T key = (rx * T(2.0f) + ry) * T(2.0f) + rz;  // each 0 or 1: below 8
-            alignas(64) float keys[W];
-            key.store_aligned(keys);
-            unsigned todo = (1u << W) - 1u;
-            for (; todo && groups < kMaxGroups; ++groups) {
-                const unsigned l = unsigned(__builtin_ctz(todo));
-                groupKey[groups] = keys[l];
-                masks[groups] = key == T(keys[l]);
-                todo &= ~packet::laneBits<Arch>(masks[groups]);
-            }
-            if (!todo && G > common->level) {
+            // Groups of the cells of the level 2^up leaves wide, side a side at most.
+            auto tryGroups = [&](int up, int side) SDFMARCH_LAMBDA_INLINE {
+                const int G = R.maxLevel() - up;
+                if (G <= common->level) return false;
+                const T inv(1.0f / float(1 << up));  // leaves to cells of level G: exact
+                const int b0 = base[0] >> up, b1 = base[1] >> up, b2 = base[2] >> up;
+                const T rx = floor((p.x - T(R.origin(0))) * T(R.scale()) * inv) - T(float(b0)),
+                        ry = floor((p.y - T(R.origin(1))) * T(R.scale()) * inv) - T(float(b1)),
+                        rz = floor((p.z - T(R.origin(2))) * T(R.scale()) * inv) - T(float(b2));
+                const T key = (rx * T(float(side)) + ry) * T(float(side)) + rz;  // below side^3: exact
+                alignas(64) float keys[W];
+                key.store_aligned(keys);
+                unsigned todo = (1u << W) - 1u;
+                for (groups = 0; todo && groups < kMaxGroups; ++groups) {
+                    const unsigned l = unsigned(__builtin_ctz(todo));
+                    groupKey[groups] = keys[l];
+                    masks[groups] = key == T(keys[l]);
+                    todo &= ~packet::laneBits<Arch>(masks[groups]);
+                }
+                if (todo) return false;
                 groupCost = 0;
                 for (int g = 0; g < groups; ++g) {
                     const int k = int(groupKey[g]);
-                    leaves[g] = R.cellAt(G, base[0] + (k >> 2), base[1] + ((k >> 1) & 1), base[2] + (k & 1))->tape;
+                    leaves[g] = R.cellAt(G, b0 + k / (side * side), b1 + (k / side) % side, b2 + k % side)->tape;
                     groupCost += leaves[g]->tape.size() + kRunCost;
                 }
+                return true;
+            };
+            // The leaves first, where the box spans a few (the finest tapes),
+            // else the cells as large as the box (at most two a side).
+            if (!(span <= 3 && tryGroups(0, 4))) {
+                const int up = span ? 32 - __builtin_clz(unsigned(span)) : 0;
+                if (!tryGroups(up, 2)) groupCost = ~std::size_t(0);
             }
         }
         if (groupCost >= ct->tape.size()) {
