@@ -8,7 +8,8 @@ PACKAGES=(cmake g++ make pkg-config libxsimd-dev xtl-dev libopenimageio-dev open
           libcli11-dev nlohmann-json3-dev libgtest-dev libbenchmark-dev gnuplot-nox python3 binutils openmpi-bin libopenmpi-dev
           libsdl2-dev xvfb xauth
           pybind11-dev python3-dev python3-numpy python3-pytest
-          ninja-build)  # ninja: the sanitizer builds (scripts/sanitizers.sh)
+          ninja-build   # ninja: the sanitizer builds (scripts/sanitizers.sh)
+          clang)        # the second compiler of the README embedding test (tests/readme.cmake)
 
 missing_packages() {
     local p missing=()
