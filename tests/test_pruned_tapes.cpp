@@ -145,6 +145,19 @@ void expectSameStatsButFewerShadowSamples(const RenderStats& full, const RenderS
     }
 }
 
+// A 64x36 render of sc with its own settings, pruned or on the full tape, into rgba.
+RenderStats renderSmall(const LoadedScene& sc, bool prune, Isa isa, int threads, int tile, std::vector<uint8_t>& rgba) {
+    RenderSettings s;
+    sc.applySettings(s);
+    s.width = 64;
+    s.height = 36;
+    s.pruneTapes = prune;
+    rgba.assign(std::size_t(s.width) * std::size_t(s.height) * 4, 0);
+    RenderTarget t;
+    t.rgba8 = rgba.data();
+    return render(sc, sc.camera(), s, t, options(isa, threads, tile));
+}
+
 // A field of n x n plinths, each with a sphere and a box on it, over the
 // plane, in rows of unions as scripts/gen_field_scene.py writes them: about
 // 2 n^2 primitives.
@@ -299,23 +312,13 @@ TEST(PrunedTapes, RendersAreByteIdenticalWithTheSameCounts) {
     const std::vector<LoadedScene> scenes = {LoadedScene::fromFile(kScenes + "field.json"),
                                              LoadedScene::fromString(mixedScene(), "mixed")};
     for (const LoadedScene& sc : scenes) {
-        RenderSettings s;
-        sc.applySettings(s);
-        s.width = 64;
-        s.height = 36;
-        const std::size_t bytes = std::size_t(s.width) * std::size_t(s.height) * 4;
+        std::vector<uint8_t> off, on;
         for (Isa isa : packetIsas()) {
-            std::vector<uint8_t> off(bytes), on(bytes);
-            RenderTarget t;
             for (int tile : {8, 32}) {
-                s.pruneTapes = false;
-                t.rgba8 = off.data();
-                const RenderStats a = render(sc, sc.camera(), s, t, options(isa, 1, tile));  // lane slots depend on the tile size
-                s.pruneTapes = true;
+                const RenderStats a = renderSmall(sc, false, isa, 1, tile, off);  // lane slots depend on the tile size
                 RenderStats one;
                 for (int threads : {1, 2}) {
-                    t.rgba8 = on.data();
-                    const RenderStats b = render(sc, sc.camera(), s, t, options(isa, threads, tile));
+                    const RenderStats b = renderSmall(sc, true, isa, threads, tile, on);
                     const std::string what = sc.name() + " " + isaName(isa) + " threads " + std::to_string(threads) +
                                              " tile " + std::to_string(tile);
                     EXPECT_EQ(off, on) << what;
@@ -328,7 +331,7 @@ TEST(PrunedTapes, RendersAreByteIdenticalWithTheSameCounts) {
             // Not a blank frame: the picture has ground and objects in it.
             std::size_t distinct = 0;
             std::vector<bool> seen(256, false);
-            for (std::size_t i = 0; i < bytes; i += 4)
+            for (std::size_t i = 0; i < on.size(); i += 4)
                 if (!seen[on[i]]) seen[on[i]] = true, ++distinct;
             EXPECT_GT(distinct, 40u) << sc.name();
         }
@@ -372,20 +375,10 @@ TEST(PrunedTapes, ABigSceneSplitsDeeperWithTheSameBits) {
     EXPECT_LT(mean * 20, double(st.fullLength));
     EXPECT_GT(st.bytes, st.instructions * 64);
     // Renders: the same bytes as the full tape on every ISA.
-    RenderSettings s;
-    sc.applySettings(s);
-    s.width = 64;
-    s.height = 36;
-    const std::size_t bytes = std::size_t(s.width) * std::size_t(s.height) * 4;
+    std::vector<uint8_t> off, on;
     for (Isa isa : packetIsas()) {
-        std::vector<uint8_t> off(bytes), on(bytes);
-        RenderTarget t;
-        s.pruneTapes = false;
-        t.rgba8 = off.data();
-        const RenderStats a = render(sc, sc.camera(), s, t, options(isa, 1, 16));
-        s.pruneTapes = true;
-        t.rgba8 = on.data();
-        const RenderStats b = render(sc, sc.camera(), s, t, options(isa, 2, 16));
+        const RenderStats a = renderSmall(sc, false, isa, 1, 16, off);
+        const RenderStats b = renderSmall(sc, true, isa, 2, 16, on);
         EXPECT_EQ(off, on) << isaName(isa);
         expectSameStatsButFewerShadowSamples(a, b, isaName(isa));
     }

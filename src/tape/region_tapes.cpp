@@ -72,7 +72,7 @@ RegionTapes::RegionTapes(const SceneProgram& prog, const Float3& origin, float s
 RegionTapes::~RegionTapes() = default;
 
 void RegionTapes::cellBox(int level, int ix, int iy, int iz, Float3& lo, Float3& hi) const {
-    // find() puts a point in leaf floor((x - origin) * scale): two roundings,
+    // findCell() puts a point in leaf floor((x - origin) * scale): two roundings,
     // each within 2^-24 of the value, so within 2^-11 of a leaf each even at
     // 8192 leaves an axis. A margin of 2^-10 of the cell plus 2^-18 of the
     // coordinates' size (2^-5 of a leaf or more) is far outside them.
@@ -105,7 +105,6 @@ std::unique_ptr<RegionTape> RegionTapes::compileCell(const RegionTape* parent, i
     // both, at half the memory.
     t->mapCode = t->tape.data();
     t->distCode = t->mapCode;
-    t->level = level;
     return t;
 }
 

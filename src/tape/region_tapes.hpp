@@ -11,7 +11,7 @@
 // whose tape is still long splits into eight, down to maxLevel(), which grows
 // with the number of primitives. So a cell keeps about as many primitives in
 // a scene of 100,000 as in one of 300, and a sample costs what lies near it.
-// find() is inline for the kernel units: plain arithmetic and atomic loads,
+// findCell() is inline for the kernel units: plain arithmetic and atomic loads,
 // no library code; building a cell is out of line (region_tapes.cpp).
 #include <atomic>
 #include <cstddef>
@@ -31,7 +31,6 @@ struct RegionTape {
     std::vector<int32_t> kept;    // the combination children kept (node indices, ascending), for the cells inside
     const TapeInstr* mapCode = nullptr;  // tape.data() (both): read by the kernels
     const TapeInstr* distCode = nullptr;
-    int level = 0;  // the octree level of the cell it was built for
 };
 
 // One cell of the octree: its tape (its own, or an ancestor's when that is
@@ -90,10 +89,6 @@ public:
         const int up = diff ? 32 - __builtin_clz(diff) : 0;  // levels above the leaves
         return cellAt(maxLevel_ - up, cell[0] >> up, cell[1] >> up, cell[2] >> up);
     }
-    SDFMARCH_INLINE const RegionTape* find(const float lo[3], const float hi[3]) const {
-        const RegionCell* c = findCell(lo, hi);
-        return c ? c->tape : nullptr;
-    }
 
     // The cell (level, ix, iy, iz) or the ancestor look-ups stop at.
     SDFMARCH_INLINE const RegionCell* cellAt(int level, int ix, int iy, int iz) const {
@@ -123,7 +118,7 @@ public:
     int boundLevel() const { return boundLevel_; }
 
     // The box a cell's tape is valid in: its cube, grown by a margin that
-    // covers the rounding of find()'s cell arithmetic.
+    // covers the rounding of findCell()'s cell arithmetic.
     void cellBox(int level, int ix, int iy, int iz, Float3& lo, Float3& hi) const;
     RegionTapeStats stats() const;
 

@@ -426,7 +426,7 @@ struct TapeScene {
             int base[3];
             int span = 0;  // the box's extent in leaves, the largest over the axes
             for (int a = 0; a < 3; ++a) {
-                base[a] = int((lo[a] - R.origin(a)) * R.scale());  // find()'s own arithmetic
+                base[a] = int((lo[a] - R.origin(a)) * R.scale());  // findCell()'s own arithmetic
                 const int e = int((hi[a] - R.origin(a)) * R.scale()) - base[a];
                 span = e > span ? e : span;
             }
