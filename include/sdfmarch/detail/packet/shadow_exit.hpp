@@ -15,8 +15,10 @@
 // size, tile order and thread count, as everything else the renderer writes.
 //
 // The distances [mint, tmax] are cut where the float bits of t change their
-// exponent: octaves, so a lane finds its piece from t's bits exactly, with no
-// rounding at the edges. For piece i of cell V the table holds the suffix
+// exponent or top mantissa bit: half octaves, so a lane finds its piece from
+// t's bits exactly, with no rounding at the edges. (Octaves made the far
+// pieces' boxes so large that on a big scene their bounds proved little and
+// cost much; quarter octaves cost more rows than they save.) For piece i of cell V the table holds the suffix
 // minimum over pieces j >= i of
 //   hard: L_j, the lower bound of the field over piece j's box;
 //   soft: the lower bound of the float value k*h/t on piece j, from L_j > 0 and
@@ -48,7 +50,7 @@ namespace packet {
 using detail::FrameContext;
 
 struct ShadowExitTable {
-    static constexpr int kMaxPieces = 64;
+    static constexpr int kMaxPieces = 128;
     // A cell is shadowExitCell / 2 to shadowExitCell pixels wide at its
     // distance, its parent 4 cells. Small cells prove more but cost more
     // interval evaluations than they save on the hero, and below a point the
@@ -59,7 +61,7 @@ struct ShadowExitTable {
     const float* entries = nullptr;             // [row + piece]
     const float* rowOf = nullptr;               // per hit (queue order): its cell's row offset into entries, as int32 bits
 
-    static constexpr int kKeyShift = 23;  // pieces are octaves of t: its exponent bits
+    static constexpr int kKeyShift = 22;  // pieces are half octaves of t: its exponent bits and the top mantissa bit
     static int key(float t) {
         uint32_t b;
         std::memcpy(&b, &t, 4);
