@@ -6,6 +6,8 @@
 #include <cmath>
 #include <cstring>
 
+#include "tape/cell_compile.hpp"
+
 namespace sdfmarch::detail {
 
 namespace {
@@ -98,8 +100,7 @@ std::unique_ptr<RegionTape> RegionTapes::compileCell(const RegionTape* parent, i
     auto t = std::make_unique<RegionTape>();
     Float3 lo, hi;
     cellBox(level, ix, iy, iz, lo, hi);
-    std::vector<TapeInstr> distTape;
-    compilePrunedTapes(prog_, lo, hi, t->tape, distTape, parent ? &parent->kept : nullptr, &t->kept);
+    compileCellTape(prog_, lo, hi, parent ? &parent->kept : nullptr, t->tape, t->kept);
     // The map tape run without ids computes the distance-only tape's very
     // operations (the interpreter drops the id selects): one tape serves
     // both, at half the memory.

@@ -12,6 +12,7 @@
 
 #include "scene_file/program.hpp"
 #include "sdfmarch/detail/testing_hooks.hpp"
+#include "tape/cell_compile.hpp"
 #include "tape/prune_trace.hpp"
 
 namespace sdfmarch::detail {
@@ -655,6 +656,12 @@ void compilePrunedTapes(const SceneProgram& prog, const Float3& lo, const Float3
                         std::vector<TapeInstr>& distTape, const std::vector<int32_t>* parentKept,
                         std::vector<int32_t>* kept) {
     compilePruned(prog, lo, hi, tape, distTape, parentKept, kept, nullptr);
+}
+
+void compileCellTape(const SceneProgram& prog, const Float3& lo, const Float3& hi, const std::vector<int32_t>* parentKept,
+                     std::vector<TapeInstr>& tape, std::vector<int32_t>& kept) {
+    std::vector<TapeInstr> distTape;
+    compilePruned(prog, lo, hi, tape, distTape, parentKept, &kept, nullptr);
 }
 
 void compilePrunedTapesTraced(const SceneProgram& prog, const Float3& lo, const Float3& hi, std::vector<TapeInstr>& tape,
