@@ -12,6 +12,7 @@
 
 #include "scene_file/program.hpp"
 #include "sdfmarch/detail/testing_hooks.hpp"
+#include "sdfmarch/interval.hpp"
 #include "tape/cell_compile.hpp"
 #include "tape/prune_trace.hpp"
 
@@ -86,6 +87,23 @@ struct RangeMemo {
     }
 };
 
+// A child of a fold being pruned (Compiler::prunedCombination).
+struct FoldChild {
+    int node = 0, pos = 0;  // its node index and position in the fold's children
+    bool simple = false;    // one instruction
+    bool keep = false;
+    std::size_t start = 0, end = 0;  // its code in the tape being compiled, with the rooms of a push and a pop
+    TapeRange range{0, 0};  // its value over the box
+    float upper = std::numeric_limits<float>::infinity();  // union: what its one-instruction leaves promise
+};
+
+// A thread's buffers for pruned compiles: the folds' child records (a stack:
+// each fold's above those of the folds enclosing it) and the tape being built.
+struct CompileScratch {
+    std::vector<FoldChild> kids;
+    std::vector<TapeInstr> out;
+};
+
 struct Compiler {
     const SceneProgram& g;
     std::vector<TapeInstr> out;
@@ -112,18 +130,25 @@ struct Compiler {
     // whose bound unionBound is (-1: none).
     std::vector<PruneFold>* trace = nullptr;
     int enclosingFold = -1;
+    // Pruning: the child records' stack, and the last fold compiled (its code
+    // in out and the range of its value over the box).
+    CompileScratch* scratch = nullptr;
+    struct {
+        std::size_t start = ~std::size_t(0), end = ~std::size_t(0);
+        TapeRange range{0, 0};
+    } lastFold;
 
     Compiler(const SceneProgram& prog, std::vector<int32_t>& ids) : g(prog), constId(ids) {}
 
-    // The positions in n.children of the children to look at: all of them,
-    // or those the larger region kept. Nodes come children first, so the kept
-    // entries of n's subtree lie in [subtreeStart, n), its children among
-    // them in order: the work follows what was kept, not n's child count.
-    void candidates(int ni, std::vector<int>& pos) const {
+    // The positions in n.children of the children to look at, in order: all
+    // of them, or those the larger region kept. Nodes come children first, so
+    // the kept entries of n's subtree lie in [subtreeStart, n), its children
+    // among them in order: the work follows what was kept, not n's child count.
+    template <class F>
+    void forEachCandidate(int ni, F&& f) const {
         const TreeNode& n = node(ni);
-        pos.clear();
         if (!parentKept) {
-            for (std::size_t c = 0; c < n.children.size(); ++c) pos.push_back(int(c));
+            for (std::size_t c = 0; c < n.children.size(); ++c) f(c);
             return;
         }
         const std::vector<int32_t>& k = *parentKept;
@@ -133,7 +158,7 @@ struct Compiler {
         for (; it != end; ++it) {
             if (g.parent[std::size_t(*it)] != ni) continue;
             while (n.children[c] != *it) ++c;  // both ascending
-            pos.push_back(int(c));
+            f(c);
         }
     }
     int indexOf(const TreeNode& n) const { return int(&n - g.nodes.data()); }
@@ -152,7 +177,9 @@ struct Compiler {
     }
 
     void emit(const TapeInstr& in) {
-        if (out.size() >= 4 * kMaxNodes) throw std::length_error("tape too long");
+        // (A pruned tape is never longer than the full one, which this bounds;
+        // it has room for pushes and pops and dropped code while it is built.)
+        if (!prune && out.size() >= 4 * kMaxNodes) throw std::length_error("tape too long");
         out.push_back(in);
     }
     void emitOp(uint8_t op, uint8_t slot = 0, float k = 0) {
@@ -227,7 +254,7 @@ struct Compiler {
             variant = 1;
         }
         in.t[0] = xf.c.x, in.t[1] = xf.c.y, in.t[2] = xf.c.z;
-        const int join = comb == CSet + 1 ? JSet : (comb == CUnion ? JUnion : (comb == CUnion + 1 ? JUnionId : JOther));
+        const int join = joinOf(comb);
         in.op = primOpcode(prim, variant, join);
         emit(in);
     }
@@ -334,65 +361,87 @@ struct Compiler {
         emitOp(n.kind == NodeKind::Round ? OpRoundD : OpOnionD, 0, n.f[0] * xf.S);
     }
 
-    // The range over the region of a one-instruction child: the instruction is
-    // emitted here and taken back (no allocation: a large scene's cells are
-    // built from thousands of these).
-    TapeRange simpleRange(int i, const Xf& xf, int depth, int pdepth) {
+    // The range over the region of a one-instruction child, whose instruction
+    // (joining by set) is the last one emitted.
+    TapeRange lastInstrRange(int i) {
         if (simpleRanges && simpleRanges->has(i)) return simpleRanges->at(i);
         TapeInstr end;
         end.op = OpEnd;
-        into(i, xf, CSet + 1, 0, depth, pdepth);
         const TapeInstr one[2] = {out.back(), end};
-        out.pop_back();
         const TapeRange r = tapeRange(one, boxLo, boxHi);
         if (simpleRanges) simpleRanges->put(i, r);
         return r;
     }
 
+    // The range over the region of a one-instruction child: the instruction is
+    // emitted here and taken back.
+    TapeRange simpleRange(int i, const Xf& xf, int depth, int pdepth) {
+        if (simpleRanges && simpleRanges->has(i)) return simpleRanges->at(i);
+        into(i, xf, CSet + 1, 0, depth, pdepth);
+        const TapeRange r = lastInstrRange(i);
+        out.pop_back();
+        return r;
+    }
+
     // An upper bound over the region of a subtree's value, from its
     // one-instruction children through nested unions (infinity where that is
-    // all it can say: other subtrees would need their own compile).
+    // all it can say: other subtrees would need their own compile). Kept by
+    // node (in the hi of the memo's ranges): each union below is asked once
+    // by every union above it.
     float unionUpperBound(int i, Xf xf, int depth, int pdepth) {
         if (simple(i)) return simpleRange(i, xf, depth, pdepth).hi;
+        if (simpleRanges && simpleRanges->has(i)) return simpleRanges->at(i).hi;
         const TreeNode* n = &node(i);
         while (isRigidOrScale(n->kind)) {
             xf = compose(xf, *n);
             n = &node(n->children[0]);
         }
         float m = std::numeric_limits<float>::infinity();
-        if (n->kind != NodeKind::Union || !xf.translateOnly()) return m;
-        std::vector<int> pos;
-        candidates(indexOf(*n), pos);
-        for (int c : pos) m = std::fmin(m, unionUpperBound(n->children[std::size_t(c)], xf, depth + 1, pdepth));
+        if (n->kind == NodeKind::Union && xf.translateOnly())
+            forEachCandidate(indexOf(*n), [&](std::size_t c) {
+                m = std::fmin(m, unionUpperBound(n->children[c], xf, depth + 1, pdepth));
+            });
+        if (simpleRanges) simpleRanges->put(i, TapeRange{-std::numeric_limits<float>::infinity(), m});
         return m;
     }
 
-    // A sharp combination for the region: each child's code is compiled on
-    // its own (pruned in turn) and run on the region's intervals; a child whose
-    // range proves it never decides the fold anywhere in the region is left
-    // out. Why that keeps every bit (docs/bounds.md, "Pruned tapes"): min and
-    // max are exact, so dropping values that are strictly above (union) or
-    // below (intersection, subtraction's cutters) the result everywhere leaves
-    // the result and the first child reaching it, whose id wins ties, as they
-    // were. The kept children's code is the code the full compile emits.
+    // A sharp combination for the region: each child's code is compiled (pruned
+    // in turn) in place at the end of the tape and its range over the region
+    // taken; a child whose range proves it never decides the fold anywhere in
+    // the region is left out. Why that keeps every bit (docs/bounds.md,
+    // "Pruned tapes"): min and max are exact, so dropping values that are
+    // strictly above (union) or below (intersection, subtraction's cutters) the
+    // result everywhere leaves the result and the first child reaching it,
+    // whose id wins ties, as they were. The kept children's code is the code
+    // the full compile emits.
+    //
+    // The cost follows the children looked at, with no allocation: their
+    // records sit on a stack shared by the nested folds, their code is written
+    // once where the fold's code goes (a non-first child between a push and a
+    // pop left as room) and closed up over the dropped ones, and the range of
+    // a child that is itself a fold is that fold's, from its kept children's
+    // ranges (the interval run of its code computes the very same min / max
+    // of them, exact operations), not a run of its code.
     void prunedCombination(const TreeNode& n, const Xf& xf, int depth, int pdepth) {
-        std::vector<int> pos;  // the children looked at, by position in n.children
-        candidates(indexOf(n), pos);
-        const std::size_t count = pos.size();
-        std::vector<std::vector<TapeInstr>> code(count);
-        std::vector<TapeRange> range(count);
-        TapeInstr end;
-        end.op = OpEnd;
-        std::vector<char> keep(count, 1);
-        std::vector<float> upper(count, std::numeric_limits<float>::infinity());
+        std::vector<FoldChild>& kids = scratch->kids;
+        const std::size_t base = kids.size();  // this fold's records: kids[base, base + count)
+        forEachCandidate(indexOf(n), [&](std::size_t c) {
+            FoldChild k;
+            k.node = n.children[c];
+            k.pos = int(c);
+            k.simple = simple(k.node);
+            kids.push_back(k);
+        });
+        const std::size_t count = kids.size() - base;
+        // (kids may grow in the nested folds: indices, never references, across them)
+        auto kid = [&](std::size_t c) -> FoldChild& { return scratch->kids[base + c]; };
         int fold = -1;
         if (trace) {  // the fold's place, before the folds inside it
             fold = int(trace->size());
             trace->emplace_back();
         }
-        auto child = [&](std::size_t c) { return n.children[std::size_t(pos[c])]; };
         // The first child's code sits at this depth in the full compile, the others one deeper (after a push).
-        auto depthOf = [&](std::size_t c) { return pos[c] == 0 ? depth : depth + 1; };
+        auto depthOf = [&](std::size_t c) { return kid(c).pos == 0 ? depth : depth + 1; };
         // A union's result is at most this everywhere: the enclosing unions'
         // bound and what its children's one-instruction leaves promise, so the
         // unions among its children prune against all of it.
@@ -400,101 +449,142 @@ struct Compiler {
         if (n.kind == NodeKind::Union) {
             bound = unionBound;
             for (std::size_t c = 0; c < count; ++c) {
-                upper[c] = unionUpperBound(child(c), xf, depthOf(c), pdepth);
-                bound = std::fmin(bound, upper[c]);
+                const float u = unionUpperBound(kid(c).node, xf, depthOf(c), pdepth);
+                kid(c).upper = u;
+                bound = std::fmin(bound, u);
             }
         }
+        const std::size_t at = out.size();  // where the fold's code goes
         for (std::size_t c = 0; c < count; ++c) {
-            if (simple(child(c))) {
-                range[c] = simpleRange(child(c), xf, depth, pdepth);
+            const int ch = kid(c).node;
+            const std::size_t start = out.size();
+            kid(c).start = start;
+            if (kid(c).simple) {
+                into(ch, xf, CSet + 1, 0, depth, pdepth);
+                kid(c).range = lastInstrRange(ch);
+                kid(c).end = out.size();
                 continue;
             }
-            Compiler sub(g, constId);
-            sub.prune = true;
-            sub.boxLo = boxLo;
-            sub.boxHi = boxHi;
-            sub.parentKept = parentKept;
-            sub.kept = kept;
-            sub.unionBound = bound;
-            sub.simpleRanges = simpleRanges;
-            sub.trace = trace;
-            sub.enclosingFold = fold;
-            sub.into(child(c), xf, CSet + 1, 0, depthOf(c), pdepth);
-            if (sub.out.empty()) {
+            emitOp(OpPush, uint8_t(depth));  // room for the push (kept, not first)
+            const float outerBound = unionBound;
+            const int outerFold = enclosingFold;
+            unionBound = bound;
+            enclosingFold = fold;
+            into(ch, xf, CSet + 1, 0, depthOf(c), pdepth);
+            unionBound = outerBound;
+            enclosingFold = outerFold;
+            const std::size_t codeStart = start + 1, codeEnd = out.size();
+            TapeRange r;
+            if (codeEnd == codeStart) {
                 // A union every child of which stays above the enclosing bound:
                 // it never decides the fold either.
-                range[c] = {std::numeric_limits<float>::infinity(), std::numeric_limits<float>::infinity()};
-                continue;
+                r = {std::numeric_limits<float>::infinity(), std::numeric_limits<float>::infinity()};
+            } else if (lastFold.start == codeStart && lastFold.end == codeEnd) {
+                r = lastFold.range;
+            } else {
+                TapeInstr end;
+                end.op = OpEnd;
+                out.push_back(end);
+                r = tapeRange(out.data() + codeStart, boxLo, boxHi);
+                out.pop_back();
             }
-            sub.out.push_back(end);
-            range[c] = tapeRange(sub.out.data(), boxLo, boxHi);
-            sub.out.pop_back();
-            code[c] = std::move(sub.out);
+            kid(c).range = r;
+            emitOp(OpPop, uint8_t(depth));  // room for the pop
+            kid(c).end = out.size();
         }
         // The values that fold: the children's, negated for subtraction's
         // cutters. Children left out by the larger region take no part.
         // (margin: 0, except in the tests' unsound variant, testing_hooks.hpp.)
         const float margin = testing::pruneMargin;
+        FoldChild* K = kids.data() + base;
         if (n.kind == NodeKind::Union) {
             float m = bound;  // the result (and the enclosing unions') is at most this everywhere
-            for (std::size_t c = 0; c < count; ++c) m = std::fmin(m, range[c].hi);
-            for (std::size_t c = 0; c < count; ++c) keep[c] = !(range[c].lo > m - margin);
+            for (std::size_t c = 0; c < count; ++c) m = std::fmin(m, K[c].range.hi);
+            for (std::size_t c = 0; c < count; ++c) K[c].keep = !(K[c].range.lo > m - margin);
         } else if (n.kind == NodeKind::Intersection) {
             float m = -std::numeric_limits<float>::infinity();  // the result is at least this everywhere
-            for (std::size_t c = 0; c < count; ++c) m = std::fmax(m, range[c].lo);
-            for (std::size_t c = 0; c < count; ++c) keep[c] = !(range[c].hi < m + margin);
+            for (std::size_t c = 0; c < count; ++c) m = std::fmax(m, K[c].range.lo);
+            for (std::size_t c = 0; c < count; ++c) K[c].keep = !(K[c].range.hi < m + margin);
         } else {  // subtraction: max(base, -cutter, ...); the base always stays (it is the fold's start)
             // (A subtraction's base is always kept, so it is always position 0 here.)
-            float m = range[0].lo;
-            for (std::size_t c = 1; c < count; ++c) m = std::fmax(m, -range[c].hi);
-            for (std::size_t c = 1; c < count; ++c) keep[c] = !(-range[c].lo < m + margin);
+            float m = K[0].range.lo;
+            for (std::size_t c = 1; c < count; ++c) m = std::fmax(m, -K[c].range.hi);
+            K[0].keep = true;
+            for (std::size_t c = 1; c < count; ++c) K[c].keep = !(-K[c].range.lo < m + margin);
         }
-        if (trace) {  // by position in n.children: the candidates examined, the others not
-            const std::size_t all = n.children.size();
-            std::vector<bool> examinedAt(all, false), keepAt(all, false);
-            std::vector<TapeRange> rangeAt(all, TapeRange{0, 0});
-            std::vector<float> upperAt(all, std::numeric_limits<float>::infinity());
-            std::vector<std::vector<TapeInstr>> codeAt(all);
-            for (std::size_t c = 0; c < count; ++c) {
-                const std::size_t at = std::size_t(pos[c]);
-                examinedAt[at] = true, keepAt[at] = keep[c] != 0, rangeAt[at] = range[c], upperAt[at] = upper[c];
-                codeAt[at] = code[c];
-            }
-            traceFold(fold, n, xf, depth, pdepth, examinedAt, keepAt, rangeAt, upperAt, codeAt);
-        }
+        if (trace) traceFold(fold, n, xf, depth, pdepth, K, count);
         if (kept)
             for (std::size_t c = 0; c < count; ++c)
-                if (keep[c]) kept->push_back(child(c));
-        const uint8_t base = combOf(n.kind);
+                if (K[c].keep) kept->push_back(K[c].node);
+        // The kept children's code, closed up from `at` on: each child's code
+        // there is never longer than the room it had, so it never overtakes
+        // what is still to move. The fold's range on the way, as its code's
+        // interval run computes it (the first value set, each next one joined).
+        const uint8_t baseComb = combOf(n.kind);
         const float k = n.f[0] * xf.S;
+        std::size_t w = at;
         bool first = true;
         int acc = -1;
+        Interval r(std::numeric_limits<float>::infinity());  // (no child kept: no code, a range never read)
         for (std::size_t c = 0; c < count; ++c) {
-            if (!keep[c]) continue;
-            const int ch = child(c);
-            const int cid = idOf(ch);
+            const FoldChild& f = K[c];
+            if (!f.keep) continue;
+            const Interval v(f.range.lo, f.range.hi);
+            const int cid = idOf(f.node);
             if (first) {
-                if (simple(ch)) into(ch, xf, CSet + 1, 0, depth, pdepth);
-                else out.insert(out.end(), code[c].begin(), code[c].end());
+                if (f.simple) out[w++] = out[f.start];  // set (CSet + 1) as emitted
+                else w = moveCode(f, w);
                 acc = cid;
                 first = false;
+                r = v;
                 continue;
             }
             const bool sameId = acc >= 0 && acc == cid;
-            const uint8_t comb = uint8_t(base + (sameId ? 0 : 1));
-            if (simple(ch)) {
-                into(ch, xf, comb, k, depth, pdepth);
+            const uint8_t comb = uint8_t(baseComb + (sameId ? 0 : 1));
+            if (f.simple) {
+                TapeInstr in = out[f.start];
+                in.comb = comb;
+                in.k = k;
+                in.op = primOpcode(opcodePrim(in.op), opcodeVariant(in.op), joinOf(comb));
+                out[w++] = in;
             } else {
-                pushed(depth, comb, k, [&] { out.insert(out.end(), code[c].begin(), code[c].end()); });
+                checkSlot(depth);
+                TapeInstr push;
+                push.op = OpPush;
+                push.slot = uint8_t(depth);
+                out[w++] = push;
+                w = moveCode(f, w);
+                TapeInstr pop;
+                pop.op = OpPop;
+                pop.slot = uint8_t(depth);
+                pop.comb = comb;
+                pop.k = k;
+                out[w++] = pop;
             }
             if (!sameId) acc = -1;
+            // (as the tape's CUnion, CInter and CSub: min, max, and max(r, -v), opSubtraction)
+            r = n.kind == NodeKind::Union ? min(r, v) : (n.kind == NodeKind::Intersection ? max(r, v) : max(r, -v));
         }
+        out.resize(w);
+        kids.resize(base);
+        lastFold.start = at;
+        lastFold.end = w;
+        lastFold.range = {r.lo, r.hi};
     }
 
-    // Records a fold's decision (compilePrunedTapesTraced).
-    void traceFold(int fold, const TreeNode& n, const Xf& xf, int depth, int pdepth, const std::vector<bool>& examined,
-                   const std::vector<bool>& keep, const std::vector<TapeRange>& range, const std::vector<float>& upper,
-                   const std::vector<std::vector<TapeInstr>>& code) {
+    // Moves a kept non-simple child's code (between its push and pop rooms) to w.
+    std::size_t moveCode(const FoldChild& f, std::size_t w) {
+        const std::size_t from = f.start + 1, to = f.end - 1;
+        if (w != from) std::copy(out.begin() + std::ptrdiff_t(from), out.begin() + std::ptrdiff_t(to), out.begin() + std::ptrdiff_t(w));
+        return w + (to - from);
+    }
+
+    static int joinOf(uint8_t comb) {
+        return comb == CSet + 1 ? JSet : (comb == CUnion ? JUnion : (comb == CUnion + 1 ? JUnionId : JOther));
+    }
+
+    // Records a fold's decision (compilePrunedTapesTraced), before its code is closed up.
+    void traceFold(int fold, const TreeNode& n, const Xf& xf, int depth, int pdepth, const FoldChild* K, std::size_t count) {
         PruneFold f;
         f.node = int(&n - g.nodes.data());
         f.kind = n.kind;
@@ -504,20 +594,26 @@ struct Compiler {
         f.enclosing = f.outer < std::numeric_limits<float>::infinity() ? enclosingFold : -1;
         TapeInstr end;
         end.op = OpEnd;
+        // by position in n.children: the candidates examined, the others not
+        std::vector<const FoldChild*> at(n.children.size(), nullptr);
+        for (std::size_t c = 0; c < count; ++c) at[std::size_t(K[c].pos)] = &K[c];
         for (std::size_t c = 0; c < n.children.size(); ++c) {
             PruneFold::Child ch;
             ch.node = n.children[c];
-            ch.examined = examined[c];
-            ch.kept = keep[c];
-            ch.range = range[c];
-            ch.upper = upper[c];
-            if (examined[c]) {
-                if (simple(ch.node)) {
+            ch.examined = at[c] != nullptr;
+            ch.kept = false;
+            ch.range = TapeRange{0, 0};
+            ch.upper = std::numeric_limits<float>::infinity();
+            if (const FoldChild* k = at[c]) {
+                ch.kept = k->keep;
+                ch.range = k->range;
+                ch.upper = k->upper;
+                if (k->simple) {
                     Compiler one(g, constId);
                     one.into(ch.node, xf, CSet + 1, 0, c == 0 ? depth : depth + 1, pdepth);
                     ch.code = std::move(one.out);
-                } else {
-                    ch.code = code[c];
+                } else {  // between its push and pop rooms
+                    ch.code.assign(out.begin() + std::ptrdiff_t(k->start + 1), out.begin() + std::ptrdiff_t(k->end - 1));
                 }
                 if (!ch.code.empty()) ch.code.push_back(end);
                 Compiler full(g, constId);
@@ -575,24 +671,25 @@ struct Compiler {
                 open.pop_back();
             }
         }
-        std::vector<TapeInstr> survivors;
+        std::size_t w = 0;
         for (std::size_t j = 0; j < out.size(); ++j)
-            if (!dead[j]) survivors.push_back(out[j]);
-        out.swap(survivors);
+            if (!dead[j]) out[w++] = out[j];
+        out.resize(w);
     }
 };
 
 }  // namespace
 
 namespace {
-// Ends the compiled program and makes its distance-only twin: the same program without the ids.
-void finish(Compiler& c, std::vector<TapeInstr>& tape, std::vector<TapeInstr>& distTape) {
+// Ends the compiled program and makes its distance-only twin (unless null):
+// the same program without the ids.
+void finish(Compiler& c, std::vector<TapeInstr>& tape, std::vector<TapeInstr>* distTape) {
     c.dropDeadRestores();
     TapeInstr end;
     end.op = OpEnd;
     c.out.push_back(end);
-    tape = c.out;
-    distTape = distanceOnly(c.out);
+    tape.assign(c.out.begin(), c.out.end());
+    if (distTape) *distTape = distanceOnly(c.out);
 }
 }  // namespace
 
@@ -624,12 +721,12 @@ void compileTape(SceneProgram& prog) {
     Compiler c(prog, prog.constIds);
     for (std::size_t i = 0; i < n; ++i) c.idOf(int(i));  // all known: pruned compiles only read them
     c.value(prog.root, Xf{}, 0, 0);
-    finish(c, prog.tape, prog.distTape);
+    finish(c, prog.tape, &prog.distTape);
 }
 
 namespace {
 void compilePruned(const SceneProgram& prog, const Float3& lo, const Float3& hi, std::vector<TapeInstr>& tape,
-                   std::vector<TapeInstr>& distTape, const std::vector<int32_t>* parentKept, std::vector<int32_t>* kept,
+                   std::vector<TapeInstr>* distTape, const std::vector<int32_t>* parentKept, std::vector<int32_t>* kept,
                    std::vector<PruneFold>* trace) {
     if (prog.constIds.size() != prog.nodes.size()) throw std::logic_error("compilePrunedTapes: compileTape first");
     Compiler c(prog, const_cast<std::vector<int32_t>&>(prog.constIds));  // read only: every id is known
@@ -643,6 +740,16 @@ void compilePruned(const SceneProgram& prog, const Float3& lo, const Float3& hi,
     thread_local RangeMemo memo;
     memo.start(prog.nodes.size());
     c.simpleRanges = &memo;
+    // The thread's buffers: their capacity stays from one compile to the next.
+    thread_local CompileScratch scratch;
+    scratch.kids.clear();
+    scratch.out.clear();
+    c.scratch = &scratch;
+    c.out.swap(scratch.out);
+    struct GiveBack {  // (also when the compile throws)
+        Compiler& c;
+        ~GiveBack() { c.out.swap(c.scratch->out); }
+    } giveBack{c};
     c.value(prog.root, Xf{}, 0, 0);
     finish(c, tape, distTape);
     if (kept) {  // the next compile's candidates search it: ascending
@@ -655,19 +762,18 @@ void compilePruned(const SceneProgram& prog, const Float3& lo, const Float3& hi,
 void compilePrunedTapes(const SceneProgram& prog, const Float3& lo, const Float3& hi, std::vector<TapeInstr>& tape,
                         std::vector<TapeInstr>& distTape, const std::vector<int32_t>* parentKept,
                         std::vector<int32_t>* kept) {
-    compilePruned(prog, lo, hi, tape, distTape, parentKept, kept, nullptr);
+    compilePruned(prog, lo, hi, tape, &distTape, parentKept, kept, nullptr);
 }
 
 void compileCellTape(const SceneProgram& prog, const Float3& lo, const Float3& hi, const std::vector<int32_t>* parentKept,
                      std::vector<TapeInstr>& tape, std::vector<int32_t>& kept) {
-    std::vector<TapeInstr> distTape;
-    compilePruned(prog, lo, hi, tape, distTape, parentKept, &kept, nullptr);
+    compilePruned(prog, lo, hi, tape, nullptr, parentKept, &kept, nullptr);
 }
 
 void compilePrunedTapesTraced(const SceneProgram& prog, const Float3& lo, const Float3& hi, std::vector<TapeInstr>& tape,
                               std::vector<TapeInstr>& distTape, std::vector<PruneFold>& trace) {
     trace.clear();
-    compilePruned(prog, lo, hi, tape, distTape, nullptr, nullptr, &trace);
+    compilePruned(prog, lo, hi, tape, &distTape, nullptr, nullptr, &trace);
 }
 
 }  // namespace sdfmarch::detail
