@@ -14,6 +14,8 @@ set_source_files_properties(bare_field_avx512.cpp PROPERTIES COMPILE_OPTIONS "${
 set_source_files_properties(bare_field_scalar.cpp bare_field_sse4.cpp bare_field_avx2.cpp bare_field_avx512.cpp
   PROPERTIES OBJECT_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/bare_field_impl.inc")
 target_include_directories(sdfmarch_bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+# (the library's internal headers: the cell compiles' benchmark, cell_compile/)
+target_include_directories(sdfmarch_bench PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_compile_definitions(sdfmarch_bench PRIVATE SDFMARCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(sdfmarch_bench PRIVATE sdfmarch benchmark::benchmark)
 target_compile_options(sdfmarch_bench PRIVATE ${SDFMARCH_WARNINGS})

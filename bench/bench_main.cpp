@@ -15,6 +15,7 @@
 #include <sys/resource.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -31,6 +32,8 @@
 #include "bare_field.hpp"
 #include "sdfmarch/builtin.hpp"
 #include "sdfmarch/scene_file.hpp"
+#include "tape/cell_compile.hpp"
+#include "tape/region_tapes.hpp"
 
 namespace {
 
@@ -889,6 +892,7 @@ int main(int argc, char** argv) {
     registerAll();
     registerSceneFiles();
     registerBigScenes();
+    registerCellCompiles();
     std::string backends;
     for (Isa i : availableIsas()) backends += std::string(backends.empty() ? "" : " ") + isaName(i);
     benchmark::AddCustomContext("cpu_model", cpuModel());

@@ -10,6 +10,10 @@
 //        refilled one by one (RenderSettings::laneRefill) instead of packets refilled whole
 //   bare_tape/<file>/<isa>    the tape's map on the bare-field points of its compiled twin:
 //        samples_per_s, compiled_samples_per_s, vs_compiled (time ratio)
+//   cell_compile/<file>   the pruned compiles of the octree cells on the paths from the
+//        root to the leaves holding 64 fixed points of the scene's finite part, each cell
+//        from its parent's kept set (as the region tapes build them): us_per_cell,
+//        instructions and kept children per cell (scenes/field.json, and every --big-scene file)
 // --scene-file=path adds scene_file/ cases for any file (no twin: no ratio).
 // (sdfmarch/scene_file.hpp is included at the top of bench_main.cpp)
 
@@ -200,6 +204,78 @@ void BM_BigScene(benchmark::State& st, std::string path, Size size, int threads)
     } catch (const std::exception& e) {
         fail(st, "big_scene/" + path + ": " + e.what());
     }
+}
+
+// The cells' compiles alone (see the list at the top).
+void BM_CellCompile(benchmark::State& st, std::string path) {
+    try {
+        const LoadedScene scene = LoadedScene::fromFile(path);
+        const detail::SceneProgram& prog = scene.program();
+        const detail::RegionTapes* R = prog.regions.get();
+        Float3 lo, hi;
+        if (!R || !detail::finiteCoreBounds(prog, lo, hi)) throw std::runtime_error("the scene has no region tapes");
+        // The cells: (level, ix, iy, iz) on each point's path, parents first.
+        std::vector<std::array<int, 4>> cells;
+        std::map<std::array<int, 4>, std::size_t> index;
+        std::vector<std::size_t> parentOf;  // index into cells, or ~0 at the root
+        uint32_t seed = 12345u;
+        auto unit = [&] {
+            seed = seed * 1664525u + 1013904223u;
+            return float(seed >> 8) * 0x1p-24f;
+        };
+        const float l[3] = {lo.x, lo.y, lo.z}, h[3] = {hi.x, hi.y, hi.z};
+        for (int p = 0; p < 64; ++p) {
+            int leaf[3];
+            for (int a = 0; a < 3; ++a) leaf[a] = int((l[a] + (h[a] - l[a]) * unit() - R->origin(a)) * R->scale());
+            std::size_t parent = ~std::size_t(0);
+            for (int level = 0; level <= R->maxLevel(); ++level) {
+                const int up = R->maxLevel() - level;
+                const std::array<int, 4> c = {level, leaf[0] >> up, leaf[1] >> up, leaf[2] >> up};
+                auto it = index.find(c);
+                if (it == index.end()) {
+                    it = index.emplace(c, cells.size()).first;
+                    cells.push_back(c);
+                    parentOf.push_back(parent);
+                }
+                parent = it->second;
+            }
+        }
+        std::vector<std::vector<detail::TapeInstr>> tapes(cells.size());
+        std::vector<std::vector<int32_t>> kept(cells.size());
+        std::size_t instructions = 0, keptEntries = 0;
+        double total = 0;
+        for (auto _ : st) {
+            const Clock::time_point a = Clock::now();
+            for (std::size_t i = 0; i < cells.size(); ++i) {
+                Float3 clo, chi;
+                R->cellBox(cells[i][0], cells[i][1], cells[i][2], cells[i][3], clo, chi);
+                detail::compileCellTape(prog, clo, chi, parentOf[i] == ~std::size_t(0) ? nullptr : &kept[parentOf[i]],
+                                        tapes[i], kept[i]);
+            }
+            const double dt = seconds(a, Clock::now());
+            st.SetIterationTime(dt);
+            total += dt;
+            instructions = keptEntries = 0;
+            for (std::size_t i = 0; i < cells.size(); ++i) instructions += tapes[i].size(), keptEntries += kept[i].size();
+        }
+        const double n = double(cells.size());
+        st.counters["cells"] = n;
+        st.counters["us_per_cell"] = 1e6 * total / double(std::max<benchmark::IterationCount>(st.iterations(), 1)) / n;
+        st.counters["instructions_per_cell"] = double(instructions) / n;
+        st.counters["kept_per_cell"] = double(keptEntries) / n;
+        st.counters["primitives"] = double(scene.primitiveCount());
+    } catch (const std::exception& e) {
+        fail(st, "cell_compile/" + path + ": " + e.what());
+    }
+}
+
+void registerCellCompiles() {
+    std::vector<std::string> files = {sceneDir() + "field.json"};
+    files.insert(files.end(), g_bigScenes.begin(), g_bigScenes.end());
+    for (const std::string& f : files)
+        benchmark::RegisterBenchmark(("cell_compile/" + shortName(f)).c_str(), BM_CellCompile, f)
+            ->UseManualTime()
+            ->Unit(benchmark::kMillisecond);
 }
 
 void registerBigScenes() {
