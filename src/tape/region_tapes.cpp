@@ -12,14 +12,24 @@ namespace sdfmarch::detail {
 
 namespace {
 uint64_t hashOf(const RegionTape& t) {
-    uint64_t h = 1469598103934665603ull;  // FNV-1a over the tape's and the kept set's bytes
-    auto add = [&](const void* p, std::size_t n) {
+    // FNV-1a's step over the tape's and the kept set's 8-byte words (a byte
+    // at a time, a cell's hash cost about a tenth of its compile: the
+    // multiplies form one chain). Only equal tapes share: makeCell compares them.
+    static_assert(sizeof(TapeInstr) % 8 == 0, "whole words");
+    uint64_t h = 1469598103934665603ull;
+    auto add = [&](const void* p, std::size_t bytes) {
         const unsigned char* b = static_cast<const unsigned char*>(p);
-        for (std::size_t i = 0; i < n; ++i) h = (h ^ b[i]) * 1099511628211ull;
+        std::size_t i = 0;
+        for (; i + 8 <= bytes; i += 8) {
+            uint64_t w;
+            std::memcpy(&w, b + i, 8);
+            h = (h ^ w) * 1099511628211ull;
+        }
+        for (; i < bytes; ++i) h = (h ^ b[i]) * 1099511628211ull;
     };
     add(t.tape.data(), t.tape.size() * sizeof(TapeInstr));
     add(t.kept.data(), t.kept.size() * sizeof(int32_t));
-    return h;
+    return h ^ (h >> 32);
 }
 
 // The octree's depth for a scene of n primitives: 64 leaves an axis up to a

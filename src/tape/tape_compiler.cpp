@@ -87,6 +87,22 @@ struct RangeMemo {
     }
 };
 
+// The instruction (joining by set) of every one-instruction child met, by
+// node index: a node has one path from the root, so one placement and one
+// instruction in every compile of the scene (the box only changes its
+// range). A thread's, for the scene of one load (its serial) at a time.
+struct InstrCache {
+    uint64_t serial = 0;
+    std::vector<uint8_t> state;  // 0: not yet known, 1: one instruction (in `in`), 2: not one instruction
+    std::vector<TapeInstr> in;
+    void start(const SceneProgram& prog) {
+        if (serial == prog.serial && state.size() == prog.nodes.size()) return;
+        serial = prog.serial;
+        state.assign(prog.nodes.size(), 0);
+        in.assign(prog.nodes.size(), TapeInstr{});
+    }
+};
+
 // A child of a fold being pruned (Compiler::prunedCombination).
 struct FoldChild {
     int node = 0, pos = 0;  // its node index and position in the fold's children
@@ -133,10 +149,12 @@ struct Compiler {
     // Pruning: the child records' stack, and the last fold compiled (its code
     // in out and the range of its value over the box).
     CompileScratch* scratch = nullptr;
+    InstrCache* instrs = nullptr;
     struct {
         std::size_t start = ~std::size_t(0), end = ~std::size_t(0);
         TapeRange range{0, 0};
     } lastFold;
+    TapeInstr oneInstr;  // simpleInstr's, without a cache
 
     Compiler(const SceneProgram& prog, std::vector<int32_t>& ids) : g(prog), constId(ids) {}
 
@@ -361,25 +379,32 @@ struct Compiler {
         emitOp(n.kind == NodeKind::Round ? OpRoundD : OpOnionD, 0, n.f[0] * xf.S);
     }
 
-    // The range over the region of a one-instruction child, whose instruction
-    // (joining by set) is the last one emitted.
-    TapeRange lastInstrRange(int i) {
-        if (simpleRanges && simpleRanges->has(i)) return simpleRanges->at(i);
-        TapeInstr end;
-        end.op = OpEnd;
-        const TapeInstr one[2] = {out.back(), end};
-        const TapeRange r = tapeRange(one, boxLo, boxHi);
-        if (simpleRanges) simpleRanges->put(i, r);
-        return r;
+    // Whether the child is one instruction, and that instruction (joining by
+    // set), emitted once for the scene where a cache serves.
+    bool simpleChild(int i) {
+        if (!instrs) return simple(i);
+        uint8_t& st = instrs->state[std::size_t(i)];
+        if (!st) st = simple(i) ? 1 : 2;
+        return st == 1;
+    }
+    const TapeInstr& simpleInstr(int i, const Xf& xf) {
+        if (instrs && instrs->state[std::size_t(i)] == 1 && instrs->in[std::size_t(i)].op != OpEnd)
+            return instrs->in[std::size_t(i)];
+        into(i, xf, CSet + 1, 0, 0, 0);  // (a primitive's instruction uses no stack slot)
+        oneInstr = out.back();
+        out.pop_back();
+        if (!instrs) return oneInstr;
+        instrs->state[std::size_t(i)] = 1;
+        return instrs->in[std::size_t(i)] = oneInstr;
     }
 
-    // The range over the region of a one-instruction child: the instruction is
-    // emitted here and taken back.
-    TapeRange simpleRange(int i, const Xf& xf, int depth, int pdepth) {
+    // The range over the region of a one-instruction child.
+    TapeRange simpleRange(int i, const Xf& xf) {
         if (simpleRanges && simpleRanges->has(i)) return simpleRanges->at(i);
-        into(i, xf, CSet + 1, 0, depth, pdepth);
-        const TapeRange r = lastInstrRange(i);
-        out.pop_back();
+        TapeInstr one[2];
+        one[0] = simpleInstr(i, xf);  // one[1]: OpEnd
+        const TapeRange r = tapeRange(one, boxLo, boxHi);
+        if (simpleRanges) simpleRanges->put(i, r);
         return r;
     }
 
@@ -389,7 +414,7 @@ struct Compiler {
     // node (in the hi of the memo's ranges): each union below is asked once
     // by every union above it.
     float unionUpperBound(int i, Xf xf, int depth, int pdepth) {
-        if (simple(i)) return simpleRange(i, xf, depth, pdepth).hi;
+        if (simpleChild(i)) return simpleRange(i, xf).hi;
         if (simpleRanges && simpleRanges->has(i)) return simpleRanges->at(i).hi;
         const TreeNode* n = &node(i);
         while (isRigidOrScale(n->kind)) {
@@ -429,7 +454,7 @@ struct Compiler {
             FoldChild k;
             k.node = n.children[c];
             k.pos = int(c);
-            k.simple = simple(k.node);
+            k.simple = simpleChild(k.node);
             kids.push_back(k);
         });
         const std::size_t count = kids.size() - base;
@@ -460,8 +485,8 @@ struct Compiler {
             const std::size_t start = out.size();
             kid(c).start = start;
             if (kid(c).simple) {
-                into(ch, xf, CSet + 1, 0, depth, pdepth);
-                kid(c).range = lastInstrRange(ch);
+                kid(c).range = simpleRange(ch, xf);
+                emit(simpleInstr(ch, xf));
                 kid(c).end = out.size();
                 continue;
             }
@@ -745,6 +770,11 @@ void compilePruned(const SceneProgram& prog, const Float3& lo, const Float3& hi,
     scratch.kids.clear();
     scratch.out.clear();
     c.scratch = &scratch;
+    thread_local InstrCache instrs;
+    if (prog.serial) {  // (a program not from a load has no serial to know it by)
+        instrs.start(prog);
+        c.instrs = &instrs;
+    }
     c.out.swap(scratch.out);
     struct GiveBack {  // (also when the compile throws)
         Compiler& c;
