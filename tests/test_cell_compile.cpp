@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "scene_file/program.hpp"
+#include "sdfmarch/detail/testing_hooks.hpp"
 #include "sdfmarch/scene_file.hpp"
 #include "tape/cell_compile.hpp"
 #include "tape/prune_trace.hpp"
@@ -274,4 +275,20 @@ TEST(CellCompile, ScatterTapesAreTheRecordedOnes) {
 
 TEST(CellCompile, MixedCombinationTapesAreTheRecordedOnes) {
     check("mixed", LoadedScene::fromString(mixedScene(), "mixed"), 7, 150, kExpected[4]);
+}
+
+// The hashes see a change of a single decision: with the tests' unsound
+// pruning margin (a child dropped when its bound is within 1e-3 of deciding
+// the fold) the same cells give other tapes.
+TEST(CellCompile, AMarginOf1e3InThePruningChangesTheHashes) {
+    float& margin = detail::testing::pruneMargin;
+    const float saved = margin;
+    margin = 1e-3f;
+    const CellHashes field = hashCells(LoadedScene::fromFile(SDFMARCH_CELL_FIELD), 8, 80, 11);
+    const CellHashes scatter = hashCells(LoadedScene::fromFile(SDFMARCH_CELL_SCATTER), 9, 60, 11);
+    const CellHashes mixed = hashCells(LoadedScene::fromString(mixedScene(), "mixed"), 7, 150, 11);
+    margin = saved;
+    EXPECT_NE(field.chained, kExpected[2].chained);
+    EXPECT_NE(scatter.chained, kExpected[3].chained);
+    EXPECT_NE(mixed.chained, kExpected[4].chained);
 }
