@@ -10,6 +10,7 @@
 // and a generated scene of every combination and point modifier.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
@@ -291,4 +292,40 @@ TEST(CellCompile, AMarginOf1e3InThePruningChangesTheHashes) {
     EXPECT_NE(field.chained, kExpected[2].chained);
     EXPECT_NE(scatter.chained, kExpected[3].chained);
     EXPECT_NE(mixed.chained, kExpected[4].chained);
+}
+
+// A fold's range is taken from its kept children's ranges, not from a run of
+// its code: over boxes of every size in the mixed scene and the 24 x 24
+// field, every examined child's range (as the decision used it) has the bits
+// of the interval run of the child's code on the fold's box.
+TEST(CellCompile, EveryChildsRangeIsTheIntervalRunOfItsCode) {
+    std::size_t checked = 0, folds = 0;
+    for (const LoadedScene& scene :
+         {LoadedScene::fromString(mixedScene(), "mixed"), LoadedScene::fromFile(SDFMARCH_CELL_FIELD)}) {
+        const detail::SceneProgram& prog = scene.program();
+        Float3 lo, hi;
+        ASSERT_TRUE(detail::finiteCoreBounds(prog, lo, hi));
+        std::mt19937 rng(5);
+        for (int b = 0; b < 120; ++b) {
+            const float side = (hi.x - lo.x) * std::pow(2.0f, -float(b % 10));
+            const Float3 c{lo.x + (hi.x - lo.x) * unit(rng), lo.y + (hi.y - lo.y) * unit(rng), lo.z + (hi.z - lo.z) * unit(rng)};
+            const Float3 blo{c.x - 0.5f * side, c.y - 0.5f * side, c.z - 0.5f * side};
+            const Float3 bhi{c.x + 0.5f * side, c.y + 0.5f * side, c.z + 0.5f * side};
+            std::vector<TapeInstr> tape, dist;
+            std::vector<detail::PruneFold> trace;
+            detail::compilePrunedTapesTraced(prog, blo, bhi, tape, dist, trace);
+            for (const detail::PruneFold& f : trace) {
+                ++folds;
+                for (const detail::PruneFold::Child& ch : f.children) {
+                    if (!ch.examined || ch.code.empty()) continue;
+                    const detail::TapeRange r = detail::tapeRange(ch.code.data(), f.lo, f.hi);
+                    EXPECT_EQ(std::memcmp(&r.lo, &ch.range.lo, sizeof r.lo), 0) << "node " << ch.node << ": " << r.lo << " vs " << ch.range.lo;
+                    EXPECT_EQ(std::memcmp(&r.hi, &ch.range.hi, sizeof r.hi), 0) << "node " << ch.node << ": " << r.hi << " vs " << ch.range.hi;
+                    ++checked;
+                }
+            }
+        }
+    }
+    std::printf("[ figures  ] %zu folds, %zu children's ranges checked\n", folds, checked);
+    EXPECT_GT(checked, 1000u);
 }
