@@ -92,14 +92,17 @@ struct RangeMemo {
 // instruction in every compile of the scene (the box only changes its
 // range). A thread's, for the scene of one load (its serial) at a time.
 struct InstrCache {
+    // At most this many instructions (96 bytes each: 6 MB) a thread; past it
+    // the others are emitted each time they are needed.
+    static constexpr std::size_t kMaxInstructions = std::size_t(1) << 16;
     uint64_t serial = 0;
-    std::vector<uint8_t> state;  // 0: not yet known, 1: one instruction (in `in`), 2: not one instruction
+    std::vector<int32_t> at;  // -2: not yet known, -1: not one instruction, else 0 (not kept) or 1 + its index in `in`
     std::vector<TapeInstr> in;
     void start(const SceneProgram& prog) {
-        if (serial == prog.serial && state.size() == prog.nodes.size()) return;
+        if (serial == prog.serial && at.size() == prog.nodes.size()) return;
         serial = prog.serial;
-        state.assign(prog.nodes.size(), 0);
-        in.assign(prog.nodes.size(), TapeInstr{});
+        at.assign(prog.nodes.size(), -2);
+        in.clear();
     }
 };
 
@@ -383,19 +386,20 @@ struct Compiler {
     // set), emitted once for the scene where a cache serves.
     bool simpleChild(int i) {
         if (!instrs) return simple(i);
-        uint8_t& st = instrs->state[std::size_t(i)];
-        if (!st) st = simple(i) ? 1 : 2;
-        return st == 1;
+        int32_t& a = instrs->at[std::size_t(i)];
+        if (a == -2) a = simple(i) ? 0 : -1;
+        return a >= 0;
     }
     const TapeInstr& simpleInstr(int i, const Xf& xf) {
-        if (instrs && instrs->state[std::size_t(i)] == 1 && instrs->in[std::size_t(i)].op != OpEnd)
-            return instrs->in[std::size_t(i)];
+        if (instrs && instrs->at[std::size_t(i)] > 0) return instrs->in[std::size_t(instrs->at[std::size_t(i)] - 1)];
         into(i, xf, CSet + 1, 0, 0, 0);  // (a primitive's instruction uses no stack slot)
         oneInstr = out.back();
         out.pop_back();
-        if (!instrs) return oneInstr;
-        instrs->state[std::size_t(i)] = 1;
-        return instrs->in[std::size_t(i)] = oneInstr;
+        if (instrs && instrs->in.size() < InstrCache::kMaxInstructions) {
+            instrs->in.push_back(oneInstr);
+            instrs->at[std::size_t(i)] = int32_t(instrs->in.size());
+        }
+        return oneInstr;
     }
 
     // The range over the region of a one-instruction child.
