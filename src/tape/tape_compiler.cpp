@@ -415,8 +415,8 @@ struct Compiler {
     // An upper bound over the region of a subtree's value, from its
     // one-instruction children through nested unions (infinity where that is
     // all it can say: other subtrees would need their own compile). Kept by
-    // node (in the hi of the memo's ranges): each union below is asked once
-    // by every union above it.
+    // node (in the hi of the memo's ranges): computed once a compile, though
+    // every union above a union asks for it.
     float unionUpperBound(int i, Xf xf, int depth, int pdepth) {
         if (simpleChild(i)) return simpleRange(i, xf).hi;
         if (simpleRanges && simpleRanges->has(i)) return simpleRanges->at(i).hi;
@@ -444,8 +444,8 @@ struct Compiler {
     // whose id wins ties, as they were. The kept children's code is the code
     // the full compile emits.
     //
-    // The cost follows the children looked at, with no allocation: their
-    // records sit on a stack shared by the nested folds, their code is written
+    // The cost follows the children looked at, with no allocation per child:
+    // their records sit on a thread's stack shared by the nested folds, their code is written
     // once where the fold's code goes (a non-first child between a push and a
     // pop left as room) and closed up over the dropped ones, and the range of
     // a child that is itself a fold is that fold's, from its kept children's
