@@ -2,8 +2,11 @@
 // Signed distance vocabulary (docs/renderer.md section 2; the whole list: docs/sdf-vocabulary.md),
 // one template for every lane type.
 #include <cstdint>
+#include <limits>
 #include <type_traits>
 #include <utility>
+
+#include <emmintrin.h>  // SSE2, every x86-64 unit: opTransform on intervals
 
 #include "sdfmarch/interval.hpp"
 #include "sdfmarch/transform.hpp"
@@ -352,6 +355,133 @@ template <class T>
 SDFMARCH_INLINE Vec3<T> opTransform(const Vec3<T>& p, const Mat3& inv, const Float3& t) {
     const Vec3<T> q = p - Vec3<T>(t);
     return {dot(Vec3<T>(inv.r0), q), dot(Vec3<T>(inv.r1), q), dot(Vec3<T>(inv.r2), q)};
+}
+// Interval ends in SSE lanes, for the overloads below: the same steps as
+// interval.hpp's scalar ones, lane by lane.
+namespace interval_sse {
+// down(x): -inf for NaN, -inf stays, 0 gives -denorm_min, else one step of the bits towards -inf.
+SDFMARCH_INLINE __m128 down(__m128 x) {
+    const __m128 zero = _mm_setzero_ps();
+    const __m128 minusInf = _mm_set1_ps(-std::numeric_limits<float>::infinity());
+    const __m128 pos = _mm_cmpgt_ps(x, zero);
+    // x > 0: bits - 1; x < 0: bits + 1.
+    __m128 r = _mm_castsi128_ps(_mm_add_epi32(_mm_castps_si128(x), _mm_or_si128(_mm_castps_si128(pos), _mm_set1_epi32(1))));
+    const __m128 isZero = _mm_cmpeq_ps(x, zero);
+    r = _mm_or_ps(_mm_and_ps(isZero, _mm_set1_ps(-std::numeric_limits<float>::denorm_min())), _mm_andnot_ps(isZero, r));
+    const __m128 keep = _mm_cmpeq_ps(x, minusInf);
+    r = _mm_or_ps(_mm_and_ps(keep, x), _mm_andnot_ps(keep, r));
+    const __m128 nan = _mm_cmpunord_ps(x, x);
+    return _mm_or_ps(_mm_and_ps(nan, minusInf), _mm_andnot_ps(nan, r));
+}
+SDFMARCH_INLINE __m128 up(__m128 x) {
+    const __m128 zero = _mm_setzero_ps();
+    return _mm_sub_ps(zero, down(_mm_sub_ps(zero, x)));
+}
+// a + b: NaN ends (inf - inf) become the infinite ones, then rounded outward.
+SDFMARCH_INLINE void add(__m128& lo, __m128& hi, __m128 lo2, __m128 hi2) {
+    const __m128 inf = _mm_set1_ps(std::numeric_limits<float>::infinity());
+    const __m128 l = _mm_add_ps(lo, lo2), h = _mm_add_ps(hi, hi2);
+    const __m128 ln = _mm_cmpunord_ps(l, l), hn = _mm_cmpunord_ps(h, h);
+    lo = _mm_or_ps(_mm_andnot_ps(ln, down(l)), _mm_and_ps(ln, _mm_sub_ps(_mm_setzero_ps(), inf)));
+    hi = _mm_or_ps(_mm_andnot_ps(hn, up(h)), _mm_and_ps(hn, inf));
+}
+// (lane 0 + lane 1) + lane 2, as a.x + a.y + a.z adds them.
+SDFMARCH_INLINE Interval sum3(__m128 lo, __m128 hi) {
+    __m128 l = lo, h = hi;
+    add(l, h, _mm_shuffle_ps(lo, lo, _MM_SHUFFLE(1, 1, 1, 1)), _mm_shuffle_ps(hi, hi, _MM_SHUFFLE(1, 1, 1, 1)));
+    add(l, h, _mm_shuffle_ps(lo, lo, _MM_SHUFFLE(2, 2, 2, 2)), _mm_shuffle_ps(hi, hi, _MM_SHUFFLE(2, 2, 2, 2)));
+    return Interval(_mm_cvtss_f32(l), _mm_cvtss_f32(h));
+}
+// x * x of one value, lane by lane (interval.hpp's sqr): never negative.
+SDFMARCH_INLINE void sqr(__m128 lo, __m128 hi, __m128& outLo, __m128& outHi) {
+    const __m128 zero = _mm_setzero_ps();
+    const __m128 l2 = _mm_mul_ps(lo, lo), h2 = _mm_mul_ps(hi, hi);
+    const __m128 nonNeg = _mm_cmpge_ps(lo, zero), nonPos = _mm_andnot_ps(nonNeg, _mm_cmple_ps(hi, zero));
+    const __m128 across = _mm_andnot_ps(_mm_or_ps(nonNeg, nonPos), _mm_castsi128_ps(_mm_set1_epi32(-1)));
+    // fmax2(down(.), 0) = down(.) < 0 ? 0 : down(.) (fmax2(a, b) = a < b ? b : a)
+    auto atLeast0 = [&](__m128 v) SDFMARCH_LAMBDA_INLINE {
+        const __m128 m = _mm_cmplt_ps(v, zero);
+        return _mm_andnot_ps(m, v);
+    };
+    // fmax2(l2, h2) = l2 < h2 ? h2 : l2
+    const __m128 big = _mm_cmplt_ps(l2, h2);
+    const __m128 mx = _mm_or_ps(_mm_and_ps(big, h2), _mm_andnot_ps(big, l2));
+    const __m128 loNonNeg = atLeast0(down(l2)), loNonPos = atLeast0(down(h2));
+    outLo = _mm_or_ps(_mm_and_ps(nonNeg, loNonNeg), _mm_and_ps(nonPos, loNonPos));  // across: 0
+    outHi = _mm_or_ps(_mm_or_ps(_mm_and_ps(nonNeg, up(h2)), _mm_and_ps(nonPos, up(l2))), _mm_and_ps(across, up(mx)));
+}
+}  // namespace interval_sse
+
+// dot on intervals, the three products side by side in SSE lanes: the ends
+// Interval's operators give, bit for bit (tests/test_interval.cpp). A product
+// is [down(min), up(max)] of its four end products (0 times anything is 0; a
+// point's fewer products are among the four); dot(v, v) squares each axis as
+// x * x does. Capsules and rotated primitives make this most of a large
+// scene's interval time.
+SDFMARCH_INLINE Interval dot(const Vec3<Interval>& a, const Vec3<Interval>& b) {
+    if (&a == &b) {  // each axis a square, as Interval's operator* makes x * x
+        __m128 lo, hi;
+        interval_sse::sqr(_mm_setr_ps(a.x.lo, a.y.lo, a.z.lo, 0.0f), _mm_setr_ps(a.x.hi, a.y.hi, a.z.hi, 0.0f), lo, hi);
+        return interval_sse::sum3(lo, hi);
+    }
+    const __m128 zero = _mm_setzero_ps();
+    const __m128 alo = _mm_setr_ps(a.x.lo, a.y.lo, a.z.lo, 0.0f), ahi = _mm_setr_ps(a.x.hi, a.y.hi, a.z.hi, 0.0f);
+    const __m128 blo = _mm_setr_ps(b.x.lo, b.y.lo, b.z.lo, 0.0f), bhi = _mm_setr_ps(b.x.hi, b.y.hi, b.z.hi, 0.0f);
+    const __m128 az0 = _mm_cmpeq_ps(alo, zero), az1 = _mm_cmpeq_ps(ahi, zero);
+    const __m128 bz0 = _mm_cmpeq_ps(blo, zero), bz1 = _mm_cmpeq_ps(bhi, zero);
+    const __m128 p0 = _mm_andnot_ps(_mm_or_ps(az0, bz0), _mm_mul_ps(alo, blo));
+    const __m128 p1 = _mm_andnot_ps(_mm_or_ps(az0, bz1), _mm_mul_ps(alo, bhi));
+    const __m128 p2 = _mm_andnot_ps(_mm_or_ps(az1, bz0), _mm_mul_ps(ahi, blo));
+    const __m128 p3 = _mm_andnot_ps(_mm_or_ps(az1, bz1), _mm_mul_ps(ahi, bhi));
+    // fmin2(x, y) = y < x ? y : x and fmax2(x, y) = x < y ? y : x (no NaN among the products).
+    auto mn = [](__m128 x, __m128 y) SDFMARCH_LAMBDA_INLINE {
+        const __m128 m = _mm_cmplt_ps(y, x);
+        return _mm_or_ps(_mm_and_ps(m, y), _mm_andnot_ps(m, x));
+    };
+    auto mx = [](__m128 x, __m128 y) SDFMARCH_LAMBDA_INLINE {
+        const __m128 m = _mm_cmplt_ps(x, y);
+        return _mm_or_ps(_mm_and_ps(m, y), _mm_andnot_ps(m, x));
+    };
+    return interval_sse::sum3(interval_sse::down(mn(mn(p0, p1), mn(p2, p3))), interval_sse::up(mx(mx(p0, p1), mx(p2, p3))));
+}
+// length on intervals: sqrt of the squares' sum (vec3.hpp's length, bit for bit).
+SDFMARCH_INLINE Interval length(const Vec3<Interval>& a) { return sqrt(dot(a, a)); }
+
+// The same on intervals (bounds over boxes: the shadow exit, pruned tapes),
+// the three rows side by side in SSE lanes. Every end is the one the
+// template above computes through Interval's operators, bit for bit
+// (tests/test_interval.cpp checks it): each product c * [lo, hi] is
+// [down(min), up(max)] of the two end products (0 times anything is 0), each
+// sum rounds its ends outward (a NaN end, from inf - inf, is the infinite
+// one). A large scene's interval runs spend most of their time here.
+SDFMARCH_INLINE Vec3<Interval> opTransform(const Vec3<Interval>& p, const Mat3& inv, const Float3& t) {
+    using interval_sse::down;
+    using interval_sse::up;
+    const Vec3<Interval> q = p - Vec3<Interval>(t);
+    const __m128 zero = _mm_setzero_ps();
+    // Column j of the rows times q_j: the product's ends, rounded outward.
+    auto product = [&](const Interval& v, float c0, float c1, float c2, __m128& lo, __m128& hi) SDFMARCH_LAMBDA_INLINE {
+        const __m128 c = _mm_setr_ps(c0, c1, c2, 0.0f);
+        const __m128 a = _mm_set1_ps(v.lo), b = _mm_set1_ps(v.hi);
+        const __m128 cz = _mm_cmpeq_ps(c, zero);
+        const __m128 p0 = _mm_andnot_ps(_mm_or_ps(cz, _mm_cmpeq_ps(a, zero)), _mm_mul_ps(c, a));
+        const __m128 p1 = _mm_andnot_ps(_mm_or_ps(cz, _mm_cmpeq_ps(b, zero)), _mm_mul_ps(c, b));
+        // fmin2(p0, p1) = p1 < p0 ? p1 : p0 (and fmax2 = p0 < p1 ? p1 : p0): no NaN here.
+        const __m128 lt = _mm_cmplt_ps(p1, p0);
+        lo = down(_mm_or_ps(_mm_and_ps(lt, p1), _mm_andnot_ps(lt, p0)));
+        const __m128 gt = _mm_cmplt_ps(p0, p1);
+        hi = up(_mm_or_ps(_mm_and_ps(gt, p1), _mm_andnot_ps(gt, p0)));
+    };
+    __m128 lo, hi, lo1, hi1, lo2, hi2;
+    product(q.x, inv.r0.x, inv.r1.x, inv.r2.x, lo, hi);
+    product(q.y, inv.r0.y, inv.r1.y, inv.r2.y, lo1, hi1);
+    product(q.z, inv.r0.z, inv.r1.z, inv.r2.z, lo2, hi2);
+    interval_sse::add(lo, hi, lo1, hi1);
+    interval_sse::add(lo, hi, lo2, hi2);
+    alignas(16) float l[4], h[4];
+    _mm_store_ps(l, lo);
+    _mm_store_ps(h, hi);
+    return {Interval(l[0], h[0]), Interval(l[1], h[1]), Interval(l[2], h[2])};
 }
 // Uniform scale by s > 0: evaluate the child at opScalePoint(p, s) and multiply
 // its distance by s (exact children stay exact).
