@@ -6,6 +6,7 @@
 // fed from the hit queue the same way.
 #include <limits>
 
+#include "sdfmarch/detail/packet/gamma_bytes.hpp"
 #include "sdfmarch/detail/packet/packet_kernel.hpp"
 #include "sdfmarch/detail/packet/packet_pixels.hpp"
 #include "sdfmarch/detail/packet/packet_stream.hpp"
@@ -30,6 +31,7 @@ struct StreamPackets : PacketKernel<Scene, Arch> {
     using F = PacketStream<Arch>;
     using Rays = typename Q::Rays;
     using Hits = typename Q::Hits;
+    using G = GammaBytes<Arch>;
     static constexpr int P = F::P;
 
     // Camera rays for every block and sample of the tile, in packets.
@@ -222,6 +224,9 @@ struct StreamPackets : PacketKernel<Scene, Arch> {
     }
 
     // Colours: every ray's miss colour, then the hits' colours from the queue.
+    // Linear: the beauty colour before the gamma stage (the bytes are made
+    // from it by the gamma table, writeColours).
+    template <bool Linear>
     void colourStream(Rays& r, const Hits& h) const {
         for (int k = 0; k < r.n; k += W) {
             // A packet of hits only is coloured from the hit queue below: most
@@ -229,7 +234,9 @@ struct StreamPackets : PacketKernel<Scene, Arch> {
             // the flags are not set, so the last packet always takes the sky.)
             if (k + W <= r.n && all(B::load_aligned(r.hit + k) > B(0.0f))) continue;
             const Vec3<B> rd(B::load_aligned(r.rdx + k), B::load_aligned(r.rdy + k), B::load_aligned(r.rdz + k));
-            const Vec3<B> c = this->missColor(rd, B::load_aligned(r.steps + k));
+            Vec3<B> c;
+            if constexpr (Linear) c = shadeMiss(ctx, rd);
+            else c = this->missColor(rd, B::load_aligned(r.steps + k));
             c.x.store_aligned(r.cr + k); c.y.store_aligned(r.cg + k); c.z.store_aligned(r.cb + k);
         }
         for (int k = 0; k < h.n; k += W) {
@@ -238,7 +245,9 @@ struct StreamPackets : PacketKernel<Scene, Arch> {
             const Vec3<B> n(B::load_aligned(h.nx + k), B::load_aligned(h.ny + k), B::load_aligned(h.nz + k));
             const Vec3<B> alb(B::load_aligned(h.ar + k), B::load_aligned(h.ag + k), B::load_aligned(h.ab + k));
             const B sha = B::load_aligned(h.sha + k), ao = B::load_aligned(h.ao + k);
-            const Vec3<B> c = this->hitColor(n, rd, alb, sha, ao, t, steps);
+            Vec3<B> c;
+            if constexpr (Linear) c = applyFog(ctx, shadeHit(ctx, n, rd, alb, sha, ao), t);
+            else c = this->hitColor(n, rd, alb, sha, ao, t, steps);
             alignas(64) float cc[3][W];
             c.x.store_aligned(cc[0]); c.y.store_aligned(cc[1]); c.z.store_aligned(cc[2]);
             const int m = h.n - k < W ? h.n - k : W;
@@ -251,13 +260,36 @@ struct StreamPackets : PacketKernel<Scene, Arch> {
 
     // Colour only (the target wants no records or channels): a whole block is
     // one packet of each sample's colours, summed and rounded lane-parallel;
-    // blocks cut by the tile's edge go lane by lane. The cost comes from the queues.
-    void writeColours(const Tile& tile, const Rays& r, const Hits& h, const RenderTarget& target) const {
+    // blocks cut by the tile's edge go lane by lane. With a gamma table (gb
+    // ready: bytes only, aa 1), the colours are linear and the table makes
+    // their bytes. The cost comes from the queues.
+    void writeColours(const Tile& tile, const Rays& r, const Hits& h, const RenderTarget& target, const G& gb) const {
         const int spp = ctx.s.aa * ctx.s.aa;
         int base = 0;  // stream index of the block's first ray
         K::forBlocks(tile, [&](int bx, int by, int cols, int rows) SDFMARCH_LAMBDA_INLINE {
             const int lanes = cols * rows;
-            if (lanes == W) {
+            if (gb.ready()) {
+                const std::size_t stride = target.rgba8Stride ? target.rgba8Stride : std::size_t(ctx.s.width) * 4;
+                if (lanes == W) {
+                    using I = typename G::I;
+                    const B cr = B::load_unaligned(r.cr + base), cg = B::load_unaligned(r.cg + base), cb = B::load_unaligned(r.cb + base);
+                    const I rgba = gb.bytes(cr) | (gb.bytes(cg) << 8) | (gb.bytes(cb) << 16) | I(int32_t(0xFF000000u));
+                    alignas(64) int32_t v[W];
+                    rgba.store_aligned(v);
+                    for (int row = 0; row < BH; ++row)
+                        std::memcpy(target.rgba8 + std::size_t(by + row) * stride + std::size_t(bx) * 4, v + row * BW,
+                                    sizeof(int32_t) * BW);
+                } else {
+                    for (int rank = 0; rank < lanes; ++rank) {
+                        const int q = base + rank;
+                        uint8_t* p = target.rgba8 + std::size_t(by + rank / cols) * stride + std::size_t(bx + rank % cols) * 4;
+                        p[0] = gb.byte(r.cr[q]);
+                        p[1] = gb.byte(r.cg[q]);
+                        p[2] = gb.byte(r.cb[q]);
+                        p[3] = 255;
+                    }
+                }
+            } else if (lanes == W) {
                 Vec3<B> sum(B(0.0f), B(0.0f), B(0.0f));  // in sample order from 0, as the lane-by-lane sum
                 for (int s = 0; s < spp; ++s) {
                     const int q = base + s * W;
@@ -291,8 +323,8 @@ struct StreamPackets : PacketKernel<Scene, Arch> {
     }
 
     // Pixels in the order the rays were generated: block, sample, lane.
-    void writePixels(const Tile& tile, Rays& r, const Hits& h, const RenderTarget& target) const {
-        if (!wantsRecords(target)) return writeColours(tile, r, h, target);
+    void writePixels(const Tile& tile, Rays& r, const Hits& h, const RenderTarget& target, const G& gb) const {
+        if (!wantsRecords(target)) return writeColours(tile, r, h, target, gb);
         Q::indexHits(r, h);
         const int spp = ctx.s.aa * ctx.s.aa;
         const unsigned ns = this->normalCount(), nao = this->aoCount();
@@ -365,8 +397,15 @@ struct StreamPackets : PacketKernel<Scene, Arch> {
             surfaceStream(h);
             if (ctx.needShadow) shadowStream(h);
         }
-        colourStream(r, h);
-        writePixels(tile, r, h, target);
+        // Only bytes kept, one sample a pixel: the gamma table makes them
+        // (the same bytes as the pow, gamma_bytes.hpp) when this gamma has one.
+        G gb;
+        if (ctx.s.view == View::Beauty && ctx.s.stages.gamma && ctx.s.aa == 1 && target.rgba8 && !target.rgb &&
+            !wantsRecords(target))
+            gb = G::forExponent(1.0f / ctx.s.gammaValue);
+        if (gb.ready()) colourStream<true>(r, h);
+        else colourStream<false>(r, h);
+        writePixels(tile, r, h, target, gb);
     }
 };
 
