@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <limits>
 #include <string>
@@ -53,31 +54,33 @@ constexpr uint32_t kInf = 0x7f800000u;
 
 }  // namespace
 
-// Every float in [0, +inf] at the default gamma (2.2), on every ISA: the
-// table's byte is the pow path's, for packets; the one-lane lookup on a stride
-// and around every threshold.
-TEST(GammaTable, EveryFloatAtTheDefaultGamma) {
-    const std::vector<IsaCheck> isas = isaChecks();
-    if (isas.empty()) GTEST_SKIP() << "no packet ISA on this CPU";
+// Every float in [0, +inf] at the default gamma (2.2), on one ISA (a test
+// each, so that ctest can run them side by side): the table's byte is the pow
+// path's, for packets; the one-lane lookup on a stride and around every threshold.
+static void checkEveryFloat(Isa isa, CheckFn fn) {
+    if (!cpuHasIsa(isa)) GTEST_SKIP() << isaName(isa) << " not on this CPU";
     const std::vector<float> extra = specials();
     const float gamma = RenderSettings().gammaValue;
     ASSERT_EQ(gamma, 2.2f);
-    for (const IsaCheck& c : isas) {
-        const gamma_lanes::Check r = c.fn(gamma, 0u, kInf, 1u, 4099u, extra.data(), int(extra.size()), 1024);
-        const std::string what = std::string(isaName(c.isa)) + " gamma 2.2";
-        ASSERT_TRUE(r.ready) << what << ": no table made";
-        EXPECT_EQ(r.wrong, 0u) << what << ", first at float bits 0x" << std::hex << r.firstWrong;
-        EXPECT_EQ(r.wrongScalar, 0u) << what << ", first at float bits 0x" << std::hex << r.firstWrong;
-        EXPECT_GE(r.checked, uint64_t(kInf) + 1u) << what;
-        // The thresholds are where the bytes change: strictly increasing, t_1 above 0, t_255 below 1.
-        EXPECT_GT(r.thresholds[0], 0) << what;
-        for (int k = 1; k < 255; ++k) EXPECT_LT(r.thresholds[k - 1], r.thresholds[k]) << what << " k " << k;
-        EXPECT_LT(fromBits(uint32_t(r.thresholds[254])), 1.0f) << what;
-        std::printf("[ figures  ] %s: %llu floats, 0 wrong; t_1 = %.9g, t_128 = %.9g, t_255 = %.9g\n", what.c_str(),
-                    static_cast<unsigned long long>(r.checked), double(fromBits(uint32_t(r.thresholds[0]))),
-                    double(fromBits(uint32_t(r.thresholds[127]))), double(fromBits(uint32_t(r.thresholds[254]))));
-    }
+    const gamma_lanes::Check r = fn(gamma, 0u, kInf, 1u, 4099u, extra.data(), int(extra.size()), 1024);
+    const std::string what = std::string(isaName(isa)) + " gamma 2.2";
+    ASSERT_TRUE(r.ready) << what << ": no table made";
+    EXPECT_EQ(r.wrong, 0u) << what << ", first at float bits 0x" << std::hex << r.firstWrong;
+    EXPECT_EQ(r.wrongScalar, 0u) << what << ", first at float bits 0x" << std::hex << r.firstWrong;
+    EXPECT_GE(r.checked, uint64_t(kInf) + 1u) << what;
+    // The thresholds are where the bytes change: strictly increasing, t_1 above 0, t_255 below 1.
+    EXPECT_GT(r.thresholds[0], 0) << what;
+    for (int k = 1; k < 255; ++k) EXPECT_LT(r.thresholds[k - 1], r.thresholds[k]) << what << " k " << k;
+    EXPECT_LT(fromBits(uint32_t(r.thresholds[254])), 1.0f) << what;
+    std::printf("[ figures  ] %s: %llu floats, %llu wrong; t_1 = %.9g, t_128 = %.9g, t_255 = %.9g; table made in %.3f ms\n",
+                what.c_str(), static_cast<unsigned long long>(r.checked), static_cast<unsigned long long>(r.wrong + r.wrongScalar),
+                double(fromBits(uint32_t(r.thresholds[0]))),
+                double(fromBits(uint32_t(r.thresholds[127]))), double(fromBits(uint32_t(r.thresholds[254]))),
+                r.makeSeconds * 1e3);
 }
+TEST(GammaTable, EveryFloatAtTheDefaultGammaSse4) { checkEveryFloat(Isa::SSE4, gamma_lanes::checkSse4); }
+TEST(GammaTable, EveryFloatAtTheDefaultGammaAvx2) { checkEveryFloat(Isa::AVX2, gamma_lanes::checkAvx2); }
+TEST(GammaTable, EveryFloatAtTheDefaultGammaAvx512) { checkEveryFloat(Isa::AVX512, gamma_lanes::checkAvx512); }
 
 // Other gammas: a table where one is made (these all get one), checked on a
 // stride over [0, +inf] and on every float near every threshold.
@@ -92,6 +95,9 @@ TEST(GammaTable, OtherGammasAroundEveryThreshold) {
             ASSERT_TRUE(r.ready) << what << ": no table made";
             EXPECT_EQ(r.wrong, 0u) << what << ", first at float bits 0x" << std::hex << r.firstWrong;
             EXPECT_EQ(r.wrongScalar, 0u) << what << ", first at float bits 0x" << std::hex << r.firstWrong;
+            std::printf("[ figures  ] %s: table made in %.3f ms; %llu floats checked, %llu wrong\n", what.c_str(),
+                        r.makeSeconds * 1e3, static_cast<unsigned long long>(r.checked),
+                        static_cast<unsigned long long>(r.wrong + r.wrongScalar));
         }
 }
 

@@ -1,6 +1,7 @@
 // One ISA's check of the gamma table; the including unit defines
 // GAMMA_LANES_FN (the function's name). The architecture follows the unit's
 // flags (packet_arch.hpp), as in the library's kernel units.
+#include <chrono>
 #include <cstring>
 
 #include "sdfmarch/detail/frame_context.hpp"
@@ -26,7 +27,9 @@ Check GAMMA_LANES_FN(float gamma, uint32_t from, uint32_t to, uint32_t stride, u
         const sdfmarch::Vec3<B> g = sdfmarch::applyGamma(ctx, sdfmarch::Vec3<B>(c, c, c));
         return xsimd::batch_cast<int32_t>(sdfmarch::packet::BlockStore<Arch, 1, 1>::byteLanes(g.x));
     };
+    const auto t0 = std::chrono::steady_clock::now();
     const G gb = G::forExponent(1.0f / ctx.s.gammaValue);
+    out.makeSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     out.ready = gb.ready();
     if (!out.ready) return out;
     alignas(64) int32_t lanes[W];

@@ -14,6 +14,7 @@ struct Check {
     uint64_t wrongScalar = 0;  // the same for the one-lane lookup (edge pixels)
     uint32_t firstWrong = 0;   // bits of the first wrong float
     int32_t thresholds[255] = {};  // t_k bits: the smallest float whose pow byte is >= k (when ready)
+    double makeSeconds = 0;        // the time this thread took to make (or fail to make) the table
 };
 
 // Every float whose bits lie in [from, to] (stepping by `stride` floats, in
