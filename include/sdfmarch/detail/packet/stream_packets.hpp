@@ -97,15 +97,18 @@ struct StreamPackets : PacketKernel<Scene, Arch> {
         Vec3<B> rd[P];
         B item[P], hitId[P];  // hitId: the material of the lane's hit (meaningful where hitMask is set)
         M hitMask[P];         // the lanes that hit: the flag travels on its own, any id is a hit's
+        int from[P];          // whole-packet refills: the packet's first ray (its lanes hold from.. in lane order)
         F::forPackets([&](auto pc) SDFMARCH_LAMBDA_INLINE {
             constexpr int p = decltype(pc)::value;
             this->startMarch(m[p], B(0.0f));
             rd[p] = Vec3<B>(B(0.0f), B(0.0f), B(1.0f));
             item[p] = hitId[p] = B(0.0f);
             hitMask[p] = M(false);
+            from[p] = 0;
         });
         auto refill = [&](auto pc, unsigned take, const M& fresh, int first) SDFMARCH_LAMBDA_INLINE {
             constexpr int p = decltype(pc)::value;
+            from[p] = first;
             rd[p].x = L::expand(rd[p].x, take, r.rdx + first);
             rd[p].y = L::expand(rd[p].y, take, r.rdy + first);
             rd[p].z = L::expand(rd[p].z, take, r.rdz + first);
@@ -132,8 +135,21 @@ struct StreamPackets : PacketKernel<Scene, Arch> {
             hitMask[p] = hitMask[p] || hit;
             return done;
         };
+        // Whole-packet refills retire a packet once all its lanes are done, and
+        // its lanes hold the rays from[p].. in lane order: their results are
+        // stored in place (past r.n, at the queue's end, into the padding).
+        // Lane refills log the lanes in the order they finish (unlogMarch).
         auto retire = [&](auto pc, unsigned bits) SDFMARCH_LAMBDA_INLINE {
             constexpr int p = decltype(pc)::value;
+            if (!ctx.s.laneRefill) {
+                if (!bits) return;
+                const int at = from[p];
+                m[p].t.store_unaligned(r.t + at);
+                hitId[p].store_unaligned(r.id + at);
+                m[p].steps.store_unaligned(r.steps + at);
+                select(hitMask[p], B(1.0f), B(0.0f)).store_unaligned(r.hit + at);
+                return;
+            }
             Q::logMarch(r, logged, bits, item[p], m[p].t, hitId[p], m[p].steps, select(hitMask[p], B(1.0f), B(0.0f)));
             logged += __builtin_popcount(bits);
         };
@@ -182,15 +198,18 @@ struct StreamPackets : PacketKernel<Scene, Arch> {
         typename K::ShadowLanes s[P];
         Vec3<B> o[P];
         B item[P], row[P];  // row: the exit table's row offset (int32 bits), with Exit
+        int from[P];        // whole-packet refills: the packet's first hit (as in marchStream)
         F::forPackets([&](auto pc) SDFMARCH_LAMBDA_INLINE {
             constexpr int p = decltype(pc)::value;
             this->startShadow(s[p]);
             o[p] = Vec3<B>();
             item[p] = B(0.0f);
             row[p] = B(0.0f);  // int32 0: the row of -inf
+            from[p] = 0;
         });
         auto refill = [&](auto pc, unsigned take, const M& fresh, int first) SDFMARCH_LAMBDA_INLINE {
             constexpr int p = decltype(pc)::value;
+            from[p] = first;
             o[p].x = L::expand(o[p].x, take, h.ox + first);
             o[p].y = L::expand(o[p].y, take, h.oy + first);
             o[p].z = L::expand(o[p].z, take, h.oz + first);
@@ -215,6 +234,12 @@ struct StreamPackets : PacketKernel<Scene, Arch> {
         };
         auto retire = [&](auto pc, unsigned bits) SDFMARCH_LAMBDA_INLINE {
             constexpr int p = decltype(pc)::value;
+            if (!ctx.s.laneRefill) {  // in place, as in marchStream
+                if (!bits) return;
+                this->shadowValue(s[p]).store_unaligned(h.sha + from[p]);
+                s[p].samples.store_unaligned(h.shs + from[p]);
+                return;
+            }
             Q::logShadow(h, logged, bits, item[p], this->shadowValue(s[p]), s[p].samples);
             logged += __builtin_popcount(bits);
         };
