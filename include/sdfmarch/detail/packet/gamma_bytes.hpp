@@ -71,7 +71,11 @@ struct GammaBytes {
         m = xsimd::min(m, xsimd::bitwise_cast<B>(I(h->topBits)));
         const I d = xsimd::max(xsimd::bitwise_cast<I>(m) - I(h->lo), I(0));
         const I e = gatherInts(d >> h->shift);
-        const I over = xsimd::select((d & I((1 << h->shift) - 1)) >= (e & I(0x00ffffff)), I(1), I(0));
+        // 1 where the offset reaches the entry's threshold (both below 2^24, so
+        // the difference's sign says it). No select on int lanes here: xsimd
+        // 8.1's AVX-512 one does not compile without optimisation (a consumer's
+        // debug build of a packet scene).
+        const I over = (((d & I((1 << h->shift) - 1)) - (e & I(0x00ffffff))) >> 31) + I(1);
         return ((e >> 24) & I(0xff)) + over;
     }
     // One lane's byte, the same rule (for pixels of blocks cut by a tile's edge).
@@ -126,9 +130,10 @@ struct GammaBytes {
             if (!xsimd::all(powBytes(fromBits(hi), eb) >= k)) return false;
             for (int it = 0; it < 31; ++it) {
                 const I mid = lo + ((hi - lo) >> 1);
-                const auto ge = xsimd::bool_cast(powBytes(fromBits(mid), eb) >= k);
-                hi = xsimd::select(ge, mid, hi);
-                lo = xsimd::select(ge, lo, mid);
+                // (the bits blended as float lanes: see `over` above)
+                const auto ge = powBytes(fromBits(mid), eb) >= k;
+                hi = xsimd::bitwise_cast<I>(xsimd::select(ge, xsimd::bitwise_cast<B>(mid), xsimd::bitwise_cast<B>(hi)));
+                lo = xsimd::bitwise_cast<I>(xsimd::select(ge, xsimd::bitwise_cast<B>(lo), xsimd::bitwise_cast<B>(mid)));
             }
             alignas(64) int32_t v[W];
             hi.store_aligned(v);
