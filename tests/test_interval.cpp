@@ -85,82 +85,67 @@ TEST(Interval, OutwardRoundingAndExactOperations) {
     EXPECT_LT(sin(I(0.1f, 0.2f)).hi, 0.21f);
 }
 
+// Random interval ends for the bit-for-bit checks of sdf.hpp's SSE overloads:
+// kind 0 plain values, 1 the special ones (signed zeros, infinities,
+// denormals, the float range's ends), 2 values of any exponent.
+struct RandomEnds {
+    std::mt19937 rng;
+    std::uniform_real_distribution<float> u{-3.0f, 3.0f}, e{-30.0f, 30.0f};
+    explicit RandomEnds(unsigned seed) : rng(seed) {}
+    float pick(int kind) {
+        const float inf = std::numeric_limits<float>::infinity();
+        const float specials[] = {0.0f, -0.0f, inf, -inf, 1e-40f, -1e-40f, 1e-38f, 3e38f, -3e38f, 1.0f, -1.0f};
+        if (kind == 0) return u(rng);
+        if (kind == 1) return specials[rng() % (sizeof specials / sizeof specials[0])];
+        return std::ldexp(u(rng), int(e(rng)));
+    }
+    // A box's side (a point one time in four); never an empty or all-infinite one.
+    Interval box(int kind) {
+        float lo = pick(kind), hi = rng() % 4 == 0 ? lo : pick(kind);
+        if (hi < lo) std::swap(lo, hi);
+        if (lo == std::numeric_limits<float>::infinity()) lo = 3e38f;
+        if (hi == -std::numeric_limits<float>::infinity()) hi = -3e38f;
+        return Interval(lo, hi);
+    }
+};
+bool sameBits(const Interval& a, const Interval& b) {
+    return std::memcmp(&a.lo, &b.lo, 4) == 0 && std::memcmp(&a.hi, &b.hi, 4) == 0;
+}
+
 // opTransform on intervals has its own SSE code (sdf.hpp); its ends must be
 // the generic template's, through Interval's operators, bit for bit: the
 // shadow exit's bounds and the pruned tapes' decisions are made of them.
 TEST(Interval, TransformOfABoxGivesTheOperatorsBitsExactly) {
-    std::mt19937 rng(29);
-    std::uniform_real_distribution<float> u(-3.0f, 3.0f), e(-30.0f, 30.0f);
-    const float inf = std::numeric_limits<float>::infinity();
-    const float specials[] = {0.0f, -0.0f, inf, -inf, 1e-40f, -1e-40f, 1e-38f, 3e38f, -3e38f, 1.0f, -1.0f};
-    auto pick = [&](int kind) {
-        if (kind == 0) return u(rng);
-        if (kind == 1) return specials[rng() % (sizeof specials / sizeof specials[0])];
-        return std::ldexp(u(rng), int(e(rng)));
-    };
-    auto same = [](float a, float b) { return std::memcmp(&a, &b, 4) == 0; };
-    std::size_t checked = 0;
+    RandomEnds r(29);
     for (int n = 0; n < 200000; ++n) {
         const int kind = n % 3;
         Mat3 m;
         float* c[9] = {&m.r0.x, &m.r0.y, &m.r0.z, &m.r1.x, &m.r1.y, &m.r1.z, &m.r2.x, &m.r2.y, &m.r2.z};
-        for (float* v : c) *v = (rng() % 4 == 0) ? 0.0f : (kind == 2 ? pick(0) : pick(kind));
-        if (n % 5 == 0) m = rotationEulerXYZ(Float3{u(rng) * 60, u(rng) * 60, u(rng) * 60});
-        Interval ax[3];
-        for (Interval& a : ax) {
-            float lo = pick(kind), hi = rng() % 4 == 0 ? lo : pick(kind);
-            if (hi < lo) std::swap(lo, hi);
-            if (lo == inf) lo = 3e38f;
-            if (hi == -inf) hi = -3e38f;
-            a = Interval(lo, hi);
-        }
-        const Float3 t{pick(kind == 1 ? 0 : kind), pick(0), pick(kind == 1 ? 0 : kind)};
-        const Vec3<Interval> p{ax[0], ax[1], ax[2]};
+        for (float* v : c) *v = (r.rng() % 4 == 0) ? 0.0f : r.pick(kind == 2 ? 0 : kind);
+        if (n % 5 == 0) m = rotationEulerXYZ(Float3{r.u(r.rng) * 60, r.u(r.rng) * 60, r.u(r.rng) * 60});
+        const Vec3<Interval> p{r.box(kind), r.box(kind), r.box(kind)};
+        const Float3 t{r.pick(kind == 1 ? 0 : kind), r.pick(0), r.pick(kind == 1 ? 0 : kind)};
         const Vec3<Interval> fast = opTransform(p, m, t);
         const Vec3<Interval> ref = opTransform<Interval>(p, m, t);
         const Interval* f3[3] = {&fast.x, &fast.y, &fast.z};
         const Interval* r3[3] = {&ref.x, &ref.y, &ref.z};
-        for (int a = 0; a < 3; ++a) {
-            ASSERT_TRUE(same(f3[a]->lo, r3[a]->lo) && same(f3[a]->hi, r3[a]->hi))
-                << "case " << n << " axis " << a << ": [" << f3[a]->lo << ", " << f3[a]->hi << "] against ["
-                << r3[a]->lo << ", " << r3[a]->hi << "]";
-        }
-        ++checked;
+        for (int a = 0; a < 3; ++a)
+            ASSERT_TRUE(sameBits(*f3[a], *r3[a])) << "case " << n << " axis " << a << ": [" << f3[a]->lo << ", "
+                                                   << f3[a]->hi << "] against [" << r3[a]->lo << ", " << r3[a]->hi << "]";
     }
-    EXPECT_EQ(checked, 200000u);
 }
 
-// The same for dot on intervals (sdf.hpp's SSE overload against the template).
+// The same for dot and length on intervals (sdf.hpp's SSE overloads against the templates).
 TEST(Interval, DotOfTwoBoxesGivesTheOperatorsBitsExactly) {
-    std::mt19937 rng(31);
-    std::uniform_real_distribution<float> u(-3.0f, 3.0f), e(-30.0f, 30.0f);
-    const float inf = std::numeric_limits<float>::infinity();
-    const float specials[] = {0.0f, -0.0f, inf, -inf, 1e-40f, -1e-40f, 1e-38f, 3e38f, -3e38f, 1.0f, -1.0f};
-    auto pick = [&](int kind) {
-        if (kind == 0) return u(rng);
-        if (kind == 1) return specials[rng() % (sizeof specials / sizeof specials[0])];
-        return std::ldexp(u(rng), int(e(rng)));
-    };
-    auto box = [&](int kind) {
-        float lo = pick(kind), hi = rng() % 4 == 0 ? lo : pick(kind);
-        if (hi < lo) std::swap(lo, hi);
-        if (lo == inf) lo = 3e38f;
-        if (hi == -inf) hi = -3e38f;
-        return Interval(lo, hi);
-    };
-    auto same = [](const Interval& a, const Interval& b) {
-        return std::memcmp(&a.lo, &b.lo, 4) == 0 && std::memcmp(&a.hi, &b.hi, 4) == 0;
-    };
+    RandomEnds r(31);
     for (int n = 0; n < 200000; ++n) {
         const int kind = n % 3;
-        const Vec3<Interval> a{box(kind), box(kind), box(kind)}, b{box(kind), box(kind), box(kind)};
+        const Vec3<Interval> a{r.box(kind), r.box(kind), r.box(kind)}, b{r.box(kind), r.box(kind), r.box(kind)};
         const Interval fast = dot(a, b), ref = dot<Interval>(a, b);
-        ASSERT_TRUE(same(fast, ref)) << "case " << n << ": [" << fast.lo << ", " << fast.hi << "] against [" << ref.lo
-                                     << ", " << ref.hi << "]";
-        const Interval fastSq = dot(a, a), refSq = dot<Interval>(a, a);
-        ASSERT_TRUE(same(fastSq, refSq)) << "case " << n << " (a square)";
-        const Interval fastLen = length(a), refLen = sqrt(dot<Interval>(a, a));
-        ASSERT_TRUE(same(fastLen, refLen)) << "case " << n << " (a length)";
+        ASSERT_TRUE(sameBits(fast, ref)) << "case " << n << ": [" << fast.lo << ", " << fast.hi << "] against ["
+                                         << ref.lo << ", " << ref.hi << "]";
+        ASSERT_TRUE(sameBits(dot(a, a), dot<Interval>(a, a))) << "case " << n << " (a square)";
+        ASSERT_TRUE(sameBits(length(a), sqrt(dot<Interval>(a, a)))) << "case " << n << " (a length)";
     }
 }
 
