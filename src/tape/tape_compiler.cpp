@@ -310,18 +310,29 @@ struct Compiler {
         pushed(depth, comb, k, [&] { value(i, xf, depth + 1, pdepth); });
     }
 
-    // A value that joins the accumulator through the stack: push, its code, pop with comb.
-    template <class Body>
-    void pushed(int depth, uint8_t comb, float k, Body body) {
-        checkSlot(depth);
-        emitOp(OpPush, uint8_t(depth));
-        body();
+    // The push and the pop (joining with comb) around a value kept on the stack at depth.
+    static TapeInstr pushInstr(int depth) {
+        TapeInstr push;
+        push.op = OpPush;
+        push.slot = uint8_t(depth);
+        return push;
+    }
+    static TapeInstr popInstr(int depth, uint8_t comb, float k) {
         TapeInstr pop;
         pop.op = OpPop;
         pop.slot = uint8_t(depth);
         pop.comb = comb;
         pop.k = k;
-        emit(pop);
+        return pop;
+    }
+
+    // A value that joins the accumulator through the stack: push, its code, pop with comb.
+    template <class Body>
+    void pushed(int depth, uint8_t comb, float k, Body body) {
+        checkSlot(depth);
+        emit(pushInstr(depth));
+        body();
+        emit(popInstr(depth, comb, k));
     }
 
     // Evaluates the subtree at the point mapped by xf, into the accumulator.
@@ -494,7 +505,7 @@ struct Compiler {
                 kid(c).end = out.size();
                 continue;
             }
-            emitOp(OpPush, uint8_t(depth));  // room for the push (kept, not first)
+            emit(pushInstr(depth));  // room for the push (kept, not first)
             const float outerBound = unionBound;
             const int outerFold = enclosingFold;
             unionBound = bound;
@@ -518,7 +529,7 @@ struct Compiler {
                 out.pop_back();
             }
             kid(c).range = r;
-            emitOp(OpPop, uint8_t(depth));  // room for the pop
+            emit(popInstr(depth, 0, 0.0f));  // room for the pop
             kid(c).end = out.size();
         }
         // The values that fold: the children's, negated for subtraction's
@@ -578,17 +589,9 @@ struct Compiler {
                 out[w++] = in;
             } else {
                 checkSlot(depth);
-                TapeInstr push;
-                push.op = OpPush;
-                push.slot = uint8_t(depth);
-                out[w++] = push;
+                out[w++] = pushInstr(depth);
                 w = moveCode(f, w);
-                TapeInstr pop;
-                pop.op = OpPop;
-                pop.slot = uint8_t(depth);
-                pop.comb = comb;
-                pop.k = k;
-                out[w++] = pop;
+                out[w++] = popInstr(depth, comb, k);
             }
             if (!sameId) acc = -1;
             // (as the tape's CUnion, CInter and CSub: min, max, and max(r, -v), opSubtraction)
