@@ -385,6 +385,20 @@ SDFMARCH_INLINE void add(__m128& lo, __m128& hi, __m128 lo2, __m128 hi2) {
     lo = _mm_or_ps(_mm_andnot_ps(ln, down(l)), _mm_and_ps(ln, _mm_sub_ps(_mm_setzero_ps(), inf)));
     hi = _mm_or_ps(_mm_andnot_ps(hn, up(h)), _mm_and_ps(hn, inf));
 }
+// interval.hpp's fmin2(x, y) = y < x ? y : x and fmax2(x, y) = x < y ? y : x, lane by lane.
+SDFMARCH_INLINE __m128 fmin2(__m128 x, __m128 y) {
+    const __m128 m = _mm_cmplt_ps(y, x);
+    return _mm_or_ps(_mm_and_ps(m, y), _mm_andnot_ps(m, x));
+}
+SDFMARCH_INLINE __m128 fmax2(__m128 x, __m128 y) {
+    const __m128 m = _mm_cmplt_ps(x, y);
+    return _mm_or_ps(_mm_and_ps(m, y), _mm_andnot_ps(m, x));
+}
+// interval.hpp's mulEnd: a * b, with 0 times anything 0.
+SDFMARCH_INLINE __m128 mulEnd(__m128 a, __m128 b) {
+    const __m128 zero = _mm_setzero_ps();
+    return _mm_andnot_ps(_mm_or_ps(_mm_cmpeq_ps(a, zero), _mm_cmpeq_ps(b, zero)), _mm_mul_ps(a, b));
+}
 // (lane 0 + lane 1) + lane 2, as a.x + a.y + a.z adds them.
 SDFMARCH_INLINE Interval sum3(__m128 lo, __m128 hi) {
     __m128 l = lo, h = hi;
@@ -403,9 +417,7 @@ SDFMARCH_INLINE void sqr(__m128 lo, __m128 hi, __m128& outLo, __m128& outHi) {
         const __m128 m = _mm_cmplt_ps(v, zero);
         return _mm_andnot_ps(m, v);
     };
-    // fmax2(l2, h2) = l2 < h2 ? h2 : l2
-    const __m128 big = _mm_cmplt_ps(l2, h2);
-    const __m128 mx = _mm_or_ps(_mm_and_ps(big, h2), _mm_andnot_ps(big, l2));
+    const __m128 mx = fmax2(l2, h2);
     const __m128 loNonNeg = atLeast0(down(l2)), loNonPos = atLeast0(down(h2));
     outLo = _mm_or_ps(_mm_and_ps(nonNeg, loNonNeg), _mm_and_ps(nonPos, loNonPos));  // across: 0
     outHi = _mm_or_ps(_mm_or_ps(_mm_and_ps(nonNeg, up(h2)), _mm_and_ps(nonPos, up(l2))), _mm_and_ps(across, up(mx)));
@@ -424,25 +436,12 @@ SDFMARCH_INLINE Interval dot(const Vec3<Interval>& a, const Vec3<Interval>& b) {
         interval_sse::sqr(_mm_setr_ps(a.x.lo, a.y.lo, a.z.lo, 0.0f), _mm_setr_ps(a.x.hi, a.y.hi, a.z.hi, 0.0f), lo, hi);
         return interval_sse::sum3(lo, hi);
     }
-    const __m128 zero = _mm_setzero_ps();
+    using namespace interval_sse;
     const __m128 alo = _mm_setr_ps(a.x.lo, a.y.lo, a.z.lo, 0.0f), ahi = _mm_setr_ps(a.x.hi, a.y.hi, a.z.hi, 0.0f);
     const __m128 blo = _mm_setr_ps(b.x.lo, b.y.lo, b.z.lo, 0.0f), bhi = _mm_setr_ps(b.x.hi, b.y.hi, b.z.hi, 0.0f);
-    const __m128 az0 = _mm_cmpeq_ps(alo, zero), az1 = _mm_cmpeq_ps(ahi, zero);
-    const __m128 bz0 = _mm_cmpeq_ps(blo, zero), bz1 = _mm_cmpeq_ps(bhi, zero);
-    const __m128 p0 = _mm_andnot_ps(_mm_or_ps(az0, bz0), _mm_mul_ps(alo, blo));
-    const __m128 p1 = _mm_andnot_ps(_mm_or_ps(az0, bz1), _mm_mul_ps(alo, bhi));
-    const __m128 p2 = _mm_andnot_ps(_mm_or_ps(az1, bz0), _mm_mul_ps(ahi, blo));
-    const __m128 p3 = _mm_andnot_ps(_mm_or_ps(az1, bz1), _mm_mul_ps(ahi, bhi));
-    // fmin2(x, y) = y < x ? y : x and fmax2(x, y) = x < y ? y : x (no NaN among the products).
-    auto mn = [](__m128 x, __m128 y) SDFMARCH_LAMBDA_INLINE {
-        const __m128 m = _mm_cmplt_ps(y, x);
-        return _mm_or_ps(_mm_and_ps(m, y), _mm_andnot_ps(m, x));
-    };
-    auto mx = [](__m128 x, __m128 y) SDFMARCH_LAMBDA_INLINE {
-        const __m128 m = _mm_cmplt_ps(x, y);
-        return _mm_or_ps(_mm_and_ps(m, y), _mm_andnot_ps(m, x));
-    };
-    return interval_sse::sum3(interval_sse::down(mn(mn(p0, p1), mn(p2, p3))), interval_sse::up(mx(mx(p0, p1), mx(p2, p3))));
+    const __m128 p0 = mulEnd(alo, blo), p1 = mulEnd(alo, bhi), p2 = mulEnd(ahi, blo), p3 = mulEnd(ahi, bhi);
+    // (no NaN among the products: fmin2 and fmax2 as interval.hpp's)
+    return sum3(down(fmin2(fmin2(p0, p1), fmin2(p2, p3))), up(fmax2(fmax2(p0, p1), fmax2(p2, p3))));
 }
 // length on intervals: sqrt of the squares' sum (vec3.hpp's length, bit for bit).
 SDFMARCH_INLINE Interval length(const Vec3<Interval>& a) { return sqrt(dot(a, a)); }
@@ -458,19 +457,12 @@ SDFMARCH_INLINE Vec3<Interval> opTransform(const Vec3<Interval>& p, const Mat3& 
     using interval_sse::down;
     using interval_sse::up;
     const Vec3<Interval> q = p - Vec3<Interval>(t);
-    const __m128 zero = _mm_setzero_ps();
-    // Column j of the rows times q_j: the product's ends, rounded outward.
+    // Column j of the rows times q_j: the product's ends, rounded outward (no NaN among them).
     auto product = [&](const Interval& v, float c0, float c1, float c2, __m128& lo, __m128& hi) SDFMARCH_LAMBDA_INLINE {
         const __m128 c = _mm_setr_ps(c0, c1, c2, 0.0f);
-        const __m128 a = _mm_set1_ps(v.lo), b = _mm_set1_ps(v.hi);
-        const __m128 cz = _mm_cmpeq_ps(c, zero);
-        const __m128 p0 = _mm_andnot_ps(_mm_or_ps(cz, _mm_cmpeq_ps(a, zero)), _mm_mul_ps(c, a));
-        const __m128 p1 = _mm_andnot_ps(_mm_or_ps(cz, _mm_cmpeq_ps(b, zero)), _mm_mul_ps(c, b));
-        // fmin2(p0, p1) = p1 < p0 ? p1 : p0 (and fmax2 = p0 < p1 ? p1 : p0): no NaN here.
-        const __m128 lt = _mm_cmplt_ps(p1, p0);
-        lo = down(_mm_or_ps(_mm_and_ps(lt, p1), _mm_andnot_ps(lt, p0)));
-        const __m128 gt = _mm_cmplt_ps(p0, p1);
-        hi = up(_mm_or_ps(_mm_and_ps(gt, p1), _mm_andnot_ps(gt, p0)));
+        const __m128 p0 = interval_sse::mulEnd(c, _mm_set1_ps(v.lo)), p1 = interval_sse::mulEnd(c, _mm_set1_ps(v.hi));
+        lo = down(interval_sse::fmin2(p0, p1));
+        hi = up(interval_sse::fmax2(p0, p1));
     };
     __m128 lo, hi, lo1, hi1, lo2, hi2;
     product(q.x, inv.r0.x, inv.r1.x, inv.r2.x, lo, hi);
