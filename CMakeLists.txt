@@ -18,7 +18,7 @@ include(GNUInstallDirs)
 # part of the ABI: a change to their layout needs a bump here, and
 # test_abi_layout checks it against the layout recorded for this SONAME in
 # tests/abi/ (docs/embedding.md, "ABI").
-set(SDFMARCH_SOVERSION 1)
+set(SDFMARCH_SOVERSION 2)
 set(SDFMARCH_XSIMD_BASELINE_SOURCE ${CMAKE_CURRENT_SOURCE_DIR}/src/core/xsimd_baseline.cpp)
 include(cmake/sdfmarchPacketScene.cmake)
 
@@ -30,6 +30,11 @@ find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)  # scene files (src/scene_file)
 # Only xsimd's headers are used (its CMake target drags in xtl's link name).
 find_path(XSIMD_INCLUDE_DIR xsimd/xsimd.hpp REQUIRED)
+# xbyak (header only): the x86 code the compiled tapes run (src/tape/tape_jit.cpp).
+find_path(XBYAK_INCLUDE_DIR xbyak/xbyak.h)
+if(NOT XBYAK_INCLUDE_DIR)
+  message(FATAL_ERROR "xbyak not found (xbyak/xbyak.h): install Debian's libxbyak-dev")
+endif()
 
 set(SDFMARCH_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wno-unused-parameter)
 
@@ -61,6 +66,7 @@ add_library(sdfmarch SHARED
   src/scene_file/bounding_boxes.cpp
   src/tape/tape_compiler.cpp
   src/tape/tape_listing.cpp
+  src/tape/tape_jit.cpp
   src/tape/region_tapes.cpp)
 add_library(sdfmarch::sdfmarch ALIAS sdfmarch)
 set(SDFMARCH_ISA_DEFINITIONS SDFMARCH_HAVE_SSE4 SDFMARCH_HAVE_AVX2 SDFMARCH_HAVE_AVX512)
@@ -69,7 +75,7 @@ target_include_directories(sdfmarch PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
   $<BUILD_INTERFACE:${XSIMD_INCLUDE_DIR}>)  # the installed config finds xsimd itself
-target_include_directories(sdfmarch PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_include_directories(sdfmarch PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${XBYAK_INCLUDE_DIR})
 target_compile_options(sdfmarch PRIVATE ${SDFMARCH_WARNINGS})
 target_link_libraries(sdfmarch PRIVATE TBB::tbb nlohmann_json::nlohmann_json)
 set_target_properties(sdfmarch PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${SDFMARCH_SOVERSION})

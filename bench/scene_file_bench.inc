@@ -5,6 +5,7 @@
 //        first_frame_ms: the first frame alone, before the timed ones
 //        (scenes with pruned tapes, field.json, run them, the default: pruned_cells,
 //        pruned_mean_length, instructions, of the distinct cell tapes)
+//   .../tape-jit:off      the same on the tape's interpreter (not its compiled code)
 //   .../prune-tapes:off   the same on the full tape
 //   .../lane-refill:on, .../prune-tapes:off/lane-refill:on   both again with stream lanes
 //        refilled one by one (RenderSettings::laneRefill) instead of packets refilled whole
@@ -37,13 +38,14 @@ std::string shortName(const std::string& path) {
     return s == std::string::npos ? path : path.substr(s + 1);
 }
 
-void BM_SceneFile(benchmark::State& st, std::string path, Isa isa, bool prune, bool laneRefill) {
+void BM_SceneFile(benchmark::State& st, std::string path, Isa isa, bool prune, bool laneRefill, bool jit) {
     try {
         const LoadedScene scene = LoadedScene::fromFile(path);
         RenderSettings s;
         scene.applySettings(s);
         s.pruneTapes = prune;
         s.laneRefill = laneRefill;
+        s.tapeJit = jit;
         s.width = defaultSize().w;
         s.height = defaultSize().h;
         RenderOptions o;
@@ -128,9 +130,14 @@ void registerSceneFiles() {
             // Pruned tapes are the default where a scene has them (field.json): its
             // default row prunes, and /prune-tapes:off runs the full tape beside it.
             const bool prunable = LoadedScene::fromFile(f).prunedTapeStats().available;
-            benchmark::RegisterBenchmark(name.c_str(), BM_SceneFile, f, i, prunable, false)
+            benchmark::RegisterBenchmark(name.c_str(), BM_SceneFile, f, i, prunable, false, true)
                 ->UseManualTime()
                 ->Unit(benchmark::kMillisecond);
+            // The interpreter beside the compiled tape (RenderSettings::tapeJit).
+            if (i != Isa::Scalar)
+                benchmark::RegisterBenchmark((name + "/tape-jit:off").c_str(), BM_SceneFile, f, i, prunable, false, false)
+                    ->UseManualTime()
+                    ->Unit(benchmark::kMillisecond);
             if (!prunable) continue;
             // (the lane-refill rows: scalar has no packets to refill)
             const std::vector<std::pair<const char*, std::pair<bool, bool>>> variants = {
@@ -138,7 +145,7 @@ void registerSceneFiles() {
                 {"/lane-refill:on", {true, true}},
                 {"/prune-tapes:off/lane-refill:on", {false, true}}};
             for (const auto& [suffix, v] : variants)
-                benchmark::RegisterBenchmark((name + suffix).c_str(), BM_SceneFile, f, i, v.first, v.second)
+                benchmark::RegisterBenchmark((name + suffix).c_str(), BM_SceneFile, f, i, v.first, v.second, true)
                     ->UseManualTime()
                     ->Unit(benchmark::kMillisecond);
         }

@@ -5,7 +5,7 @@ set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 BUILD_DIR="${BUILD_DIR:-$ROOT/build}"
 PACKAGES=(cmake g++ make pkg-config libxsimd-dev xtl-dev libopenimageio-dev openimageio-tools libtbb-dev
-          libcli11-dev nlohmann-json3-dev libgtest-dev libbenchmark-dev gnuplot-nox python3 binutils openmpi-bin libopenmpi-dev
+          libcli11-dev nlohmann-json3-dev libxbyak-dev libgtest-dev libbenchmark-dev gnuplot-nox python3 binutils openmpi-bin libopenmpi-dev
           libsdl2-dev xvfb xauth
           pybind11-dev python3-dev python3-numpy python3-pytest
           ninja-build   # ninja: the sanitizer builds (scripts/sanitizers.sh)

@@ -100,7 +100,7 @@ std::string publicLayout() {
         SDFMARCH_FIELD(shadowTmax), SDFMARCH_FIELD(shadowSteps), SDFMARCH_FIELD(shadowK);
         SDFMARCH_FIELD(shadowHitEps), SDFMARCH_FIELD(softStop), SDFMARCH_FIELD(softStepMin);
         SDFMARCH_FIELD(softStepMax), SDFMARCH_FIELD(shadowEarlyExit), SDFMARCH_FIELD(shadowExitCell);
-        SDFMARCH_FIELD(tileStart), SDFMARCH_FIELD(pruneTapes), SDFMARCH_FIELD(skipParts);
+        SDFMARCH_FIELD(tileStart), SDFMARCH_FIELD(pruneTapes), SDFMARCH_FIELD(tapeJit), SDFMARCH_FIELD(skipParts);
         SDFMARCH_FIELD(laneRefill), SDFMARCH_FIELD(aoSamples), SDFMARCH_FIELD(aoStart);
         SDFMARCH_FIELD(aoRange), SDFMARCH_FIELD(aoFalloff), SDFMARCH_FIELD(aoStrength);
         SDFMARCH_FIELD(sunCol), SDFMARCH_FIELD(skyCol), SDFMARCH_FIELD(fogCol), SDFMARCH_FIELD(bgCol);

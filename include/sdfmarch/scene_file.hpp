@@ -84,6 +84,12 @@ public:
         int deepest = 0;               // the deepest level built so far
     };
     PrunedTapeStats prunedTapeStats() const;
+    // How packets of this ISA run the full tape: "compiled (avx512)" (machine
+    // code, RenderSettings::tapeJit; "...; pruned cells: interpreter" for a
+    // scene with pruned tapes), "interpreter (<why>)" where code cannot
+    // be made or jit is false, "tree walk (scalar oracle)" for Isa::Scalar.
+    // Compiles the code when it is not there yet.
+    std::string tapePath(Isa isa, bool jit = true) const;
 
     const detail::SceneProgram& program() const { return *p_; }
 
@@ -92,6 +98,11 @@ private:
     std::shared_ptr<const detail::SceneProgram> p_;
     friend class SceneBuilder;
 };
+
+// Which packet ISAs run scene files' tapes as compiled code here, e.g.
+// "compiled for sse4, avx2, avx512 (x86 code made at load, xbyak)", with the
+// reason for each that falls back to the interpreter (`sdfmarch info`).
+std::string tapeJitReport();
 
 // Renders a loaded scene on any backend (RenderOptions::isa), like render() of
 // a compiled scene: the packet backends run the tape, the scalar one the tree.
@@ -105,9 +116,10 @@ RenderStats renderTile(const LoadedScene& scene, const Camera& camera, const Ren
 // for Isa::Scalar, the tree walk. d and id receive map(p); dist (optional)
 // receives the distance-only tape's (or walk's) value. For tests and benchmarks.
 // pruned: packets run the scene's pruned tapes (RenderSettings::pruneTapes);
-// the values are the same bits either way.
+// jit: the full tape as compiled code where it can be (RenderSettings::tapeJit).
+// The values are the same bits either way.
 void sampleField(const LoadedScene& scene, Isa isa, const float* x, const float* y, const float* z, std::size_t n,
-                 float* d, float* id, float* dist = nullptr, bool pruned = false);
+                 float* d, float* id, float* dist = nullptr, bool pruned = false, bool jit = true);
 // Lower and upper bound of the scene's distance over the box [lo, hi] (per
 // axis lo <= hi): the tape run with interval arithmetic (docs/bounds.md). Every
 // distance any backend computes at a point of the box lies inside.

@@ -93,6 +93,13 @@ struct RenderSettings {
     // with the loaded scene (capped near 100 MB); even a one-frame render of
     // field.json is faster with them.
     bool pruneTapes = true;
+    // Compiled tapes (scene files, packets): the scene's full tape runs as
+    // x86 machine code made at its first render (SSE4, AVX2 or AVX-512, as
+    // the render's ISA), not through the interpreter. The same instructions
+    // in the same order, so the image and every count are bit-identical
+    // either way; where code cannot be made the interpreter runs
+    // (LoadedScene::tapePath says which, docs/scene-format.md).
+    bool tapeJit = true;
     // Skipped parts (packets, scenes that list parts: the built-in hero and
     // rings): a part of the scene's union that a Lipschitz bound from the
     // lane's last evaluation of it proves is farther than the union's result
@@ -190,6 +197,7 @@ struct EnumSetting {
 //   shadow-early-exit  on | off (RenderSettings::shadowEarlyExit)
 //   tile-start         on | off (RenderSettings::tileStart)
 //   prune-tapes        on | off (RenderSettings::pruneTapes)
+//   tape-jit           on | off (RenderSettings::tapeJit)
 //   skip-parts         on | off (RenderSettings::skipParts)
 //   lane-refill        on | off (RenderSettings::laneRefill)
 const std::vector<EnumSetting>& enumSettings();

@@ -155,6 +155,16 @@ def test_pruned_tapes_by_name_give_the_same_image():
         sdfmarch.render(s, prune_tapes="sometimes", **SMALL)
 
 
+def test_compiled_tapes_by_name_give_the_same_image():
+    s = sdfmarch.Scene.from_file(os.path.join(SCENES, "rings.json"))
+    off = sdfmarch.render(s, aovs=True, tape_jit="off", **SMALL)
+    on = sdfmarch.render(s, aovs=True, tape_jit="on", **SMALL)
+    _same(off, on)
+    assert on.rgba.std() > 10
+    with pytest.raises(ValueError):
+        sdfmarch.render(s, tape_jit="sometimes", **SMALL)
+
+
 def test_from_file_takes_a_path_like():
     import pathlib
 

@@ -157,7 +157,10 @@ struct RenderCmd {
         // Both files are written before either replaces an old one.
         if (aov.empty()) writeImage(out, fb);
         else writeImageAndAov(out, aov, fb);
-        std::cout << summaryLine(scene.name(), s, st) << std::endl;
+        std::string line = summaryLine(scene.name(), s, st);
+        // A scene file: how its packets ran the tape (compiled code or the interpreter).
+        if (scene.file() && st.isa != Isa::Scalar) line += ", tape " + scene.file()->tapePath(st.isa, s.tapeJit);
+        std::cout << line << std::endl;
         return kExitOk;
     }
 };
@@ -346,6 +349,7 @@ struct InfoCmd {
         std::cout << cpuIsaReport() << "\n";
         const Isa best = bestIsa();
         std::cout << "lanes: " << isaLanes(best) << " (" << isaName(best) << ")\n";
+        std::cout << "scene-file tapes: " << tapeJitReport() << "\n";
         if (isa.empty()) return kExitOk;
         bool isAuto = false;
         Isa want = Isa::Scalar;

@@ -369,6 +369,12 @@ const std::vector<EnumSetting>& enumSettings() {
          "on or off",
          [](RS& s, const std::string& v) { s.pruneTapes = parseOnOff("prune-tapes", v); },
          [](const RS& s) { return onOffText(s.pruneTapes); }},
+        {"tape-jit",
+         "run a scene file's tape as machine code compiled for the render's ISA instead of through the "
+         "interpreter (packets; the image is bit-identical, only the time changes): on or off",
+         "on or off",
+         [](RS& s, const std::string& v) { s.tapeJit = parseOnOff("tape-jit", v); },
+         [](const RS& s) { return onOffText(s.tapeJit); }},
         {"skip-parts",
          "in the primary march, normals and AO, skip a part of the scene (hero, rings, or a scene of your own "
          "that lists parts) that a bound proves is farther than the nearest surface on every lane of a packet "

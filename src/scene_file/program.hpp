@@ -104,6 +104,7 @@ constexpr int kMaxNodeDepth = 32;
 constexpr std::size_t kMaxNodes = 100000;
 
 class RegionTapes;
+class TapeJitCache;
 
 struct SceneProgram {
     std::string source, name;
@@ -127,6 +128,8 @@ struct SceneProgram {
     // Tapes pruned to regions of space (region_tapes.cpp), for scenes whose
     // tape is long enough to gain from them; null otherwise.
     std::shared_ptr<RegionTapes> regions;
+    // The full tapes as machine code, per packet width, made on first use (tape_jit.hpp).
+    std::shared_ptr<TapeJitCache> jit;
 };
 
 // Compiles prog.nodes into prog.tape and prog.distTape.

@@ -167,16 +167,66 @@ LoadedScene::PrunedTapeStats LoadedScene::prunedTapeStats() const {
     return r;
 }
 
+namespace {
+// The packet width a render's ISA gives its compiled tapes; false for the scalar renderer.
+bool jitTargetOf(Isa isa, detail::JitTarget& t) {
+    switch (isa) {
+        case Isa::SSE4: t = detail::JitTarget::Sse4; return true;
+        case Isa::AVX2: t = detail::JitTarget::Avx2; return true;
+        case Isa::AVX512: t = detail::JitTarget::Avx512; return true;
+        case Isa::Scalar: break;
+    }
+    return false;
+}
+// The scene as the render's packets run it: pruned tapes and compiled code as the settings say.
+detail::TapeScene tapeSceneFor(const LoadedScene& scene, const RenderSettings& settings, const RenderOptions& options) {
+    detail::TapeScene ts(scene.program(), settings.pruneTapes);
+    detail::JitTarget t = detail::JitTarget::Sse4;
+    if (settings.tapeJit && jitTargetOf(detail::resolveIsa(options, true), t)) ts.useJit(t);
+    return ts;
+}
+}  // namespace
+
 RenderStats render(const LoadedScene& scene, const Camera& camera, const RenderSettings& settings,
                    const RenderTarget& target, const RenderOptions& options) {
-    const detail::TapeScene ts(scene.program(), settings.pruneTapes);
+    const detail::TapeScene ts = tapeSceneFor(scene, settings, options);
     return render(ts, camera, settings, target, options);
 }
 
 RenderStats renderTile(const LoadedScene& scene, const Camera& camera, const RenderSettings& settings, const Tile& tile,
                        const RenderTarget& target, const RenderOptions& options) {
-    const detail::TapeScene ts(scene.program(), settings.pruneTapes);
+    const detail::TapeScene ts = tapeSceneFor(scene, settings, options);
     return renderTile(ts, camera, settings, tile, target, options);
+}
+
+std::string tapeJitReport() {
+    std::string yes, no;
+    for (Isa isa : {Isa::SSE4, Isa::AVX2, Isa::AVX512}) {
+        detail::JitTarget t = detail::JitTarget::Sse4;
+        jitTargetOf(isa, t);
+        std::string why;
+        if (!cpuHasIsa(isa)) why = "not on this CPU";
+        else if (!detail::tapeJitWorks(t, &why)) {}
+        else {
+            yes += std::string(yes.empty() ? "" : ", ") + isaName(isa);
+            continue;
+        }
+        no += std::string(no.empty() ? "" : "; ") + isaName(isa) + ": " + why;
+    }
+    std::string r = yes.empty() ? "interpreter only" : "compiled for " + yes + " (x86 code made at the first render, xbyak)";
+    if (!no.empty()) r += ", interpreter for " + no;
+    return r;
+}
+
+std::string LoadedScene::tapePath(Isa isa, bool jit) const {
+    detail::JitTarget t = detail::JitTarget::Sse4;
+    if (!jitTargetOf(isa, t)) return "tree walk (scalar oracle)";
+    if (!jit) return "interpreter (tape-jit off)";
+    detail::TapeScene ts(*p_);
+    if (!ts.useJit(t)) return "interpreter (" + p_->jit->get(p_->tape, p_->distTape, t).why + ")";
+    std::string r = std::string("compiled (") + detail::jitTargetName(t) + ")";
+    if (p_->regions) r += "; pruned cells: interpreter";  // (with RenderSettings::pruneTapes)
+    return r;
 }
 
 namespace {
@@ -187,13 +237,13 @@ void needIsa(Isa isa) {
 }  // namespace
 
 void sampleField(const LoadedScene& scene, Isa isa, const float* x, const float* y, const float* z, std::size_t n,
-                 float* d, float* id, float* dist, bool pruned) {
+                 float* d, float* id, float* dist, bool pruned, bool jit) {
     const detail::SceneProgram& g = scene.program();
     needIsa(isa);
     switch (isa) {
-        case Isa::SSE4: return isa_sse4::tapeSample(g, x, y, z, n, d, id, dist, pruned);
-        case Isa::AVX2: return isa_avx2::tapeSample(g, x, y, z, n, d, id, dist, pruned);
-        case Isa::AVX512: return isa_avx512::tapeSample(g, x, y, z, n, d, id, dist, pruned);
+        case Isa::SSE4: return isa_sse4::tapeSample(g, x, y, z, n, d, id, dist, pruned, jit);
+        case Isa::AVX2: return isa_avx2::tapeSample(g, x, y, z, n, d, id, dist, pruned, jit);
+        case Isa::AVX512: return isa_avx512::tapeSample(g, x, y, z, n, d, id, dist, pruned, jit);
         case Isa::Scalar: break;
     }
     const detail::TapeScene ts(g);
@@ -215,9 +265,9 @@ void detail::sampleTape(const detail::SceneProgram& prog, const std::vector<deta
     p.distTape = detail::distanceOnly(tape);
     p.materials = prog.materials;
     switch (isa) {
-        case Isa::SSE4: return isa_sse4::tapeSample(p, x, y, z, n, d, id, dist, false);
-        case Isa::AVX2: return isa_avx2::tapeSample(p, x, y, z, n, d, id, dist, false);
-        case Isa::AVX512: return isa_avx512::tapeSample(p, x, y, z, n, d, id, dist, false);
+        case Isa::SSE4: return isa_sse4::tapeSample(p, x, y, z, n, d, id, dist, false, false);
+        case Isa::AVX2: return isa_avx2::tapeSample(p, x, y, z, n, d, id, dist, false, false);
+        case Isa::AVX512: return isa_avx512::tapeSample(p, x, y, z, n, d, id, dist, false, false);
         case Isa::Scalar: break;
     }
     throw std::invalid_argument("sampleTape: a packet ISA");

@@ -15,6 +15,7 @@
 #include "sdfmarch/interval.hpp"
 #include "tape/cell_compile.hpp"
 #include "tape/prune_trace.hpp"
+#include "tape/tape_jit.hpp"
 
 namespace sdfmarch::detail {
 namespace {
@@ -754,6 +755,7 @@ void compileTape(SceneProgram& prog) {
     for (std::size_t i = 0; i < n; ++i) c.idOf(int(i));  // all known: pruned compiles only read them
     c.value(prog.root, Xf{}, 0, 0);
     finish(c, prog.tape, &prog.distTape);
+    prog.jit = std::make_shared<TapeJitCache>();  // (a new tape: none of the old code)
 }
 
 namespace {

@@ -11,6 +11,7 @@
 
 #include "scene_file/program.hpp"
 #include "tape/region_tapes.hpp"
+#include "tape/tape_jit.hpp"
 #if defined(SDFMARCH_ARCH)  // a per-ISA unit: the packet side of the region tapes
 #include "sdfmarch/detail/packet/lane_ops.hpp"
 #endif
@@ -366,6 +367,62 @@ struct IsFloatBatch : std::false_type {};
 template <class A>
 struct IsFloatBatch<xsimd::batch<float, A>> : std::true_type {};
 
+#if defined(SDFMARCH_ARCH)
+// Calls a compiled tape's body (tape_jit.hpp, kJitVectorRegs) with the point
+// in its registers: it clobbers only the vector registers below
+// kJitVectorRegs, k1-k7, rcx and the flags, so the caller's packets in flight
+// stay in the others. The 128 bytes below the stack pointer (the red zone a
+// caller may use) are stepped over before the call pushes its return address.
+#define SDFMARCH_JIT_CALL "sub $128, %%rsp\n\tcall *%[f]\n\tadd $128, %%rsp"
+template <bool WithId, class T>
+SDFMARCH_INLINE void jitCall(const void* f, const Vec3<T>& p, T& d, T& id) {
+    constexpr std::size_t W = T::size;
+    static_assert(kJitVectorRegs[0] == 8 && kJitVectorRegs[1] == 8 && kJitVectorRegs[2] == 16,
+                  "the clobber lists below name the registers of tape_jit.hpp");
+#if defined(__AVX512F__)
+    if constexpr (W == 16) {
+        register __m512 r0 asm("xmm0") = p.x;
+        register __m512 r1 asm("xmm1") = p.y;
+        register __m512 r2 asm("xmm2") = p.z;
+        asm(SDFMARCH_JIT_CALL
+            : "+v"(r0), "+v"(r1), "+v"(r2)
+            : [f] "r"(f)
+            : "xmm3", "xmm4", "xmm5", "xmm6", "xmm7", "xmm8", "xmm9", "xmm10", "xmm11", "xmm12", "xmm13", "xmm14",
+              "xmm15", "k1", "k2", "k3", "k4", "k5", "k6", "k7", "rcx", "cc");
+        d = r0;
+        if (WithId) id = r1;
+        return;
+    }
+#endif
+#if defined(__AVX__)
+    if constexpr (W == 8) {
+        register __m256 r0 asm("xmm0") = p.x;
+        register __m256 r1 asm("xmm1") = p.y;
+        register __m256 r2 asm("xmm2") = p.z;
+        asm(SDFMARCH_JIT_CALL
+            : "+x"(r0), "+x"(r1), "+x"(r2)
+            : [f] "r"(f)
+            : "xmm3", "xmm4", "xmm5", "xmm6", "xmm7", "rcx", "cc");
+        d = r0;
+        if (WithId) id = r1;
+        return;
+    }
+#endif
+    if constexpr (W == 4) {
+        register __m128 r1 asm("xmm1") = p.x;
+        register __m128 r2 asm("xmm2") = p.y;
+        register __m128 r3 asm("xmm3") = p.z;
+        asm(SDFMARCH_JIT_CALL
+            : "+x"(r1), "+x"(r2), "+x"(r3)
+            : [f] "r"(f)
+            : "xmm0", "xmm4", "xmm5", "xmm6", "xmm7", "rcx", "cc");
+        d = r1;
+        if (WithId) id = r2;
+    }
+}
+#undef SDFMARCH_JIT_CALL
+#endif
+
 struct TapeScene {
     const SceneProgram* prog = nullptr;
     const TapeInstr* mapCode = nullptr;
@@ -373,11 +430,40 @@ struct TapeScene {
     const MaterialDef* mats = nullptr;
     int matCount = 0;
     const RegionTapes* regions = nullptr;  // packets run the pruned tape of their points' cell (null: the full tape)
+    // The full tapes compiled for the packets of jitTarget (their register
+    // entries, tape_jit.hpp), or null: the interpreter.
+    const void *jitMap = nullptr, *jitDist = nullptr;
+    JitTarget jitTarget = JitTarget::Sse4;
 
     // pruned: use the scene's region tapes, where it has them (RenderSettings::pruneTapes).
     explicit TapeScene(const SceneProgram& p, bool pruned = false)
         : prog(&p), mapCode(p.tape.data()), distCode(p.distTape.data()), mats(p.materials.data()),
           matCount(int(p.materials.size())), regions(pruned ? p.regions.get() : nullptr) {}
+
+    // Packets of the target run the full tapes as machine code (RenderSettings::tapeJit),
+    // compiled at the scene's first such render; false (and the interpreter) where they cannot be.
+    bool useJit(JitTarget target) {
+        if (!prog->jit) return false;
+        const JitTapes& j = prog->jit->get(prog->tape, prog->distTape, target);
+        jitMap = j.mapBody;
+        jitDist = j.distBody;
+        jitTarget = target;
+        return jitMap != nullptr;
+    }
+
+#if defined(SDFMARCH_ARCH)
+    // The full tape on a packet: compiled when this packet width's code is there.
+    template <bool WithId, class T>
+    SDFMARCH_INLINE void runFull(const Vec3<T>& p, T& d, T& id) const {
+        constexpr JitTarget here = T::size == 16 ? JitTarget::Avx512 : T::size == 8 ? JitTarget::Avx2 : JitTarget::Sse4;
+        const void* f = WithId ? jitMap : jitDist;
+        if (f && jitTarget == here) {
+            jitCall<WithId>(f, p, d, id);
+            return;
+        }
+        tape::run<WithId>(WithId ? mapCode : distCode, p, d, id);
+    }
+#endif
 
 #if defined(SDFMARCH_ARCH)
     // A packet on the region tapes: either the tape of the smallest cell that
@@ -409,7 +495,7 @@ struct TapeScene {
             }
         }
         if (!common) {
-            tape::run<WithId>(WithId ? mapCode : distCode, p, d, id);
+            runFull<WithId>(p, d, id);
             return;
         }
         const RegionTapes& R = *octree;
@@ -495,10 +581,9 @@ struct TapeScene {
             Dist<T> r;
 #if defined(SDFMARCH_ARCH)
             if constexpr (IsFloatBatch<T>::value) {
-                if (regions) {
-                    runRegions<true>(p, r.d, r.id);
-                    return r;
-                }
+                if (regions) runRegions<true>(p, r.d, r.id);
+                else runFull<true>(p, r.d, r.id);
+                return r;
             }
 #endif
             tape::run<true>(mapCode, p, r.d, r.id);
@@ -513,10 +598,9 @@ struct TapeScene {
             T d, unused;
 #if defined(SDFMARCH_ARCH)
             if constexpr (IsFloatBatch<T>::value) {
-                if (regions) {
-                    runRegions<false>(p, d, unused);
-                    return d;
-                }
+                if (regions) runRegions<false>(p, d, unused);
+                else runFull<false>(p, d, unused);
+                return d;
             }
 #endif
             if constexpr (std::is_same<T, Interval>::value) {
@@ -560,7 +644,7 @@ SDFMARCH_PACKET_SCENE(sdfmarch::detail::TapeScene)
     namespace sdfmarch {                                                                                        \
     namespace ns {                                                                                              \
     void tapeSample(const detail::SceneProgram&, const float*, const float*, const float*, std::size_t, float*,  \
-                    float*, float*, bool);                                                                      \
+                    float*, float*, bool, bool);                                                                \
     void tapeAlbedo(const detail::SceneProgram&, const float*, const float*, const float*, const float*,         \
                     std::size_t, float*);                                                                       \
     }                                                                                                           \
