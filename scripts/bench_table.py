@@ -559,8 +559,11 @@ def extra_sections(best):
     if files:
         L.append("## Scene files")
         L.append("")
-        L.append("`scenes/*.json` through the tape interpreter, every stage, one thread: ns per pixel, the speedup "
-                 "over the scalar oracle on the same file (where measured), and for pruned tapes (the default) "
+        L.append("`scenes/*.json` with their tapes compiled to machine code (the default, `--tape-jit on`), every "
+                 "stage, one thread: ns per pixel, the speedup over the scalar oracle on the same file (where "
+                 "measured), the time over the same scene compiled as C++ (`vs_compiled`, the built-in twins of "
+                 "hero, grid and rings, timed alternately in one loop), the tape interpreter's time over the "
+                 "compiled tape's (`--tape-jit off`), and for pruned tapes (the default) "
                  "the full tape's time over the pruned one's (with packets refilled whole, the default, and with "
                  "stream lanes refilled one by one, `--lane-refill on`), and the first frame (which builds the "
                  "pruned cells).")
@@ -573,16 +576,21 @@ def extra_sections(best):
             full = files.get((name, isa, size, t, "prune-tapes:off"))
             fullLanes = files.get((name, isa, size, t, "prune-tapes:off/lane-refill:on"))
             lanes = files.get((name, isa, size, t, "lane-refill:on"))
+            interp = files.get((name, isa, size, t, "tape-jit:off"))
             sp = ms(scal) / ms(f) if scal and isa != "scalar" else None
+            vc = counter(f, "vs_compiled")
             rows.append([name, isa, size, fmt(counter(f, "ns_per_px")), fmt(sp, 2, "x") if sp else "–",
+                         fmt(vc, 2, "x") if vc else "–",
+                         fmt(ms(interp) / ms(f), 2, "x") if interp else "–",
                          fmt(counter(f, "samples_px"), 2),
                          fmt(ms(full) / ms(f), 2, "x") if full else "–",
                          fmt(ms(fullLanes) / ms(f), 2, "x") if fullLanes else "–",
                          fmt(ms(lanes) / ms(f), 2, "x") if lanes else "–",
                          fmt(counter(f, "first_frame_ms")) + " ms" if counter(f, "first_frame_ms") else "–"])
-        L.append(table(["file", "backend", "size", "ns / px", "over scalar", "field samples / px",
+        L.append(table(["file", "backend", "size", "ns / px", "over scalar", "vs compiled C++",
+                        "interpreter / compiled tape", "field samples / px",
                         "full tape / pruned", "full tape, lane refill / pruned", "pruned, lane refill / pruned",
-                        "first frame"], rows, ["l", "l", "l"] + ["r"] * 7))
+                        "first frame"], rows, ["l", "l", "l"] + ["r"] * 9))
         L.append("")
     return L
 

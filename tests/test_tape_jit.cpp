@@ -210,3 +210,72 @@ TEST(TapeJit, LongTapesStayOnTheInterpreter) {
 }
 
 }  // namespace
+
+// Skipped parts on scene files (TapeScene::mapGated, SceneProgram::segments):
+// the root union's later children that are 1-Lipschitz, finite and small
+// enough for the gate's margin are parts; with the gate on and off, and on
+// compiled code and the interpreter, every render is byte for byte the same,
+// and the gate does skip.
+namespace {
+
+std::vector<int> partsOf(const LoadedScene& s) {
+    std::vector<int> v;
+    for (const detail::TapeSegment& sg : s.program().segments) v.push_back(sg.part);
+    return v;
+}
+
+TEST(TapeParts, WhichChildrenArePartsOfTheRootUnion) {
+    EXPECT_TRUE(partsOf(LoadedScene::fromFile(kScenes + "hero.json")).empty()) << "parts of one or two instructions";
+    EXPECT_EQ(partsOf(LoadedScene::fromFile(kScenes + "rings.json")), (std::vector<int>{-1, 0, 1}));
+    EXPECT_TRUE(partsOf(LoadedScene::fromFile(kScenes + "grid.json")).empty()) << "a repetition is no part";
+    EXPECT_TRUE(partsOf(LoadedScene::fromFile(kScenes + "field.json")).empty()) << "pruned tapes instead";
+    const auto scene = [](const std::string& kids) {
+        return LoadedScene::fromString(sceneJson(R"({"type": "union", "children": [{"type": "plane", "normal": [0, 1, 0], "offset": 0}, )" + kids + "]}"));
+    };
+    // unions of three: one with an ellipsoid (not 1-Lipschitz), one too far out for the margin, four
+    // that are parts, and a fifth past the four; a lone sphere is too short to pay
+    const auto three = [](const std::string& a, float x) {
+        return R"({"type": "union", "children": [)" + a + R"(, {"type": "translate", "offset": [)" + std::to_string(x) +
+               R"(, 0, 0], "child": {"type": "sphere", "radius": 0.5}}, {"type": "box", "half-size": [0.3, 0.3, 0.3]}]})";
+    };
+    const std::string ball = R"({"type": "sphere", "radius": 1})";
+    EXPECT_EQ(partsOf(scene(three(R"({"type": "ellipsoid", "radii": [1, 0.5, 0.5]})", 1) + ", " + three(ball, 300) + ", " +
+                            ball + ", " + three(ball, 1) + ", " + three(ball, 2) + ", " + three(ball, 3) + ", " +
+                            three(ball, 4) + ", " + three(ball, 5))),
+              (std::vector<int>{-1, -1, -1, -1, 0, 1, 2, 3, -1}));
+    EXPECT_TRUE(partsOf(scene(R"({"type": "repeat", "period": [2, 0, 2], "child": {"type": "sphere", "radius": 0.5}})")).empty());
+}
+
+TEST(TapeParts, GateOnAndOffRenderTheSameBytes) {
+    const std::string blobs = sceneJson(R"({"type": "union", "children": [{"type": "plane", "normal": [0, 1, 0], "offset": 0, "material": "c"},
+        {"type": "union", "material": "a", "children": [{"type": "translate", "offset": [-1, 0.5, 0], "child": {"type": "sphere", "radius": 0.5}},
+            {"type": "translate", "offset": [-1.6, 0.3, 0.4], "child": {"type": "box", "half-size": [0.3, 0.3, 0.3]}},
+            {"type": "translate", "offset": [-1.3, 0.9, -0.3], "child": {"type": "torus", "major-radius": 0.3, "minor-radius": 0.08}}]},
+        {"type": "smooth-union", "k": 0.2, "material": "b", "children": [{"type": "translate", "offset": [1, 0.5, 0], "child": {"type": "sphere", "radius": 0.5}},
+            {"type": "translate", "offset": [1.5, 0.4, 0.4], "child": {"type": "capsule", "a": [0, 0, 0], "b": [0, 0.5, 0], "radius": 0.2}},
+            {"type": "translate", "offset": [1.2, 1.0, -0.3], "child": {"type": "rotate", "axis": [1, 0, 0], "degrees": 30, "child": {"type": "cone", "half-height": 0.3, "radius-bottom": 0.2, "radius-top": 0.05}}}]}]})");
+    for (const std::string file : {"rings.json", "blobs"}) {
+        const LoadedScene s = file == "blobs" ? LoadedScene::fromString(blobs, "blobs") : LoadedScene::fromFile(kScenes + file);
+        ASSERT_FALSE(s.program().segments.empty()) << file;
+        for (Isa isa : rnd::packetIsas())
+            for (bool jit : {true, false}) {
+                rnd::Rendered r[2];
+                for (int j = 0; j < 2; ++j) {
+                    RenderSettings st;
+                    s.applySettings(st);
+                    st.width = 160;
+                    st.height = 90;
+                    st.tapeJit = jit;
+                    st.skipParts = j == 1;
+                    r[j].fb = Framebuffer(st.width, st.height, true, true);
+                    r[j].st = render(s, s.camera(), st, r[j].fb.target(), rnd::options(isa));
+                }
+                const std::string what = file + " on " + isaName(isa) + (jit ? ", compiled" : ", interpreted");
+                rnd::expectSameRender(r[0], r[1], what, true);
+                EXPECT_EQ(r[0].st.partsEvaluated + r[0].st.partsSkipped, 0u) << what << ": the gate is off";
+                EXPECT_GT(r[1].st.partsSkipped, r[1].st.partsEvaluated / 4) << what << ": the gate skipped little";
+            }
+    }
+}
+
+}  // namespace

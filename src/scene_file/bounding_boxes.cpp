@@ -148,6 +148,14 @@ Box3 bound(const SceneProgram& g, int i) {
 }
 }  // namespace
 
+SceneBounds nodeBounds(const SceneProgram& prog, int node) {
+    const Box3 b = bound(prog, node);
+    SceneBounds r;
+    r.lo = b.lo;
+    r.hi = b.hi;
+    return r;
+}
+
 SceneBounds computeBounds(const SceneProgram& prog) {
     const Box3 b = bound(prog, prog.root);
     SceneBounds r;

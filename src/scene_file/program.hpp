@@ -98,6 +98,15 @@ struct TapeInstr {
     float a[8] = {0, 0, 0, 0, 0, 0, 0, 0};
 };
 
+// One child of the root union as a tape of its own, for the packets' skipped
+// parts (docs/bounds.md, "Skipped parts"): part >= 0 when the gate may skip
+// it (its index among the scene's parts), -1 when it is always evaluated.
+struct TapeSegment {
+    std::vector<TapeInstr> map, dist;
+    int part = -1;
+};
+constexpr int kTapeParts = 4;  // the parts a scene file may have (TapeScene::skippableParts)
+
 // Stack slots a tape may use (the loader's depth limit keeps tapes inside).
 constexpr int kTapeStack = 40;
 constexpr int kMaxNodeDepth = 32;
@@ -128,12 +137,23 @@ struct SceneProgram {
     // Tapes pruned to regions of space (region_tapes.cpp), for scenes whose
     // tape is long enough to gain from them; null otherwise.
     std::shared_ptr<RegionTapes> regions;
+    // The root union's children one by one when some may be skipped
+    // (compileTapeParts; scenes without pruned tapes only), else empty.
+    std::vector<TapeSegment> segments;
     // The full tapes as machine code, per packet width, made on first use (tape_jit.hpp).
     std::shared_ptr<TapeJitCache> jit;
 };
 
 // Compiles prog.nodes into prog.tape and prog.distTape.
 void compileTape(SceneProgram& prog);
+// Fills prog.segments when the root is a union with children after its first
+// that are 1-Lipschitz (no ellipsoid, no repetition), finite, and small enough
+// in size and depth for the gate's float margin (docs/bounds.md).
+void compileTapeParts(SceneProgram& prog);
+// The world box of a node of the tree (after its ancestors' transforms are not
+// applied: the node's own frame for a node under a transform; the world for
+// the root's children).
+SceneBounds nodeBounds(const SceneProgram& prog, int node);
 // The same program for points inside the box [lo, hi] only: the children of
 // union, intersection and subtraction that interval bounds prove cannot
 // decide the value anywhere in the box are left out. At every float point of

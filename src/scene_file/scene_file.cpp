@@ -59,6 +59,7 @@ LoadedScene LoadedScene::fromString(const std::string& json, const std::string& 
     }
     p->bounds = detail::computeBounds(*p);
     p->regions = detail::RegionTapes::forScene(*p);
+    if (!p->regions) detail::compileTapeParts(*p);  // (pruned cells leave out far children already)
     return LoadedScene(std::move(p));
 }
 
@@ -223,7 +224,7 @@ std::string LoadedScene::tapePath(Isa isa, bool jit) const {
     if (!jitTargetOf(isa, t)) return "tree walk (scalar oracle)";
     if (!jit) return "interpreter (tape-jit off)";
     detail::TapeScene ts(*p_);
-    if (!ts.useJit(t)) return "interpreter (" + p_->jit->get(p_->tape, p_->distTape, t).why + ")";
+    if (!ts.useJit(t)) return "interpreter (" + p_->jit->get(*p_, t).why + ")";
     std::string r = std::string("compiled (") + detail::jitTargetName(t) + ")";
     if (p_->regions) r += "; pruned cells: interpreter";  // (with RenderSettings::pruneTapes)
     return r;

@@ -759,6 +759,78 @@ void compileTape(SceneProgram& prog) {
 }
 
 namespace {
+// Roundings along the longest chain of a subtree's float operations, for the
+// gate's margin; -1 when the subtree may not be a part: not 1-Lipschitz (the
+// ellipsoid's formula; a repetition whose child crosses its cell).
+int errorDepth(const SceneProgram& g, int i) {
+    const TreeNode& n = g.nodes[std::size_t(i)];
+    switch (n.kind) {
+        case NodeKind::Ellipsoid:
+        case NodeKind::Repeat:
+        case NodeKind::RepeatLimited: return -1;
+        case NodeKind::Sphere:
+        case NodeKind::Plane:
+        case NodeKind::Torus:
+        case NodeKind::Capsule:
+        case NodeKind::Cylinder: return 24;
+        case NodeKind::Box:
+        case NodeKind::RoundBox: return 32;
+        case NodeKind::BoxFrame:
+        case NodeKind::Cone:
+        case NodeKind::Octahedron: return 48;
+        default: break;
+    }
+    int worst = 0;
+    for (int c : n.children) {
+        const int e = errorDepth(g, c);
+        if (e < 0) return -1;
+        worst = std::max(worst, e);
+    }
+    switch (n.kind) {
+        case NodeKind::SmoothUnion:
+        case NodeKind::SmoothIntersection:
+        case NodeKind::SmoothSubtraction: return worst + 16;
+        case NodeKind::Rotate: return worst + 8;
+        default: return worst + 4;
+    }
+}
+}  // namespace
+
+constexpr std::size_t kMinPartInstructions = 3;
+
+void compileTapeParts(SceneProgram& prog) {
+    prog.segments.clear();
+    if (prog.nodes.empty()) return;
+    const TreeNode& root = prog.nodes[std::size_t(prog.root)];
+    if (root.kind != NodeKind::Union || root.children.size() < 2) return;
+    std::vector<TapeSegment> segs(root.children.size());
+    int parts = 0;
+    for (std::size_t k = 0; k < root.children.size(); ++k) {
+        const int c = root.children[k];
+        Compiler comp(prog, prog.constIds);
+        comp.value(c, Xf{}, 0, 0);
+        finish(comp, segs[k].map, &segs[k].dist);
+        if (k == 0 || parts == kTapeParts) continue;  // the first is always evaluated, as in the compiled scenes
+        // A part costs a call of its own and the gate's test: under three
+        // instructions that is more than evaluating it (docs/bounds.md).
+        if (segs[k].map.size() < kMinPartInstructions + 1) continue;
+        // The part's float error must stay below the gate's 2^-14 (1 + |p|_1)
+        // (PartGate::kErr): about depth * 2^-24 of the values' size, at most
+        // |p|_1 plus the part's farthest corner S, so depth * max(1, S) <= 2^9.
+        const int depth = errorDepth(prog, c);
+        if (depth < 0) continue;
+        const SceneBounds b = nodeBounds(prog, c);
+        if (!b.finite()) continue;
+        const double S = std::max(std::fabs(double(b.lo.x)), std::fabs(double(b.hi.x))) +
+                         std::max(std::fabs(double(b.lo.y)), std::fabs(double(b.hi.y))) +
+                         std::max(std::fabs(double(b.lo.z)), std::fabs(double(b.hi.z)));
+        if (double(depth) * std::max(1.0, S) > 512.0) continue;
+        segs[k].part = parts++;
+    }
+    if (parts) prog.segments = std::move(segs);
+}
+
+namespace {
 void compilePruned(const SceneProgram& prog, const Float3& lo, const Float3& hi, std::vector<TapeInstr>& tape,
                    std::vector<TapeInstr>* distTape, const std::vector<int32_t>* parentKept, std::vector<int32_t>* kept,
                    std::vector<PruneFold>* trace) {

@@ -370,7 +370,7 @@ struct IsFloatBatch<xsimd::batch<float, A>> : std::true_type {};
 #if defined(SDFMARCH_ARCH)
 // Calls a compiled tape's body (tape_jit.hpp, kJitVectorRegs) with the point
 // in its registers: it clobbers only the vector registers below
-// kJitVectorRegs, k1-k7, rcx and the flags, so the caller's packets in flight
+// kJitVectorRegs, k1-k7 and the flags, so the caller's packets in flight
 // stay in the others. The 128 bytes below the stack pointer (the red zone a
 // caller may use) are stepped over before the call pushes its return address.
 #define SDFMARCH_JIT_CALL "sub $128, %%rsp\n\tcall *%[f]\n\tadd $128, %%rsp"
@@ -388,7 +388,7 @@ SDFMARCH_INLINE void jitCall(const void* f, const Vec3<T>& p, T& d, T& id) {
             : "+v"(r0), "+v"(r1), "+v"(r2)
             : [f] "r"(f)
             : "xmm3", "xmm4", "xmm5", "xmm6", "xmm7", "xmm8", "xmm9", "xmm10", "xmm11", "xmm12", "xmm13", "xmm14",
-              "xmm15", "k1", "k2", "k3", "k4", "k5", "k6", "k7", "rcx", "cc");
+              "xmm15", "k1", "k2", "k3", "k4", "k5", "k6", "k7", "cc");
         d = r0;
         if (WithId) id = r1;
         return;
@@ -402,7 +402,7 @@ SDFMARCH_INLINE void jitCall(const void* f, const Vec3<T>& p, T& d, T& id) {
         asm(SDFMARCH_JIT_CALL
             : "+x"(r0), "+x"(r1), "+x"(r2)
             : [f] "r"(f)
-            : "xmm3", "xmm4", "xmm5", "xmm6", "xmm7", "rcx", "cc");
+            : "xmm3", "xmm4", "xmm5", "xmm6", "xmm7", "cc");
         d = r0;
         if (WithId) id = r1;
         return;
@@ -415,7 +415,7 @@ SDFMARCH_INLINE void jitCall(const void* f, const Vec3<T>& p, T& d, T& id) {
         asm(SDFMARCH_JIT_CALL
             : "+x"(r1), "+x"(r2), "+x"(r3)
             : [f] "r"(f)
-            : "xmm0", "xmm4", "xmm5", "xmm6", "xmm7", "rcx", "cc");
+            : "xmm0", "xmm4", "xmm5", "xmm6", "xmm7", "cc");
         d = r1;
         if (WithId) id = r2;
     }
@@ -433,20 +433,45 @@ struct TapeScene {
     // The full tapes compiled for the packets of jitTarget (their register
     // entries, tape_jit.hpp), or null: the interpreter.
     const void *jitMap = nullptr, *jitDist = nullptr;
+    const void* const* jitSegMap = nullptr;  // per segment (SceneProgram::segments)
+    const void* const* jitSegDist = nullptr;
     JitTarget jitTarget = JitTarget::Sse4;
+    // The root union's children one by one, some of them skippable parts (no
+    // pruned tapes only: SceneProgram::segments); 0: none.
+    const TapeSegment* segs = nullptr;
+    int nsegs = 0;
+    bool groundFirst = false;  // segment 0 is the plane y = 0 with material groundId
+    float groundId = 0.0f;
+    // The packet kernels' gate (sdf.hpp, SkippablePartsOf): up to kTapeParts
+    // parts, as many as the scene has (hasSkippableParts).
+    static constexpr int skippableParts = kTapeParts;
+    bool hasSkippableParts() const { return nsegs > 0; }
 
     // pruned: use the scene's region tapes, where it has them (RenderSettings::pruneTapes).
     explicit TapeScene(const SceneProgram& p, bool pruned = false)
         : prog(&p), mapCode(p.tape.data()), distCode(p.distTape.data()), mats(p.materials.data()),
-          matCount(int(p.materials.size())), regions(pruned ? p.regions.get() : nullptr) {}
+          matCount(int(p.materials.size())), regions(pruned ? p.regions.get() : nullptr) {
+        if (!regions && !p.segments.empty()) {
+            segs = p.segments.data();
+            nsegs = int(p.segments.size());
+            // A first child that is the plane y = 0 (a ground) costs no call: its value is the point's y.
+            const std::vector<TapeInstr>& t0 = segs[0].map;
+            if (t0.size() == 2 && t0[0].op == primOpcode(TPlaneY, 0, JSet) && t0[1].op == OpEnd) {
+                groundFirst = true;
+                groundId = t0[0].id;
+            }
+        }
+    }
 
     // Packets of the target run the full tapes as machine code (RenderSettings::tapeJit),
     // compiled at the scene's first such render; false (and the interpreter) where they cannot be.
     bool useJit(JitTarget target) {
         if (!prog->jit) return false;
-        const JitTapes& j = prog->jit->get(prog->tape, prog->distTape, target);
+        const JitTapes& j = prog->jit->get(*prog, target);
         jitMap = j.mapBody;
         jitDist = j.distBody;
+        jitSegMap = j.segMapBody.empty() ? nullptr : j.segMapBody.data();
+        jitSegDist = j.segDistBody.empty() ? nullptr : j.segDistBody.data();
         jitTarget = target;
         return jitMap != nullptr;
     }
@@ -463,7 +488,83 @@ struct TapeScene {
         }
         tape::run<WithId>(WithId ? mapCode : distCode, p, d, id);
     }
+    // Segment k's tape on a packet (compiled where the full tape is).
+    template <bool WithId, class T>
+    SDFMARCH_INLINE void runSegment(int k, const Vec3<T>& p, T& d, T& id) const {
+        constexpr JitTarget here = T::size == 16 ? JitTarget::Avx512 : T::size == 8 ? JitTarget::Avx2 : JitTarget::Sse4;
+        const void* const* f = WithId ? jitSegMap : jitSegDist;
+        if (f && jitTarget == here) {
+            jitCall<WithId>(f[k], p, d, id);
+            return;
+        }
+        tape::run<WithId>(WithId ? segs[k].map.data() : segs[k].dist.data(), p, d, id);
+    }
 #endif
+
+    // The field through the skipped parts' gate: the root union's children
+    // folded in order as the full tape folds them (a nearer value and its id
+    // replace the union's), a part that the gate skips giving +inf.
+    template <class T, class Gate>
+    SDFMARCH_INLINE Dist<T> mapGated(const Vec3<T>& p, Gate& gate) const {
+#if defined(SDFMARCH_ARCH)
+        if constexpr (IsFloatBatch<T>::value) {
+            if (nsegs) {
+                Dist<T> r;
+                if (groundFirst) {  // (the tape's plane-y: D = P.y, I = its id)
+                    r.d = p.y;
+                    r.id = T(groundId);
+                } else {
+                    runSegment<true>(0, p, r.d, r.id);
+                }
+                for (int k = 1; k < nsegs; ++k) {
+                    T v, vid(0.0f);
+                    if (segs[k].part >= 0) {
+                        v = gate(segs[k].part, r.d, [&] {
+                            T d, i;
+                            runSegment<true>(k, p, d, i);
+                            vid = i;
+                            return d;
+                        });
+                    } else {
+                        runSegment<true>(k, p, v, vid);
+                    }
+                    const auto m = v < r.d;
+                    r.d = select(m, v, r.d);
+                    r.id = select(m, vid, r.id);
+                }
+                return r;
+            }
+        }
+#endif
+        return map(p);
+    }
+    template <class T, class Gate>
+    SDFMARCH_INLINE T distGated(const Vec3<T>& p, Gate& gate) const {
+#if defined(SDFMARCH_ARCH)
+        if constexpr (IsFloatBatch<T>::value) {
+            if (nsegs) {
+                T d, unused;
+                if (groundFirst) d = p.y;
+                else runSegment<false>(0, p, d, unused);
+                for (int k = 1; k < nsegs; ++k) {
+                    T v;
+                    if (segs[k].part >= 0) {
+                        v = gate(segs[k].part, d, [&] {
+                            T x, u;
+                            runSegment<false>(k, p, x, u);
+                            return x;
+                        });
+                    } else {
+                        runSegment<false>(k, p, v, unused);
+                    }
+                    d = min(d, v);
+                }
+                return d;
+            }
+        }
+#endif
+        return dist(p);
+    }
 
 #if defined(SDFMARCH_ARCH)
     // A packet on the region tapes: either the tape of the smallest cell that

@@ -208,6 +208,7 @@ private:
     int spillSlots_;
     int W_ = 4, VB_ = 16;
     int slots_ = 0;
+    Label pool_;  // the constants, after the code
     // per node
     std::vector<int> reg_, slot_, poolOff_;
     std::vector<std::vector<int>> uses_;
@@ -230,7 +231,10 @@ private:
     // Where a value lives in memory: an input row, a constant of the pool, a spill slot.
     Address home(int v) {
         const Node& n = g_.nodes[std::size_t(v)];
-        if (n.op == Op::Const) return ptr[rcx + poolOff_[std::size_t(v)]];
+        if (n.op == Op::Const) {  // AVX-512: one float, broadcast (the EVEX {1to16})
+            if (kmasks()) return ptr_b[rip + pool_ + poolOff_[std::size_t(v)]];
+            return ptr[rip + pool_ + poolOff_[std::size_t(v)]];
+        }
         return ptr[rsp + slot_[std::size_t(v)] * 64];
     }
     bool inMemory(int v) const {
@@ -245,6 +249,8 @@ private:
     void loadReg(int r, int v) {
         if (r >= 32) {
             kmovw(kreg(r), word[rsp + slot_[std::size_t(v)] * 64]);
+        } else if (kmasks() && g_.nodes[std::size_t(v)].op == Op::Const) {
+            vbroadcastss(vreg(r), dword[rip + pool_ + poolOff_[std::size_t(v)]]);
         } else if (avx()) {
             vmovups(vreg(r), home(v));
         } else {
@@ -336,16 +342,18 @@ void Emitter::emit(int outD, int outI) {
     for (std::size_t i = 0; i < N; ++i)
         if (live[i] && g_.nodes[i].op == Op::Const) {
             poolOff_[i] = pool;
-            pool += VB_;
+            pool += kmasks() ? 4 : VB_;
         }
-    Label poolLabel, memEntry;
-    // The body: point in registers base..base+2, results in base (distance) and base + 1 (id).
+    Label memEntry;
+    // The body: point in registers base..base+2, results in base (distance)
+    // and base + 1 (id); a frame only for spill slots (64-byte aligned).
     endbr64();
-    push(rbp);
-    mov(rbp, rsp);
-    if (spillSlots_ > 0) sub(rsp, spillSlots_ * 64);
-    and_(rsp, -64);
-    lea(rcx, ptr[rip + poolLabel]);
+    if (spillSlots_ > 0) {
+        push(rbp);
+        mov(rbp, rsp);
+        sub(rsp, spillSlots_ * 64);
+        and_(rsp, -64);
+    }
     for (std::size_t i = 0; i < N; ++i) {
         const Node& nd = g_.nodes[i];
         if (nd.op != Op::Input || !live[i]) continue;
@@ -379,8 +387,10 @@ void Emitter::emit(int outD, int outI) {
             move(B1, ri == rd ? B0 : ri);
         }
     }
-    mov(rsp, rbp);
-    pop(rbp);
+    if (spillSlots_ > 0) {
+        mov(rsp, rbp);
+        pop(rbp);
+    }
     ret();
     // The C entry (JitCode::fn): the point's rows at rdi, the results to rsi and rdx.
     align(16);
@@ -399,10 +409,10 @@ void Emitter::emit(int outD, int outI) {
     }
     ret();
     align(64);
-    L(poolLabel);
+    L(pool_);
     for (std::size_t i = 0; i < N; ++i)
         if (poolOff_[i] >= 0)
-            for (int l = 0; l < W_; ++l) dd(g_.nodes[i].imm);
+            for (int l = 0; l < (kmasks() ? 1 : W_); ++l) dd(g_.nodes[i].imm);
     memEntryOffset = std::size_t(memEntry.getAddress() - getCode());
     if (spillSlots_ >= 0 && slots_ > spillSlots_) throw std::logic_error("tape jit: spill slots differ between passes");
 }
@@ -651,7 +661,7 @@ std::unique_ptr<JitCode> compileTapeJit(const TapeInstr* code, bool withId, JitT
     }
 }
 
-const JitTapes& TapeJitCache::get(const std::vector<TapeInstr>& map, const std::vector<TapeInstr>& dist, JitTarget target) {
+const JitTapes& TapeJitCache::get(const SceneProgram& prog, JitTarget target) {
     const int t = int(target);
     std::call_once(once_[t], [&] {
         JitTapes& r = tapes_[t];
@@ -660,18 +670,27 @@ const JitTapes& TapeJitCache::get(const std::vector<TapeInstr>& map, const std::
             r.why = why;
             return;
         }
-        code_[t][0] = compileTapeJit(map.data(), true, target, &why);
-        if (code_[t][0]) code_[t][1] = compileTapeJit(dist.data(), false, target, &why);
-        if (!code_[t][0] || !code_[t][1]) {
+        std::vector<std::unique_ptr<JitCode>>& code = code_[t];
+        auto add = [&](const std::vector<TapeInstr>& tape, bool withId) -> const void* {
+            code.push_back(compileTapeJit(tape.data(), withId, target, &why));
+            return code.back() ? code.back()->body : nullptr;
+        };
+        r.mapBody = add(prog.tape, true);
+        r.distBody = add(prog.distTape, false);
+        for (const TapeSegment& sg : prog.segments) {
+            r.segMapBody.push_back(add(sg.map, true));
+            r.segDistBody.push_back(add(sg.dist, false));
+        }
+        bool all = r.mapBody && r.distBody;
+        for (std::size_t k = 0; k < r.segMapBody.size(); ++k) all = all && r.segMapBody[k] && r.segDistBody[k];
+        if (!all) {  // all or nothing: one path for the whole scene
+            r = JitTapes{};
             r.why = why;
-            code_[t][0].reset();
-            code_[t][1].reset();
+            code.clear();
             return;
         }
-        r.map = code_[t][0]->fn;
-        r.dist = code_[t][1]->fn;
-        r.mapBody = code_[t][0]->body;
-        r.distBody = code_[t][1]->body;
+        r.map = code[0]->fn;
+        r.dist = code[1]->fn;
     });
     return tapes_[t];
 }

@@ -15,6 +15,7 @@
 namespace sdfmarch::detail {
 
 struct TapeInstr;
+struct SceneProgram;
 
 // The x86 lane width a compiled tape is for (the render's ISA).
 enum class JitTarget : uint8_t { Sse4 = 0, Avx2 = 1, Avx512 = 2 };
@@ -29,8 +30,8 @@ using JitTapeFn = void (*)(const float* p, float* d, float* id);
 // The vector registers a compiled tape's body uses: 0 .. n-1 for the target
 // (SSE4, AVX2, AVX-512). The body is called from the packet kernels with the
 // point in registers 0-2 (SSE4: 1-3), returning the distance in the first of
-// them and the id in the second, and clobbering only these, k1-k7, rcx and
-// the flags (tape_interpreter.hpp, jitCall): the caller keeps its own state
+// them and the id in the second, and clobbering only these, k1-k7 and the
+// flags (tape_interpreter.hpp, jitCall): the caller keeps its own state
 // in the registers above n across the call, where a C call would spill them.
 constexpr int kJitVectorRegs[3] = {8, 8, 16};
 
@@ -55,17 +56,19 @@ std::unique_ptr<JitCode> compileTapeJit(const TapeInstr* code, bool withId, JitT
 struct JitTapes {
     JitTapeFn map = nullptr, dist = nullptr;
     const void *mapBody = nullptr, *distBody = nullptr;  // their register entries
+    // The register entries of the skipped-parts segments' tapes (SceneProgram::segments), when there are any.
+    std::vector<const void*> segMapBody, segDistBody;
     std::string why;  // when not compiled: the reason
 };
 class TapeJitCache {
 public:
-    // prog's tape and distTape for the target (compiled at the first call).
-    const JitTapes& get(const std::vector<TapeInstr>& map, const std::vector<TapeInstr>& dist, JitTarget target);
+    // prog's tape, distTape and segments for the target (compiled at the first call).
+    const JitTapes& get(const SceneProgram& prog, JitTarget target);
 
 private:
     std::once_flag once_[kJitTargets];
     JitTapes tapes_[kJitTargets];
-    std::unique_ptr<JitCode> code_[kJitTargets][2];
+    std::vector<std::unique_ptr<JitCode>> code_[kJitTargets];
 };
 
 // Whether this machine runs compiled tapes for the target (a probe compile

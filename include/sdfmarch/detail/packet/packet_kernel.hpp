@@ -127,7 +127,16 @@ struct PacketKernel {
                 ctx.s.march == MarchMode::Relaxed};
     }
     // The march's gate is for the plain march of scenes with parts (the relaxed march can step back).
-    bool skipParts() const { return NP > 0 && ctx.s.skipParts && ctx.s.march == MarchMode::Plain; }
+    bool skipParts() const { return NP > 0 && ctx.s.skipParts && ctx.s.march == MarchMode::Plain && hasParts(); }
+    // A scene whose parts follow its data (a scene file's) says whether it has
+    // any with hasSkippableParts(); for the others, NP says.
+    bool hasParts() const { return hasPartsOf<Scene>(0); }
+    template <class S>
+    auto hasPartsOf(int) const -> decltype(bool(std::declval<const S&>().hasSkippableParts())) {
+        return scene.hasSkippableParts();
+    }
+    template <class S>
+    bool hasPartsOf(long) const { return NP > 0; }
 
     // One sphere-tracing step on the active lanes (plain, or relaxed as in
     // scalar::marchRelaxed). Returns the lanes that hit now and, in `done`, the
@@ -252,7 +261,7 @@ struct PacketKernel {
             // too, with one state per hit: shading.hpp's path length s bounds
             // how far apart two of them are, as t does along a ray. The samples
             // lie within 1 of p, so |q|_1 <= |p|_1 + 1.
-            if (s.skipParts) {
+            if (s.skipParts && hasParts()) {
                 PartBounds pb;
                 pb.forget(M(true));
                 const float farScale = ::sdfmarch::detail::testing::partGateFarScale;  // 1 (tests only: < 1 is unsound)
