@@ -46,6 +46,14 @@ struct Graph {
     std::unordered_map<uint64_t, std::vector<int>> cse;  // same operation, same operands: one node
 
     int add(Op op, int a, int b = -1, int c = -1, uint32_t imm = 0) {
+        // Exact identities (as a C++ compiler folds them): x - (+0), x + (-0), x * 1 and x / 1 are x,
+        // bit for bit (a signalling NaN aside, which no render makes).
+        if (b >= 0 && nodes[std::size_t(b)].op == Op::Const) {
+            const uint32_t k = nodes[std::size_t(b)].imm;
+            if ((op == Op::Sub && k == 0x00000000u) || (op == Op::Add && k == 0x80000000u) ||
+                ((op == Op::Mul || op == Op::Div) && k == 0x3F800000u))
+                return a;
+        }
         const uint64_t key = (uint64_t(op) << 56) ^ (uint64_t(uint32_t(a)) * 0x9E3779B97F4A7C15ull) ^
                              (uint64_t(uint32_t(b)) << 20) ^ (uint64_t(uint32_t(c)) << 40) ^ imm;
         auto& bucket = cse[key];
@@ -208,6 +216,7 @@ private:
     int spillSlots_;
     int W_ = 4, VB_ = 16;
     int slots_ = 0;
+    std::vector<int> freeSlots_;  // slots of values with no use left
     Label pool_;  // the constants, after the code
     // per node
     std::vector<int> reg_, slot_, poolOff_;
@@ -259,7 +268,12 @@ private:
     }
     void spill(int v) {
         if (inMemory(v)) return;
-        slot_[std::size_t(v)] = slots_++;
+        if (!freeSlots_.empty()) {  // a dead value's slot
+            slot_[std::size_t(v)] = freeSlots_.back();
+            freeSlots_.pop_back();
+        } else {
+            slot_[std::size_t(v)] = slots_++;
+        }
         const int r = reg_[std::size_t(v)];
         if (r >= 32) kmovw(word[rsp + slot_[std::size_t(v)] * 64], kreg(r));
         else if (avx()) vmovups(home(v), vreg(r));
@@ -588,6 +602,15 @@ void Emitter::emitNode(int n) {
         holder_[reg_[std::size_t(v)]] = -1;
         reg_[std::size_t(v)] = -1;
     }
+    // Operands with no use left give their stack slots back (read from memory or not).
+    for (int v : {node.a, node.b, node.c}) {
+        if (v < 0 || nextUse(v) != ~std::size_t(0)) continue;
+        const Node& o = g_.nodes[std::size_t(v)];
+        if (o.op != Op::Const && slot_[std::size_t(v)] >= 0) {
+            freeSlots_.push_back(slot_[std::size_t(v)]);
+            slot_[std::size_t(v)] = -1;
+        }
+    }
     reg_[std::size_t(n)] = dst;
     holder_[dst] = n;
     if (uses_[std::size_t(n)].empty()) {  // never read (a live node always is, but be safe)
@@ -641,13 +664,16 @@ std::unique_ptr<JitCode> compileTapeJit(const TapeInstr* code, bool withId, JitT
         // Each node: at most a spill, three loads, a copy and the operation; then the pool.
         const std::size_t maxBytes = (g.nodes.size() * 112 + g.nodes.size() * W * 4 + 8192 + 4095) & ~std::size_t(4095);
         int slots;
+        std::size_t bytes;
         {
             tapejit::Emitter counting(g, outD, outI, target, -1, maxBytes);
             slots = counting.slotsUsed();
+            bytes = counting.getSize();
         }
         if (slots > 1024) return fail("more than 1024 values spilled");
         auto c = std::make_unique<tapejit::Code>();
-        c->gen = std::make_unique<tapejit::Emitter>(g, outD, outI, target, slots, maxBytes);
+        // (the second pass adds at most the frame's few instructions: its buffer is the code's pages)
+        c->gen = std::make_unique<tapejit::Emitter>(g, outD, outI, target, slots, (bytes + 256 + 4095) & ~std::size_t(4095));
         if (!c->gen->setProtectModeRE(false)) return fail("executable memory refused (mprotect)");
         c->body = c->gen->getCode();
         c->fn = reinterpret_cast<JitTapeFn>(c->gen->getCode() + c->gen->memEntryOffset);
