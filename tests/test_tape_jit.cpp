@@ -119,6 +119,20 @@ std::vector<std::pair<std::string, std::string>> nodeScenes() {
     return v;
 }
 
+// A w x h render of s with every AOV on `isa`, its settings as the file's and then set(settings).
+template <class Set>
+rnd::Rendered renderFile(const LoadedScene& s, Isa isa, int w, int h, Set&& set) {
+    RenderSettings st;
+    s.applySettings(st);
+    st.width = w;
+    st.height = h;
+    set(st);
+    rnd::Rendered r;
+    r.fb = Framebuffer(st.width, st.height, true, true);
+    r.st = render(s, s.camera(), st, r.fb.target(), rnd::options(isa));
+    return r;
+}
+
 TEST(TapeJit, SettingByName) { rnd::expectOnOffSetting("tape-jit", &RenderSettings::tapeJit, true); }
 
 TEST(TapeJit, SaysWhichPathRuns) {
@@ -175,16 +189,11 @@ TEST(TapeJit, ShippedScenesRenderTheSameBytes) {
         const LoadedScene s = LoadedScene::fromFile(kScenes + file);
         for (Isa isa : rnd::packetIsas()) {
             rnd::Rendered r[2];
-            for (int j = 0; j < 2; ++j) {
-                RenderSettings st;
-                s.applySettings(st);
-                st.width = 120;
-                st.height = 72;
-                st.pruneTapes = false;  // the full tape everywhere: the path compiled
-                st.tapeJit = j == 1;
-                r[j].fb = Framebuffer(st.width, st.height, true, true);
-                r[j].st = render(s, s.camera(), st, r[j].fb.target(), rnd::options(isa));
-            }
+            for (int j = 0; j < 2; ++j)
+                r[j] = renderFile(s, isa, 120, 72, [&](RenderSettings& st) {
+                    st.pruneTapes = false;  // the full tape everywhere: the path compiled
+                    st.tapeJit = j == 1;
+                });
             rnd::expectSameRender(r[0], r[1], std::string(file) + " on " + isaName(isa), true);
             // and the image is not empty sky: some pixels hit
             std::size_t hits = 0;
@@ -260,16 +269,11 @@ TEST(TapeParts, GateOnAndOffRenderTheSameBytes) {
         for (Isa isa : rnd::packetIsas())
             for (bool jit : {true, false}) {
                 rnd::Rendered r[2];
-                for (int j = 0; j < 2; ++j) {
-                    RenderSettings st;
-                    s.applySettings(st);
-                    st.width = 160;
-                    st.height = 90;
-                    st.tapeJit = jit;
-                    st.skipParts = j == 1;
-                    r[j].fb = Framebuffer(st.width, st.height, true, true);
-                    r[j].st = render(s, s.camera(), st, r[j].fb.target(), rnd::options(isa));
-                }
+                for (int j = 0; j < 2; ++j)
+                    r[j] = renderFile(s, isa, 160, 90, [&](RenderSettings& st) {
+                        st.tapeJit = jit;
+                        st.skipParts = j == 1;
+                    });
                 const std::string what = file + " on " + isaName(isa) + (jit ? ", compiled" : ", interpreted");
                 rnd::expectSameRender(r[0], r[1], what, true);
                 EXPECT_EQ(r[0].st.partsEvaluated + r[0].st.partsSkipped, 0u) << what << ": the gate is off";
