@@ -9,7 +9,7 @@
 #  CMakeLists.txt). Compiled a second and third time they were most of this
 #  stage's time. So these builds run Release (-O3) kernels; the rest is -O1.
 #  - AddressSanitizer + UndefinedBehaviorSanitizer: the GoogleTest suites of
-#    $ASAN_TESTS (scene files and their fuzz test, pruned tapes, output files, settings,
+#    $ASAN_TESTS (scene files and their fuzz test, pruned tapes, the tape compiler, output files, settings,
 #    CLI, cameras, the SDF vocabulary, frames), built -O1 -g1 (line tables: enough for reports) in build-asan with
 #    the CLI they drive; LeakSanitizer on (scripts/lsan.supp: what OpenImageIO
 #    and TBB keep until exit). The suites that spend their time in the
@@ -24,7 +24,7 @@ source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
 WHICH="${1:-all}"
 # The GoogleTest executables run under ASan + UBSan (see below).
 # (Longest first: two at a time, they then end close together.)
-ASAN_TESTS="${ASAN_TESTS:-test_cli test_failsafe test_scene_file test_scene_load test_pruned_tapes test_frames test_validation test_sdf_vocab test_image_io test_setting_names test_memory test_settings test_camera test_sdf test_lanes test_scenes test_public_api}"
+ASAN_TESTS="${ASAN_TESTS:-test_cli test_failsafe test_scene_file test_scene_load test_pruned_tapes test_tape_jit test_frames test_validation test_sdf_vocab test_image_io test_setting_names test_memory test_settings test_camera test_sdf test_lanes test_scenes test_public_api}"
 JOBS="$(nproc 2>/dev/null || echo 2)"
 LAUNCHER=()
 command -v ccache >/dev/null && LAUNCHER=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
