@@ -33,6 +33,11 @@ if(SDFMARCH_BUILD_TESTS)
     add_test(NAME bench_table COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/bench_table.py
              ${CMAKE_CURRENT_BINARY_DIR}/smoke.json --md ${CMAKE_CURRENT_BINARY_DIR}/smoke.md)
     set_tests_properties(bench_table PROPERTIES TIMEOUT 60 LABELS bench FIXTURES_REQUIRED bench_json)
+    # The README's performance block, rewritten in a copy: the block is replaced whole, the rest kept.
+    add_test(NAME bench_table_readme COMMAND sh -c
+             "cp '${PROJECT_SOURCE_DIR}/README.md' readme_copy.md && '${Python3_EXECUTABLE}' '${PROJECT_SOURCE_DIR}/scripts/bench_table.py' smoke.json --md smoke_readme.md --readme readme_copy.md && grep -q '^| avx512 | 16 |' readme_copy.md && grep -c 'perf-table' readme_copy.md | grep -q '^2$' && tail -n 5 '${PROJECT_SOURCE_DIR}/README.md' | cmp -s - \"$(tail -n 5 readme_copy.md > readme_tail.md; echo readme_tail.md)\""
+             WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+    set_tests_properties(bench_table_readme PROPERTIES TIMEOUT 60 LABELS bench FIXTURES_REQUIRED bench_json)
   endif()
 endif()
 

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Set up a Debian 12 machine, build Release, run the benchmark suite and write
-# docs/bench.md (tables) and docs/bench.png (plot) from its JSON output.
+# docs/bench.md (tables), docs/bench.png (plot) and the README's performance
+# table from its JSON output.
 #
 #   scripts/bench.sh                                   # default: 3 repetitions, about 4 minutes on 2 cores
 #   BENCH_ARGS='--benchmark_min_time=2 --benchmark_repetitions=5' scripts/bench.sh   # longer, steadier
@@ -23,7 +24,10 @@ echo "== running $BENCH ${args[*]} $* (progress on stderr, JSON in $JSON)"
     > "$BUILD_DIR/bench.stdout.json"
 
 echo "== writing $OUT_DIR/bench.md and $OUT_DIR/bench.png"
-python3 "$ROOT/scripts/bench_table.py" "$JSON" --md "$OUT_DIR/bench.md" --png "$OUT_DIR/bench.png"
+# (the README's performance block too, from the same run, unless BENCH_OUT_DIR is elsewhere)
+readme=()
+[ "$OUT_DIR" = "$ROOT/docs" ] && readme=(--readme "$ROOT/README.md")
+python3 "$ROOT/scripts/bench_table.py" "$JSON" --md "$OUT_DIR/bench.md" --png "$OUT_DIR/bench.png" "${readme[@]}"
 sed -n '/^## Key figures/,/^## Speedup/p' "$OUT_DIR/bench.md" | sed '$d'
 
 # Big scenes (docs/bench.md "Big scenes"): field scenes of 12 to 96 plinths a
