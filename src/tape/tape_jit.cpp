@@ -3,12 +3,12 @@
 //     pointOp, combine and the SDF vocabulary under them) run once on Lane, a
 //     lane type whose operations append nodes to a graph instead of
 //     computing, so the graph holds the interpreter's operations in its order;
-//  2. allocate: values take registers in program order; when none is free the
-//     value used farthest ahead goes to a stack slot (inputs and constants are
-//     read from memory again instead);
+//  2. allocate: values take registers in program order (the point arrives in
+//     registers); when none is free the value used farthest ahead goes to a
+//     stack slot (a constant is read from the pool again instead);
 //  3. emit: each node becomes the instruction xsimd uses for it on the target
-//     (docs/scene-format.md, "Compiled tapes", lists them), so every lane gets
-//     the interpreter's bits.
+//     (docs/scene-format.md, "Compiled tapes", names where they differ by
+//     ISA), so every lane gets the interpreter's bits.
 #include "tape/tape_jit.hpp"
 
 #include <xbyak/xbyak.h>
