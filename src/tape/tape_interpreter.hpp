@@ -480,7 +480,7 @@ struct TapeScene {
     // The full tape on a packet: compiled when this packet width's code is there.
     template <bool WithId, class T>
     SDFMARCH_INLINE void runFull(const Vec3<T>& p, T& d, T& id) const {
-        constexpr JitTarget here = T::size == 16 ? JitTarget::Avx512 : T::size == 8 ? JitTarget::Avx2 : JitTarget::Sse4;
+        constexpr JitTarget here = jitTargetOfLanes(T::size);
         const void* f = WithId ? jitMap : jitDist;
         if (f && jitTarget == here) {
             jitCall<WithId>(f, p, d, id);
@@ -491,7 +491,7 @@ struct TapeScene {
     // Segment k's tape on a packet (compiled where the full tape is).
     template <bool WithId, class T>
     SDFMARCH_INLINE void runSegment(int k, const Vec3<T>& p, T& d, T& id) const {
-        constexpr JitTarget here = T::size == 16 ? JitTarget::Avx512 : T::size == 8 ? JitTarget::Avx2 : JitTarget::Sse4;
+        constexpr JitTarget here = jitTargetOfLanes(T::size);
         const void* const* f = WithId ? jitSegMap : jitSegDist;
         if (f && jitTarget == here) {
             jitCall<WithId>(f[k], p, d, id);
@@ -502,36 +502,46 @@ struct TapeScene {
 #endif
 
     // The field through the skipped parts' gate: the root union's children
-    // folded in order as the full tape folds them (a nearer value and its id
-    // replace the union's), a part that the gate skips giving +inf.
+    // folded in order as the full tape folds them (with ids, a nearer value
+    // and its id replace the union's; without, their min), a part that the
+    // gate skips giving +inf. Packets with segments only.
+#if defined(SDFMARCH_ARCH)
+    template <bool WithId, class T, class Gate>
+    SDFMARCH_INLINE void foldGated(const Vec3<T>& p, Gate& gate, T& d, T& id) const {
+        if (groundFirst) {  // (the tape's plane-y: D = P.y, I = its id)
+            d = p.y;
+            if (WithId) id = T(groundId);
+        } else {
+            runSegment<WithId>(0, p, d, id);
+        }
+        for (int k = 1; k < nsegs; ++k) {
+            T v, vid(0.0f);
+            if (segs[k].part >= 0) {
+                v = gate(segs[k].part, d, [&] {
+                    T x;
+                    runSegment<WithId>(k, p, x, vid);
+                    return x;
+                });
+            } else {
+                runSegment<WithId>(k, p, v, vid);
+            }
+            if constexpr (WithId) {
+                const auto m = v < d;
+                d = select(m, v, d);
+                id = select(m, vid, id);
+            } else {
+                d = min(d, v);
+            }
+        }
+    }
+#endif
     template <class T, class Gate>
     SDFMARCH_INLINE Dist<T> mapGated(const Vec3<T>& p, Gate& gate) const {
 #if defined(SDFMARCH_ARCH)
         if constexpr (IsFloatBatch<T>::value) {
             if (nsegs) {
                 Dist<T> r;
-                if (groundFirst) {  // (the tape's plane-y: D = P.y, I = its id)
-                    r.d = p.y;
-                    r.id = T(groundId);
-                } else {
-                    runSegment<true>(0, p, r.d, r.id);
-                }
-                for (int k = 1; k < nsegs; ++k) {
-                    T v, vid(0.0f);
-                    if (segs[k].part >= 0) {
-                        v = gate(segs[k].part, r.d, [&] {
-                            T d, i;
-                            runSegment<true>(k, p, d, i);
-                            vid = i;
-                            return d;
-                        });
-                    } else {
-                        runSegment<true>(k, p, v, vid);
-                    }
-                    const auto m = v < r.d;
-                    r.d = select(m, v, r.d);
-                    r.id = select(m, vid, r.id);
-                }
+                foldGated<true>(p, gate, r.d, r.id);
                 return r;
             }
         }
@@ -544,21 +554,7 @@ struct TapeScene {
         if constexpr (IsFloatBatch<T>::value) {
             if (nsegs) {
                 T d, unused;
-                if (groundFirst) d = p.y;
-                else runSegment<false>(0, p, d, unused);
-                for (int k = 1; k < nsegs; ++k) {
-                    T v;
-                    if (segs[k].part >= 0) {
-                        v = gate(segs[k].part, d, [&] {
-                            T x, u;
-                            runSegment<false>(k, p, x, u);
-                            return x;
-                        });
-                    } else {
-                        runSegment<false>(k, p, v, unused);
-                    }
-                    d = min(d, v);
-                }
+                foldGated<false>(p, gate, d, unused);
                 return d;
             }
         }

@@ -29,7 +29,7 @@ void storePartial(const B& b, float* out, std::size_t i, std::size_t n) {
 void tapeSample(const SceneProgram& prog, const float* x, const float* y, const float* z, std::size_t n,
                              float* d, float* id, float* dist, bool pruned, bool jit) {
     TapeScene scene(prog, pruned);
-    if (jit) scene.useJit(W == 16 ? detail::JitTarget::Avx512 : W == 8 ? detail::JitTarget::Avx2 : detail::JitTarget::Sse4);
+    if (jit) scene.useJit(detail::jitTargetOfLanes(W));
     for (std::size_t i = 0; i < n; i += W) {
         const Vec3<B> p(loadPadded(x, i, n), loadPadded(y, i, n), loadPadded(z, i, n));
         const Dist<B> r = scene.map(p);

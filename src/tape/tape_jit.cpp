@@ -203,7 +203,7 @@ public:
     // spillSlots: the frame's slots (-1: a first pass that only counts them).
     Emitter(const Graph& g, int outD, int outI, JitTarget target, int spillSlots, std::size_t maxBytes)
         : CodeGenerator(maxBytes, DontSetProtectRWE), g_(g), target_(target), spillSlots_(spillSlots) {
-        W_ = target == JitTarget::Avx512 ? 16 : target == JitTarget::Avx2 ? 8 : 4;
+        W_ = detail::jitLanes(target);
         VB_ = W_ * 4;
         emit(outD, outI);
     }
@@ -660,7 +660,7 @@ std::unique_ptr<JitCode> compileTapeJit(const TapeInstr* code, bool withId, JitT
             throw;
         }
         tapejit::current = saved;
-        const std::size_t W = target == JitTarget::Avx512 ? 16 : target == JitTarget::Avx2 ? 8 : 4;
+        const std::size_t W = std::size_t(jitLanes(target));
         // Each node: at most a spill, three loads, a copy and the operation; then the pool.
         const std::size_t maxBytes = (g.nodes.size() * 112 + g.nodes.size() * W * 4 + 8192 + 4095) & ~std::size_t(4095);
         int slots;
@@ -713,10 +713,7 @@ const JitTapes& TapeJitCache::get(const SceneProgram& prog, JitTarget target) {
             r = JitTapes{};
             r.why = why;
             code.clear();
-            return;
         }
-        r.map = code[0]->fn;
-        r.dist = code[1]->fn;
     });
     return tapes_[t];
 }
@@ -749,7 +746,7 @@ bool tapeJitWorks(JitTarget target, std::string* why) {
             return;
         }
         alignas(64) float p[3 * 16], d[16], id[16];
-        const int W = target == JitTarget::Avx512 ? 16 : target == JitTarget::Avx2 ? 8 : 4;
+        const int W = jitLanes(target);
         for (int l = 0; l < W; ++l) {
             p[l] = 3.0f;
             p[W + l] = 4.0f;

@@ -6,6 +6,7 @@
 // AVX2 or AVX-512 code with xbyak. No dispatch, no stacks: pushed values and
 // saved points stay in registers. Where code cannot be made (a tape too long,
 // memory that cannot be made executable) the interpreter runs instead.
+#include <cstddef>
 #include <cstdint>
 #include <memory>
 #include <mutex>
@@ -21,6 +22,11 @@ struct SceneProgram;
 enum class JitTarget : uint8_t { Sse4 = 0, Avx2 = 1, Avx512 = 2 };
 constexpr int kJitTargets = 3;
 const char* jitTargetName(JitTarget t);
+// The lanes of a target's packets, and the target of packets of that many lanes.
+constexpr int jitLanes(JitTarget t) { return t == JitTarget::Avx512 ? 16 : t == JitTarget::Avx2 ? 8 : 4; }
+constexpr JitTarget jitTargetOfLanes(std::size_t lanes) {
+    return lanes == 16 ? JitTarget::Avx512 : lanes == 8 ? JitTarget::Avx2 : JitTarget::Sse4;
+}
 
 // A compiled tape through the C calling convention: reads the packet's points
 // at p (x, y, z rows of W floats) and writes W distances to d and, for a map
@@ -54,7 +60,6 @@ std::unique_ptr<JitCode> compileTapeJit(const TapeInstr* code, bool withId, JitT
 
 // A scene's compiled full tapes, per target, made on first use (thread safe).
 struct JitTapes {
-    JitTapeFn map = nullptr, dist = nullptr;
     const void *mapBody = nullptr, *distBody = nullptr;  // their register entries
     // The register entries of the skipped-parts segments' tapes (SceneProgram::segments), when there are any.
     std::vector<const void*> segMapBody, segDistBody;
