@@ -49,6 +49,7 @@ add_library(sdfmarch SHARED
   src/core/camera.cpp
   src/core/compare.cpp
   src/core/frame.cpp
+  src/core/hit_order.cpp
   src/core/framebuffer.cpp
   src/core/isa.cpp
   src/core/memory.cpp

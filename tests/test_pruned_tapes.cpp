@@ -6,6 +6,7 @@
 // step and sample counts, for every tile size and thread count.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <iostream>
@@ -13,6 +14,8 @@
 #include <string>
 #include <vector>
 
+#include "sdfmarch/detail/hit_order.hpp"
+#include "sdfmarch/detail/testing_hooks.hpp"
 #include "sdfmarch/scene_file.hpp"
 #include "sdfmarch/sdfmarch.hpp"
 
@@ -381,5 +384,104 @@ TEST(PrunedTapes, ABigSceneSplitsDeeperWithTheSameBits) {
         const RenderStats b = renderSmall(sc, true, isa, 2, 16, on);
         EXPECT_EQ(off, on) << isaName(isa);
         expectSameStatsButFewerShadowSamples(a, b, isaName(isa));
+    }
+}
+
+// The hit queue is shaded in the Morton order of the hits' points
+// (detail::placeOrder): a permutation, stable among equal cells, whose runs of
+// 16 lie in boxes far smaller than runs of the queue's own order.
+TEST(HitOrder, MortonOrderIsAStablePermutationThatGroupsNeighbours) {
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<float> u(-50.0f, 50.0f);
+    const int n = 4000;
+    std::vector<float> x(n), y(n), z(n);
+    for (int i = 0; i < n; ++i) x[i] = u(rng), y[i] = 0.02f * u(rng), z[i] = u(rng);  // a flat field of hits
+    x[7] = x[8] = x[9] = 1.0f, y[7] = y[8] = y[9] = 0.0f, z[7] = z[8] = z[9] = 1.0f;  // three in one cell
+    std::vector<uint32_t> order(n), scratch(3 * n);
+    ASSERT_TRUE(detail::placeOrder(n, x.data(), y.data(), z.data(), order.data(), scratch.data()));
+    std::vector<bool> seen(n, false);
+    for (uint32_t i : order) {
+        ASSERT_LT(i, uint32_t(n));
+        EXPECT_FALSE(seen[i]);
+        seen[i] = true;
+    }
+    const auto at = [&](uint32_t v) { return std::find(order.begin(), order.end(), v) - order.begin(); };
+    EXPECT_EQ(at(8), at(7) + 1);
+    EXPECT_EQ(at(9), at(8) + 1);
+    auto meanRunSide = [&](const std::vector<uint32_t>& o) {
+        double sum = 0.0;
+        for (int k = 0; k + 16 <= n; k += 16) {
+            float lo[2] = {1e30f, 1e30f}, hi[2] = {-1e30f, -1e30f};
+            for (int j = k; j < k + 16; ++j) {
+                lo[0] = std::min(lo[0], x[o[j]]), hi[0] = std::max(hi[0], x[o[j]]);
+                lo[1] = std::min(lo[1], z[o[j]]), hi[1] = std::max(hi[1], z[o[j]]);
+            }
+            sum += std::max(hi[0] - lo[0], hi[1] - lo[1]);
+        }
+        return sum / double(n / 16);
+    };
+    std::vector<uint32_t> identity(n);
+    for (int i = 0; i < n; ++i) identity[i] = uint32_t(i);
+    const double sorted = meanRunSide(order), queue = meanRunSide(identity);
+    std::cout << "[ figures  ] mean side of a run of 16: queue order " << queue << ", Morton order " << sorted << "\n";
+    EXPECT_LT(sorted, queue / 5.0);  // about 7.6x here
+    // An empty box (every point the same) or a NaN-only box leaves the order alone.
+    std::vector<float> same(n, 2.0f);
+    EXPECT_FALSE(detail::placeOrder(n, same.data(), same.data(), same.data(), order.data(), scratch.data()));
+    EXPECT_EQ(order, identity);
+}
+
+// Renders of a 24 x 24 field (some 1,200 primitives) with the hit queue in
+// Morton order and in ray order: the same bytes, steps and samples of every
+// stage, on every ISA, at 1 and 2 threads. Only the lane slots of the shading
+// stages may differ (which hits share a packet).
+TEST(HitOrder, SortedHitsRenderTheSameBytesAndCounts) {
+    const LoadedScene sc = LoadedScene::fromString(bigField(24), "field24");
+    RenderSettings s;
+    sc.applySettings(s);
+    s.width = 192;
+    s.height = 108;
+    const std::size_t px = std::size_t(s.width) * std::size_t(s.height);
+    struct Frame {
+        std::vector<uint8_t> rgba, rgbaWithAovs;
+        std::vector<float> normal, shadow;
+        std::vector<uint32_t> shadowSamples;
+        RenderStats stats;
+    };
+    auto frame = [&](Isa isa, int threads, bool sortHits) {
+        Frame f;
+        f.rgba.assign(px * 4, 0);
+        f.rgbaWithAovs.assign(px * 4, 0);
+        f.normal.assign(px * 3, 0.0f);
+        f.shadow.assign(px, 0.0f);
+        f.shadowSamples.assign(px, 0u);
+        detail::testing::sortHitsByPlace = sortHits;
+        RenderTarget t;  // bytes only: the gamma table's path
+        t.rgba8 = f.rgba.data();
+        f.stats = render(sc, sc.camera(), s, t, options(isa, threads, 64));
+        RenderTarget r;  // with channels: the per-sample records' path
+        r.rgba8 = f.rgbaWithAovs.data();
+        r.aov.normal = f.normal.data();
+        r.aov.shadow = f.shadow.data();
+        r.aov.samples[StageShadow] = f.shadowSamples.data();
+        render(sc, sc.camera(), s, r, options(isa, threads, 64));
+        detail::testing::sortHitsByPlace = true;
+        return f;
+    };
+    for (Isa isa : packetIsas()) {
+        for (int threads : {1, 2}) {
+            const Frame a = frame(isa, threads, true), b = frame(isa, threads, false);
+            const std::string what = std::string(isaName(isa)) + " threads " + std::to_string(threads);
+            EXPECT_EQ(a.rgba, b.rgba) << what;
+            EXPECT_EQ(a.rgbaWithAovs, b.rgbaWithAovs) << what;
+            EXPECT_EQ(a.rgba, a.rgbaWithAovs) << what;
+            EXPECT_TRUE(sameBits(a.normal, b.normal)) << what;
+            EXPECT_TRUE(sameBits(a.shadow, b.shadow)) << what;
+            EXPECT_EQ(a.shadowSamples, b.shadowSamples) << what;
+            EXPECT_EQ(a.stats.primarySteps, b.stats.primarySteps) << what;
+            for (int st = 0; st < StageCount; ++st)
+                EXPECT_EQ(a.stats.stage[st].samples, b.stats.stage[st].samples) << what << " stage " << st;
+            EXPECT_GT(a.stats.stage[StageShadow].samples, 0u) << what;
+        }
     }
 }

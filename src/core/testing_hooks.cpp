@@ -1,4 +1,4 @@
-// The test hooks' state (sdfmarch/detail/testing_hooks.hpp): all off.
+// The test hooks' state (sdfmarch/detail/testing_hooks.hpp): as shipped.
 #include "sdfmarch/detail/testing_hooks.hpp"
 
 namespace sdfmarch::detail::testing {
@@ -6,4 +6,5 @@ ShadowExitHooks shadowExit;
 float partGateFarScale = 1.0f;
 float pruneMargin = 0.0f;
 bool oracleTieToLater = false;
+bool sortHitsByPlace = true;
 }  // namespace sdfmarch::detail::testing

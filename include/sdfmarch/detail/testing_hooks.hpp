@@ -1,7 +1,7 @@
 #pragma once
 // Hooks for the tests of the proofs (tests/test_proofs.cpp): a probe that
 // sees every bound a skip decides with, and deliberately unsound variants of
-// each rule, so that the tests can show they catch one. All are off by
+// each rule, so that the tests can show they catch one. All are as shipped by
 // default; off, each costs one load and a branch that is never taken, in code
 // that runs once per interval evaluation (never per sample). Not for use
 // outside the tests: an unsound variant renders wrong images.
@@ -32,5 +32,10 @@ extern float pruneMargin;
 // The scalar oracle's tree walk (oracle_tree_walk.cpp): true gives a tie of
 // a sharp union to the later child (the rule is the earlier).
 extern bool oracleTieToLater;
+
+// The stream's hit queue (stream_queues.hpp, sortHitsByPlace): false keeps
+// the hits in ray order for scenes that pick their code by region. Sound
+// either way (the order changes no bit); the tests show that it does not.
+extern bool sortHitsByPlace;
 
 }  // namespace sdfmarch::detail::testing

@@ -11,6 +11,7 @@
 #include "sdfmarch/detail/packet/packet_pixels.hpp"
 #include "sdfmarch/detail/packet/packet_stream.hpp"
 #include "sdfmarch/detail/shading/pixel_out.hpp"
+#include "sdfmarch/detail/testing_hooks.hpp"
 #include "sdfmarch/detail/packet/stream_queues.hpp"
 #include "sdfmarch/detail/packet/tile_start.hpp"
 
@@ -418,6 +419,11 @@ struct StreamPackets : PacketKernel<Scene, Arch> {
             else marchStream<false, false>(r);
         } else marchStream<false, false>(r);
         Q::gatherHits(r, h);
+        if constexpr (PicksCodeByRegion<Scene>::value) {
+            // Packets of hits near each other in space run short region code.
+            const float ro[3] = {ctx.cam.ro.x, ctx.cam.ro.y, ctx.cam.ro.z};
+            if (scene.picksCodeByRegion() && detail::testing::sortHitsByPlace) Q::sortHitsByPlace(h, ro);
+        }
         if (h.n) {
             surfaceStream(h);
             if (ctx.needShadow) shadowStream(h);

@@ -1,10 +1,13 @@
 #pragma once
 // The stream's queues: the tile's rays and the dense queue of their hits,
 // structures of arrays in one block of thread scratch memory.
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
+#include <vector>
 
 #include "sdfmarch/detail/frame_context.hpp"
+#include "sdfmarch/detail/hit_order.hpp"
 #include "sdfmarch/detail/packet/lane_ops.hpp"
 
 SDFMARCH_KERNEL_BEGIN
@@ -131,11 +134,46 @@ struct StreamQueues {
             xsimd::batch_cast<int32_t>(B::load_aligned(h.item + e)).store_unaligned(h.ray + e);
             (B(float(e)) + lanes).store_aligned(h.item + e);
         }
-        // Pad the last packet with copies of the first hit so full loads stay finite.
-        for (int k = n; n && k < int(roundUp(std::size_t(n))); ++k) {
+        padHits(h);
+    }
+    // Pads the last packet with copies of the first hit so full loads stay finite.
+    static void padHits(Hits& h) {
+        for (int k = h.n; h.n && k < int(roundUp(std::size_t(h.n))); ++k) {
             h.ray[k] = h.ray[0];
             SDFMARCH_HIT_FROM_RAY(SDFMARCH_HIT_PAD)
         }
+    }
+    // Puts the hit queue in the Morton order of the hits' points
+    // (detail::placeOrder), so each packet of hits lies in a small region: a
+    // scene that picks its code by region (pruned tapes) then runs short code
+    // for normals, AO and the shadow march. Every hit keeps its ray index
+    // (h.ray) and its results depend on its own point only, so no bit of the
+    // image or of a sample count changes.
+    static void sortHitsByPlace(Hits& h, const float ro[3]) {
+        const int n = h.n;
+        if (n <= W) return;
+        thread_local std::vector<uint32_t> orderStore;
+        thread_local std::vector<float> moved;
+        orderStore.resize(4 * std::size_t(n));
+        moved.resize(std::size_t(n));
+        uint32_t* order = orderStore.data();
+        float* pt[3] = {h.ox, h.oy, h.oz};  // the points, in arrays surfaceStream fills later
+        const float* rd[3] = {h.rdx, h.rdy, h.rdz};
+        for (int a = 0; a < 3; ++a)
+            for (int e = 0; e < n; ++e) pt[a][e] = ro[a] + rd[a][e] * h.t[e];
+        if (!detail::placeOrder(n, h.ox, h.oy, h.oz, order, order + n)) return;
+        float* tmp = moved.data();
+        auto permute = [&](float* a) {
+            for (int i = 0; i < n; ++i) tmp[i] = a[order[i]];
+            std::copy(tmp, tmp + n, a);
+        };
+#define SDFMARCH_HIT_PERMUTE(name) permute(h.name);
+        SDFMARCH_HIT_FROM_RAY(SDFMARCH_HIT_PERMUTE)
+#undef SDFMARCH_HIT_PERMUTE
+        uint32_t* ray = order + n;  // free now
+        for (int i = 0; i < n; ++i) ray[i] = uint32_t(h.ray[order[i]]);
+        for (int i = 0; i < n; ++i) h.ray[i] = int(ray[i]);
+        padHits(h);
     }
     // r.hitOf from the hit queue (only the per-sample records read it).
     static void indexHits(Rays& r, const Hits& h) {
