@@ -432,9 +432,11 @@ TEST(HitOrder, MortonOrderIsAStablePermutationThatGroupsNeighbours) {
 }
 
 // Renders of a 24 x 24 field (some 1,200 primitives) with the hit queue in
-// Morton order and in ray order: the same bytes, steps and samples of every
-// stage, on every ISA, at 1 and 2 threads. Only the lane slots of the shading
-// stages may differ (which hits share a packet).
+// Morton order and rays parked after 24 steps and marched on regrouped
+// (StreamPackets::marchStream), and with neither: the same bytes, channels,
+// steps and samples of every stage, on every ISA, at 1 and 2 threads. Only
+// the lane slots differ (which rays and hits share a packet), and they do in
+// both the primary and the shadow march: both regroupings ran.
 TEST(HitOrder, SortedHitsRenderTheSameBytesAndCounts) {
     const LoadedScene sc = LoadedScene::fromString(bigField(24), "field24");
     RenderSettings s;
@@ -482,6 +484,8 @@ TEST(HitOrder, SortedHitsRenderTheSameBytesAndCounts) {
             for (int st = 0; st < StageCount; ++st)
                 EXPECT_EQ(a.stats.stage[st].samples, b.stats.stage[st].samples) << what << " stage " << st;
             EXPECT_GT(a.stats.stage[StageShadow].samples, 0u) << what;
+            EXPECT_NE(a.stats.stage[StagePrimary].laneSlots, b.stats.stage[StagePrimary].laneSlots) << what;
+            EXPECT_NE(a.stats.stage[StageShadow].laneSlots, b.stats.stage[StageShadow].laneSlots) << what;
         }
     }
 }

@@ -33,9 +33,10 @@ extern float pruneMargin;
 // a sharp union to the later child (the rule is the earlier).
 extern bool oracleTieToLater;
 
-// The stream's hit queue (stream_queues.hpp, sortHitsByPlace): false keeps
-// the hits in ray order for scenes that pick their code by region. Sound
-// either way (the order changes no bit); the tests show that it does not.
+// Regrouping by place for scenes that pick their code by region
+// (stream_packets.hpp): the hit queue in Morton order and long primary
+// rays parked and marched on regrouped. false keeps ray order. Sound either
+// way (no bit changes); the tests show that.
 extern bool sortHitsByPlace;
 
 }  // namespace sdfmarch::detail::testing

@@ -5,12 +5,14 @@
 // hits are compacted into dense queues for shading, and the shadow march is
 // fed from the hit queue the same way.
 #include <limits>
+#include <vector>
 
 #include "sdfmarch/detail/packet/gamma_bytes.hpp"
 #include "sdfmarch/detail/packet/packet_kernel.hpp"
 #include "sdfmarch/detail/packet/packet_pixels.hpp"
 #include "sdfmarch/detail/packet/packet_stream.hpp"
 #include "sdfmarch/detail/shading/pixel_out.hpp"
+#include "sdfmarch/detail/hit_order.hpp"
 #include "sdfmarch/detail/testing_hooks.hpp"
 #include "sdfmarch/detail/packet/stream_queues.hpp"
 #include "sdfmarch/detail/packet/tile_start.hpp"
@@ -88,36 +90,105 @@ struct StreamPackets : PacketKernel<Scene, Arch> {
         return B::load_aligned(v);
     }
 
+    // A queue the primary march runs over: the rays' directions, start t and
+    // steps so far (null: 0), and where the results go (march results are
+    // stored in place at each packet's first ray, into the padding past n).
+    struct MarchQueue {
+        int n;
+        const float *rdx, *rdy, *rdz, *t0, *steps0, *item;
+        float *t, *id, *steps, *hit;
+    };
+
+    // Rays still marching after this many steps are parked (hit flag -1) and
+    // marched on in rounds, each in the Morton order of the points they have
+    // reached, so that a packet's lanes lie close together again (scenes on
+    // pruned tapes, whole-packet refills, the plain march). A lane's march is
+    // its own (t and steps carry over), so no bit or count moves.
+    static constexpr int kParkSteps = 24;
+
     // The primary march as a stream over the tile's rays (PacketStream::runStream).
     // Skip: the scene's parts go through the gate (PacketKernel::skipParts).
     template <bool Relaxed, bool Skip>
     void marchStream(Rays& r) const {
+        bool regroup = false;
+        if constexpr (!Relaxed && !Skip && PicksCodeByRegion<Scene>::value)
+            regroup = !ctx.s.laneRefill && scene.picksCodeByRegion() && detail::testing::sortHitsByPlace;
+        const int park = regroup ? kParkSteps : 0;
+        marchQueue<Relaxed, Skip>(r, {r.n, r.rdx, r.rdy, r.rdz, r.t0, nullptr, r.item, r.t, r.id, r.steps, r.hit}, park);
+        if (!park) return;
+        thread_local std::vector<uint32_t> parked, order;
+        for (int round = 2;; ++round) {
+            parked.clear();
+            for (int i = 0; i < r.n; ++i)
+                if (r.hit[i] < 0.0f) parked.push_back(uint32_t(i));
+            const int n = int(parked.size());
+            if (!n) break;
+            // The parked rays' points in the log arrays and their state in the
+            // colour arrays (both unused until later), then in Morton order.
+            for (int j = 0; j < n; ++j) {
+                const uint32_t i = parked[std::size_t(j)];
+                r.logT[j] = ctx.cam.ro.x + r.rdx[i] * r.t[i];
+                r.logId[j] = ctx.cam.ro.y + r.rdy[i] * r.t[i];
+                r.logSteps[j] = ctx.cam.ro.z + r.rdz[i] * r.t[i];
+            }
+            order.resize(4 * std::size_t(n));
+            if (!detail::placeOrder(n, r.logT, r.logId, r.logSteps, order.data(), order.data() + n))
+                for (int j = 0; j < n; ++j) order[std::size_t(j)] = uint32_t(j);
+            for (int j = 0; j < n; ++j) {
+                const uint32_t i = parked[order[std::size_t(j)]];
+                r.cr[j] = r.rdx[i]; r.cg[j] = r.rdy[i]; r.cb[j] = r.rdz[i];
+                r.logT[j] = r.t[i];
+                r.logSteps[j] = r.steps[i];
+                r.logItem[j] = float(i);
+            }
+            for (int j = n; j < int(Q::roundUp(std::size_t(n))); ++j) {  // padding for full loads
+                r.cr[j] = r.cr[0]; r.cg[j] = r.cg[0]; r.cb[j] = r.cb[0];
+                r.logT[j] = r.logT[0]; r.logSteps[j] = r.logSteps[0]; r.logItem[j] = r.logItem[0];
+            }
+            // t and steps are read at a packet's refill and written at its
+            // retire, over its own rays only: one array serves both.
+            marchQueue<Relaxed, Skip>(r, {n, r.cr, r.cg, r.cb, r.logT, r.logSteps, r.logItem, r.logT, r.logId, r.logSteps, r.logHit},
+                                      park * round);
+            for (int j = 0; j < n; ++j) {
+                const int i = int(r.logItem[j]);
+                r.t[i] = r.logT[j]; r.id[i] = r.logId[j]; r.steps[i] = r.logSteps[j]; r.hit[i] = r.logHit[j];
+            }
+        }
+    }
+
+    // The march over queue q; with parkAt > 0, a lane still marching at
+    // parkAt steps stops with hit flag -1 (whole-packet refills only).
+    template <bool Relaxed, bool Skip>
+    void marchQueue(Rays& r, const MarchQueue& q, int parkAt) const {
         const Vec3<B> ro(ctx.cam.ro);
         const B omega0(ctx.s.march == MarchMode::Relaxed ? ctx.s.relaxOmega : 1.0f);
+        const B parkSteps(parkAt > 0 ? float(parkAt) : std::numeric_limits<float>::infinity());
         typename K::MarchLanes m[P];
         Vec3<B> rd[P];
         B item[P], hitId[P];  // hitId: the material of the lane's hit (meaningful where hitMask is set)
         M hitMask[P];         // the lanes that hit: the flag travels on its own, any id is a hit's
+        M parkMask[P];        // the lanes parked
         int from[P];          // whole-packet refills: the packet's first ray (its lanes hold from.. in lane order)
         F::forPackets([&](auto pc) SDFMARCH_LAMBDA_INLINE {
             constexpr int p = decltype(pc)::value;
             this->startMarch(m[p], B(0.0f));
             rd[p] = Vec3<B>(B(0.0f), B(0.0f), B(1.0f));
             item[p] = hitId[p] = B(0.0f);
-            hitMask[p] = M(false);
+            hitMask[p] = parkMask[p] = M(false);
             from[p] = 0;
         });
         auto refill = [&](auto pc, unsigned take, const M& fresh, int first) SDFMARCH_LAMBDA_INLINE {
             constexpr int p = decltype(pc)::value;
             from[p] = first;
-            rd[p].x = L::expand(rd[p].x, take, r.rdx + first);
-            rd[p].y = L::expand(rd[p].y, take, r.rdy + first);
-            rd[p].z = L::expand(rd[p].z, take, r.rdz + first);
-            m[p].t = L::expand(m[p].t, take, r.t0 + first);
-            item[p] = L::expand(item[p], take, r.item + first);
-            m[p].steps = select(fresh, B(0.0f), m[p].steps);
+            rd[p].x = L::expand(rd[p].x, take, q.rdx + first);
+            rd[p].y = L::expand(rd[p].y, take, q.rdy + first);
+            rd[p].z = L::expand(rd[p].z, take, q.rdz + first);
+            m[p].t = L::expand(m[p].t, take, q.t0 + first);
+            item[p] = L::expand(item[p], take, q.item + first);
+            m[p].steps = q.steps0 ? L::expand(m[p].steps, take, q.steps0 + first) : select(fresh, B(0.0f), m[p].steps);
             if constexpr (Skip) m[p].parts.forget(fresh);
             hitMask[p] = hitMask[p] && !fresh;
+            parkMask[p] = parkMask[p] && !fresh;
             if constexpr (Relaxed) {
                 m[p].prevD = select(fresh, B(0.0f), m[p].prevD);
                 m[p].stepLen = select(fresh, B(0.0f), m[p].stepLen);
@@ -134,27 +205,29 @@ struct StreamPackets : PacketKernel<Scene, Arch> {
             const M hit = this->template marchStep<Relaxed, Skip>(mc, m[p], ro, rd[p], active, done, id, slots);
             hitId[p] = select(hit, id, hitId[p]);
             hitMask[p] = hitMask[p] || hit;
-            return done;
+            const M parked = active && !done && (m[p].steps >= parkSteps);
+            parkMask[p] = parkMask[p] || parked;
+            return done || parked;
         };
         // Whole-packet refills retire a packet once all its lanes are done, and
         // its lanes hold the rays from[p].. in lane order: their results are
-        // stored in place (past r.n, at the queue's end, into the padding).
+        // stored in place (past q.n, at the queue's end, into the padding).
         // Lane refills log the lanes in the order they finish (unlogMarch).
         auto retire = [&](auto pc, unsigned bits) SDFMARCH_LAMBDA_INLINE {
             constexpr int p = decltype(pc)::value;
             if (!ctx.s.laneRefill) {
                 if (!bits) return;
                 const int at = from[p];
-                m[p].t.store_unaligned(r.t + at);
-                hitId[p].store_unaligned(r.id + at);
-                m[p].steps.store_unaligned(r.steps + at);
-                select(hitMask[p], B(1.0f), B(0.0f)).store_unaligned(r.hit + at);
+                m[p].t.store_unaligned(q.t + at);
+                hitId[p].store_unaligned(q.id + at);
+                m[p].steps.store_unaligned(q.steps + at);
+                select(parkMask[p], B(-1.0f), select(hitMask[p], B(1.0f), B(0.0f))).store_unaligned(q.hit + at);
                 return;
             }
             Q::logMarch(r, logged, bits, item[p], m[p].t, hitId[p], m[p].steps, select(hitMask[p], B(1.0f), B(0.0f)));
             logged += __builtin_popcount(bits);
         };
-        F::runStream(r.n, ctx.s.laneRefill, refill, step, retire);
+        F::runStream(q.n, ctx.s.laneRefill, refill, step, retire);
         stats.stage[StagePrimary].laneSlots += slots;
         if constexpr (Skip)
             F::forPackets([&](auto pc) SDFMARCH_LAMBDA_INLINE {
