@@ -135,7 +135,10 @@ void expectSameStats(const RenderStats& a, const RenderStats& b, const std::stri
 // Pruned against the full tape: the same counts but the shadow march's. The
 // shadow exit bounds the field over boxes with the tape of a cell holding
 // each box, which folds fewer children than the full tape: its bounds are as
-// tight or tighter, so it may stop shadow rays sooner, never later.
+// tight or tighter, so it may stop shadow rays sooner, never later. The
+// primary march's lane slots differ too: on pruned tapes long camera rays
+// are parked and regrouped (docs/renderer.md 4.5), which changes which rays
+// share a packet, never a ray's steps.
 void expectSameStatsButFewerShadowSamples(const RenderStats& full, const RenderStats& pruned, const std::string& what) {
     EXPECT_EQ(full.primarySteps, pruned.primarySteps) << what;
     for (int s = 0; s < StageCount; ++s) {
@@ -144,7 +147,7 @@ void expectSameStatsButFewerShadowSamples(const RenderStats& full, const RenderS
             continue;
         }
         EXPECT_EQ(full.stage[s].samples, pruned.stage[s].samples) << what << " stage " << s;
-        EXPECT_EQ(full.stage[s].laneSlots, pruned.stage[s].laneSlots) << what << " stage " << s;
+        if (s != StagePrimary) EXPECT_EQ(full.stage[s].laneSlots, pruned.stage[s].laneSlots) << what << " stage " << s;
     }
 }
 
