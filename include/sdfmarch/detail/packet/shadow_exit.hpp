@@ -26,10 +26,10 @@
 // A hard lane stops when the entry is >= shadowHitEps (no later sample can
 // block), a soft lane when it is >= res (min(res, k*h/t) keeps res).
 //
-// Far pieces are first tried on the cell's parent 2^kParentShift times larger
-// (many cells share it): while the parent's entries reach `full` (enough to
-// stop every lane) they stand for the cell's, which would be larger still, and
-// would give the same decisions. Entries below `floor` prove nothing to any
+// Far pieces are first tried on the cell's ancestors 4 and 2 times wider
+// (many cells share each), coarsest first: while an ancestor's entries reach
+// `full` (enough to stop every lane) they stand for the cell's, which would
+// be larger still, and would give the same decisions. Entries below `floor` prove nothing to any
 // lane still marching, and are stored as -inf.
 //
 // Memory: per-thread scratch (threadScratch slot 1); no std containers, as in
@@ -56,7 +56,8 @@ struct ShadowExitTable {
     // interval evaluations than they save on the hero, and below a point the
     // kept cells overflow the table; the widths' figures per scene are in
     // docs/bounds.md ("The exit's cell width per scene").
-    static constexpr int kParentShift = 2;
+    static constexpr int kParentShift = 1;
+    static constexpr int kAncestors = 2;  // ancestors 2 and 4 cells a side
     int base = 0, top = 0, pieces = 0;          // piece i: t's exponent bits == base + i (clamped to [base, top])
     const float* entries = nullptr;             // [row + piece]
     const float* rowOf = nullptr;               // per hit (queue order): its cell's row offset into entries, as int32 bits
@@ -79,7 +80,7 @@ namespace exit_detail {
 // A grid cell: its size is 2^level, its corner (ix, iy, iz) * 2^level.
 struct Cell {
     int level, ix, iy, iz;
-    int parent;  // 1: a parent cell (its row holds the far pieces only)
+    int parent;  // a > 0: an ancestor 2^(a kParentShift) times wider (its row holds the far pieces only)
     bool operator==(const Cell& o) const {
         return level == o.level && ix == o.ix && iy == o.iy && iz == o.iz && parent == o.parent;
     }
@@ -247,17 +248,18 @@ bool buildShadowExit(const Scene& scene, const FrameContext& ctx, const float* o
     // anew by every tile. Which cells are kept changes no row, so no byte.
     // (A fresh scratch block is zeros: frame 0 and field 0 match nothing.)
     constexpr int kMaxTableCells = 1 << 18;
-    const int base = n * 2 + 16 > 8192 ? n * 2 + 16 : 8192;
+    constexpr int kRowsPerHit = 1 + ShadowExitTable::kAncestors;  // at most: its cell's and its ancestors'
+    const int base = n * kRowsPerHit + 16 > 8192 ? n * kRowsPerHit + 16 : 8192;
     const FrameCells::Header* before = reinterpret_cast<const FrameCells::Header*>(detail::threadScratch(FrameCells::kHeaderFloats, 1));
     int wantCells = before->maxCells > base ? before->maxCells : base;
-    if (before->key.sameRows(key) && before->count + 2 * n > before->maxCells && 2 * before->maxCells <= kMaxTableCells)
+    if (before->key.sameRows(key) && before->count + kRowsPerHit * n > before->maxCells && 2 * before->maxCells <= kMaxTableCells)
         wantCells = 2 * before->maxCells > base ? 2 * before->maxCells : base;
     int slotsCap = 16;
     while (slotsCap < 2 * wantCells) slotsCap *= 2;
     float* mem = detail::threadScratch(FrameCells::floatsFor(wantCells, slotsCap, P), 1);
     FrameCells fc;
     fc.h = reinterpret_cast<FrameCells::Header*>(mem);
-    const bool reuse = fc.h->key.sameRows(key) && fc.h->count + 2 * n <= fc.h->maxCells;
+    const bool reuse = fc.h->key.sameRows(key) && fc.h->count + kRowsPerHit * n <= fc.h->maxCells;
     if (reuse) {
         fc.place(mem, fc.h->maxCells, fc.h->slotsCap, P);
         fc.h->key.frameId = ctx.frameId;
@@ -307,25 +309,34 @@ bool buildShadowExit(const Scene& scene, const FrameContext& ctx, const float* o
         lastRow = offset;
         if (!fresh) return offset;
         float* out = entries + std::size_t(row + 1) * std::size_t(P);
-        // The parent: its far pieces, once for all its cells.
-        const Cell pc{level + pshift, c.ix >> pshift, c.iy >> pshift, c.iz >> pshift, 1};
-        bool pfresh;
-        const int prow = fc.find(pc, pfresh);
-        float* pe = entries + std::size_t(prow + 1) * std::size_t(P);
-        if (pfresh) {
-            const Vec3<Interval> pbox = cellBox(pc);
-            int shared = P;
-            float suffix = std::numeric_limits<float>::infinity();
-            while (shared > 0) {
-                const float v = entry(pbox, shared - 1);
-                if (!(v >= full)) break;
-                --shared;
-                suffix = std::fmin(suffix, v);
-                pe[shared] = suffix;
+        // The ancestors, coarsest first, each shared by all the cells inside:
+        // each takes the far pieces the one above it proved and goes on down
+        // on its own, smaller box while its entries reach `full`.
+        int shared = P;
+        const float* pe = nullptr;
+        for (int a = ShadowExitTable::kAncestors; a >= 1; --a) {
+            const int shift = a * pshift;
+            const Cell pc{level + shift, c.ix >> shift, c.iy >> shift, c.iz >> shift, a};
+            bool pfresh;
+            const int prow = fc.find(pc, pfresh);
+            float* arow = entries + std::size_t(prow + 1) * std::size_t(P);
+            if (pfresh) {
+                for (int i = shared; i < P; ++i) arow[i] = pe[i];
+                float suffix = shared < P ? arow[shared] : std::numeric_limits<float>::infinity();
+                const Vec3<Interval> pbox = cellBox(pc);
+                int own = shared;
+                while (own > 0) {
+                    const float v = entry(pbox, own - 1);
+                    if (!(v >= full)) break;
+                    --own;
+                    suffix = std::fmin(suffix, v);
+                    arow[own] = suffix;
+                }
+                fc.shared[prow] = own;
             }
-            fc.shared[prow] = shared;
+            shared = fc.shared[prow];
+            pe = arow;
         }
-        const int shared = fc.shared[prow];
         for (int i = shared; i < P; ++i) out[i] = pe[i];
         float suffix = shared < P ? pe[shared] : std::numeric_limits<float>::infinity();
         int i = shared - 1;
