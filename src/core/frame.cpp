@@ -69,7 +69,7 @@ float* threadScratch(std::size_t floats, int slot) {
         float* aligned = nullptr;
         std::size_t size = 0;
     };
-    thread_local Block blocks[4];
+    thread_local Block blocks[5];
     Block& b = blocks[slot];
     if (b.size < floats) {
         b.mem.assign(floats + 16, 0.0f);

@@ -37,7 +37,8 @@ struct PixelAccum {
 // Per-thread scratch memory for kernels (64-byte aligned, at least `floats`
 // floats, reused across calls on the same thread; slot 0: the stream queues,
 // slot 1: the shadow exit's cells of the frame, slot 2: its per-stream rows,
-// slot 3: the gamma table of gamma_bytes.hpp). Kernel units use no std
+// slot 3: the gamma table of gamma_bytes.hpp, slot 4: the orders of the
+// regrouping by place in stream_packets.hpp). Kernel units use no std
 // containers of their own, so no ISA-specific copy of library code can exist.
 float* threadScratch(std::size_t floats, int slot = 0);
 

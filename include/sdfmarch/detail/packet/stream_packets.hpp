@@ -5,7 +5,6 @@
 // hits are compacted into dense queues for shading, and the shadow march is
 // fed from the hit queue the same way.
 #include <limits>
-#include <vector>
 
 #include "sdfmarch/detail/packet/gamma_bytes.hpp"
 #include "sdfmarch/detail/packet/packet_kernel.hpp"
@@ -116,26 +115,25 @@ struct StreamPackets : PacketKernel<Scene, Arch> {
         const int park = regroup ? kParkSteps : 0;
         marchQueue<Relaxed, Skip>(r, {r.n, r.rdx, r.rdy, r.rdz, r.t0, nullptr, r.item, r.t, r.id, r.steps, r.hit}, park);
         if (!park) return;
-        thread_local std::vector<uint32_t> parked, order;
+        uint32_t* parked = reinterpret_cast<uint32_t*>(detail::threadScratch(5 * std::size_t(r.n) + 16, 4));
+        uint32_t* order = parked + r.n;  // and 3n of placeOrder's scratch
         for (int round = 2;; ++round) {
-            parked.clear();
+            int n = 0;
             for (int i = 0; i < r.n; ++i)
-                if (r.hit[i] < 0.0f) parked.push_back(uint32_t(i));
-            const int n = int(parked.size());
+                if (r.hit[i] < 0.0f) parked[n++] = uint32_t(i);
             if (!n) break;
             // The parked rays' points in the log arrays and their state in the
             // colour arrays (both unused until later), then in Morton order.
             for (int j = 0; j < n; ++j) {
-                const uint32_t i = parked[std::size_t(j)];
+                const uint32_t i = parked[j];
                 r.logT[j] = ctx.cam.ro.x + r.rdx[i] * r.t[i];
                 r.logId[j] = ctx.cam.ro.y + r.rdy[i] * r.t[i];
                 r.logSteps[j] = ctx.cam.ro.z + r.rdz[i] * r.t[i];
             }
-            order.resize(4 * std::size_t(n));
-            if (!detail::placeOrder(n, r.logT, r.logId, r.logSteps, order.data(), order.data() + n))
-                for (int j = 0; j < n; ++j) order[std::size_t(j)] = uint32_t(j);
+            if (!detail::placeOrder(n, r.logT, r.logId, r.logSteps, order, order + n))
+                for (int j = 0; j < n; ++j) order[j] = uint32_t(j);
             for (int j = 0; j < n; ++j) {
-                const uint32_t i = parked[order[std::size_t(j)]];
+                const uint32_t i = parked[order[j]];
                 r.cr[j] = r.rdx[i]; r.cg[j] = r.rdy[i]; r.cb[j] = r.rdz[i];
                 r.logT[j] = r.t[i];
                 r.logSteps[j] = r.steps[i];

@@ -4,7 +4,6 @@
 #include <algorithm>
 #include <cstddef>
 #include <cstdint>
-#include <vector>
 
 #include "sdfmarch/detail/frame_context.hpp"
 #include "sdfmarch/detail/hit_order.hpp"
@@ -152,17 +151,14 @@ struct StreamQueues {
     static void sortHitsByPlace(Hits& h, const float ro[3]) {
         const int n = h.n;
         if (n <= W) return;
-        thread_local std::vector<uint32_t> orderStore;
-        thread_local std::vector<float> moved;
-        orderStore.resize(4 * std::size_t(n));
-        moved.resize(std::size_t(n));
-        uint32_t* order = orderStore.data();
+        float* mem = threadScratch(5 * std::size_t(n) + 16, 4);
+        uint32_t* order = reinterpret_cast<uint32_t*>(mem);  // and 3n of placeOrder's scratch
+        float* tmp = mem + 4 * std::size_t(n);
         float* pt[3] = {h.ox, h.oy, h.oz};  // the points, in arrays surfaceStream fills later
         const float* rd[3] = {h.rdx, h.rdy, h.rdz};
         for (int a = 0; a < 3; ++a)
             for (int e = 0; e < n; ++e) pt[a][e] = ro[a] + rd[a][e] * h.t[e];
         if (!detail::placeOrder(n, h.ox, h.oy, h.oz, order, order + n)) return;
-        float* tmp = moved.data();
         auto permute = [&](float* a) {
             for (int i = 0; i < n; ++i) tmp[i] = a[order[i]];
             std::copy(tmp, tmp + n, a);
