@@ -122,8 +122,9 @@ struct StreamPackets : PacketKernel<Scene, Arch> {
             for (int i = 0; i < r.n; ++i)
                 if (r.hit[i] < 0.0f) parked[n++] = uint32_t(i);
             if (!n) break;
-            // The parked rays' points in the log arrays and their state in the
-            // colour arrays (both unused until later), then in Morton order.
+            // The parked rays' points go to the log arrays for the sort; then,
+            // in Morton order, their directions to the colour arrays and their
+            // t, steps and ray index to the log arrays (all unused till later).
             for (int j = 0; j < n; ++j) {
                 const uint32_t i = parked[j];
                 r.logT[j] = ctx.cam.ro.x + r.rdx[i] * r.t[i];
