@@ -147,7 +147,9 @@ void expectSameStatsButFewerShadowSamples(const RenderStats& full, const RenderS
             continue;
         }
         EXPECT_EQ(full.stage[s].samples, pruned.stage[s].samples) << what << " stage " << s;
-        if (s != StagePrimary) EXPECT_EQ(full.stage[s].laneSlots, pruned.stage[s].laneSlots) << what << " stage " << s;
+        if (s != StagePrimary) {
+            EXPECT_EQ(full.stage[s].laneSlots, pruned.stage[s].laneSlots) << what << " stage " << s;
+        }
     }
 }
 
