@@ -29,8 +29,8 @@
 // Far pieces are first tried on the cell's ancestors 4 and 2 times wider
 // (many cells share each), coarsest first: while an ancestor's entries reach
 // `full` (enough to stop every lane) they stand for the cell's, which would
-// be larger still, and would give the same decisions. Entries below `floor` prove nothing to any
-// lane still marching, and are stored as -inf.
+// be larger still, and would give the same decisions. Entries below `floor`
+// prove nothing to any lane still marching, and are stored as -inf.
 //
 // Memory: per-thread scratch (threadScratch slot 1); no std containers, as in
 // every kernel unit.
