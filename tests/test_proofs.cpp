@@ -30,6 +30,7 @@
 #include "sdfmarch/detail/testing_hooks.hpp"
 #include "sdfmarch/scene_file.hpp"
 #include "sdfmarch/sdfmarch.hpp"
+#include "tape/bound_tree.hpp"
 #include "tape/prune_trace.hpp"
 
 #include "proofs/checked_gate_scene.hpp"
@@ -735,6 +736,130 @@ TEST(ShadowExitProofs, CheckerReportsABound1Point01xTooLarge) {
                   << " bounds checked\n";
         if (es.name != "field.json") {  // (the field's bounds are looser than 1%)
             EXPECT_GT(r.violations, 0u) << es.name;
+        }
+    }
+}
+
+// ================================================================ bound tree
+
+// The bound tree (src/tape/bound_tree.hpp) over boxes of scenes with pruned
+// tapes, near the surfaces and high above them (where shadow rays go), with
+// sides from 1e-4 to 20 units. Its bound must stay at or below the field at
+// points of the box on every ISA, and at or above the full tape's interval
+// bound (it skips only units whose floor proves them above the bound so far);
+// told `enough`, at least min(enough, the full bound); told `giveUp`, -inf
+// only when the full bound is below giveUp.
+struct TreeReport {
+    std::size_t boxes = 0, tighter = 0, capped = 0, gaveUp = 0, points = 0;
+    std::size_t violations = 0, looser = 0, badCap = 0, badGiveUp = 0;
+    std::string first;
+    void note(const std::string& s) {
+        if (first.size() < 600) first += s + "\n";
+    }
+};
+std::vector<std::pair<Float3, Float3>> treeBoxes(const LoadedScene& sc, unsigned seed) {
+    std::vector<std::pair<Float3, Float3>> v = boxesOver(sc, 200, seed);
+    Float3 lo, hi;
+    detail::finiteCoreBounds(sc.program(), lo, hi);
+    std::mt19937 rng(seed + 100);
+    std::uniform_real_distribution<float> ux(lo.x, hi.x), uz(lo.z, hi.z), uy(hi.y, hi.y + 30), lw(-1.0f, std::log10(20.0f));
+    for (int i = 0; i < 100; ++i) {
+        const float w = std::pow(10.0f, lw(rng)), x = ux(rng), y = uy(rng), z = uz(rng);
+        v.push_back({{x - w, y, z - w}, {x + w, y + w, z + 0.5f * w}});
+    }
+    return v;
+}
+TreeReport treeCheck(const LoadedScene& sc, const std::vector<std::pair<Float3, Float3>>& boxes) {
+    TreeReport rep;
+    std::mt19937 rng(17);
+    const float inf = std::numeric_limits<float>::infinity();
+    const detail::SceneProgram& prog = sc.program();
+    Points p;
+    std::vector<std::size_t> owner;
+    std::vector<float> bound;  // per box: the least of its bounds that must hold
+    for (const auto& [lo, hi] : boxes) {
+        const std::size_t b = rep.boxes++;
+        const float full = fieldBounds(sc, lo, hi).lower;
+        const float L = detail::boundTreeBelow(prog, lo, hi, -inf, inf);
+        if (L < full) {
+            ++rep.looser;
+            rep.note("looser than the full tape: " + std::to_string(L) + " < " + std::to_string(full) + " in " + boxText(lo, hi));
+        }
+        if (L > full) ++rep.tighter;
+        float most = L;
+        for (float enough : {full, 0.5f * std::fabs(full) + 1e-3f, full + 0.02f, 2.0f * std::fabs(full) + 0.1f}) {
+            const float c = detail::boundTreeBelow(prog, lo, hi, -inf, enough);
+            if (!(c >= std::fmin(enough, full)) || !(c <= enough)) {
+                ++rep.badCap;
+                rep.note("enough " + std::to_string(enough) + ": " + std::to_string(c) + ", full " + std::to_string(full));
+            }
+            if (c == enough) ++rep.capped;
+            most = std::fmax(most, c);
+        }
+        for (float giveUp : {full + 1e-3f, 0.5f * full, full - 0.1f}) {
+            const float g = detail::boundTreeBelow(prog, lo, hi, giveUp, inf);
+            if (g == -inf && full > -inf) {
+                ++rep.gaveUp;
+                if (!(full < giveUp)) {
+                    ++rep.badGiveUp;
+                    rep.note("gave up at " + std::to_string(giveUp) + " with the full bound " + std::to_string(full));
+                }
+            } else {
+                most = std::fmax(most, g);
+            }
+        }
+        bound.push_back(most);
+        const Points q = boxPoints(lo, hi, rng, 24, 3);
+        for (std::size_t i = 0; i < q.size(); ++i) p.add(q.x[i], q.y[i], q.z[i]), owner.push_back(b);
+    }
+    const std::size_t n = p.size();
+    for (Isa on : rnd::packetIsas()) {
+        std::vector<float> d(n), id(n), dist(n);
+        sampleField(sc, on, p.x.data(), p.y.data(), p.z.data(), n, d.data(), id.data(), dist.data());
+        rep.points += n;
+        for (std::size_t i = 0; i < n; ++i)
+            if (bound[owner[i]] > dist[i] && rep.violations++ < 4)
+                rep.note(std::string("on ") + isaName(on) + ": bound " + std::to_string(bound[owner[i]]) + " > " +
+                         std::to_string(dist[i]) + " in " + boxText(boxes[owner[i]].first, boxes[owner[i]].second));
+    }
+    return rep;
+}
+std::vector<std::pair<std::string, std::string>> treeScenes() {
+    return {{"field.json", fileText(kScenes + "field.json")},
+            {"field 40x40", fileText(SDFMARCH_BIG_FIELD)},
+            {"combinations", combinationsScene()}};
+}
+
+TEST(BoundTreeProofs, BoundsHoldAtEveryPointAndAreAtLeastTheFullTapes) {
+    unsigned seed = 3;
+    for (const auto& [name, text] : treeScenes()) {
+        const LoadedScene sc = LoadedScene::fromString(text, name);
+        ASSERT_TRUE(sc.prunedTapeStats().available) << name;
+        const TreeReport r = treeCheck(sc, treeBoxes(sc, seed++));
+        std::cout << "[ figures  ] " << name << ": " << r.boxes << " boxes, tighter than the full tape in " << r.tighter
+                  << ", capped " << r.capped << ", gave up " << r.gaveUp << ", " << r.points << " points; violations "
+                  << r.violations << ", looser " << r.looser << ", bad caps " << r.badCap << ", bad give-ups "
+                  << r.badGiveUp << "\n";
+        EXPECT_EQ(r.violations, 0u) << name << "\n" << r.first;
+        EXPECT_EQ(r.looser, 0u) << name << "\n" << r.first;
+        EXPECT_EQ(r.badCap, 0u) << name << "\n" << r.first;
+        EXPECT_EQ(r.badGiveUp, 0u) << name << "\n" << r.first;
+        EXPECT_GT(r.capped, 50u) << name << ": caps are reached";
+        EXPECT_GT(r.gaveUp, 50u) << name << ": give-ups happen";
+    }
+}
+
+// Floors raised by 0.05 (every unit's slack lowered): the checker reports
+// bounds above the field on the fields.
+TEST(BoundTreeProofs, CheckerReportsFloorsRaisedBy0Point05) {
+    HookScope<float> shift(detail::boundTreeSlackShift, -0.05f);
+    unsigned seed = 3;
+    for (const auto& [name, text] : treeScenes()) {
+        const LoadedScene sc = LoadedScene::fromString(text, name);  // a new tree, built with the shift
+        const TreeReport r = treeCheck(sc, treeBoxes(sc, seed++));
+        std::cout << "[ figures  ] floors + 0.05: " << name << ": violations " << r.violations << ", looser " << r.looser << "\n";
+        if (name != "combinations") {  // (its units' floors are looser than 0.05: smooth slack, intersections)
+            EXPECT_GT(r.violations, 0u) << name;
         }
     }
 }

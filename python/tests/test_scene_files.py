@@ -149,7 +149,11 @@ def test_pruned_tapes_by_name_give_the_same_image():
     s = sdfmarch.Scene.from_file(os.path.join(SCENES, "field.json"))
     off = sdfmarch.render(s, aovs=True, prune_tapes="off", **SMALL)
     on = sdfmarch.render(s, aovs=True, prune_tapes="on", **SMALL)
+    # The same image and channels; the shadow exit's bounds on pruned tapes
+    # can be tighter (docs/bounds.md, "The bound tree"): never more shadow samples.
+    shadow_off, shadow_on = off.aovs.pop("samples_shadow"), on.aovs.pop("samples_shadow")
     _same(off, on)
+    assert np.all(shadow_on <= shadow_off)
     assert off.rgba.std() > 10  # a picture, not a blank frame
     with pytest.raises(ValueError):
         sdfmarch.render(s, prune_tapes="sometimes", **SMALL)

@@ -197,6 +197,17 @@ const RegionCell* RegionTapes::buildChild(const RegionCell* parent, int k) const
     return c;
 }
 
+const BoundTree& RegionTapes::buildTree() const {
+    // Built outside the lock (a race builds it twice and keeps the first).
+    auto t = std::make_unique<BoundTree>(buildBoundTree(prog_));
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (!treeStore_) {
+        treeStore_ = std::move(t);
+        tree_.store(treeStore_.get(), std::memory_order_release);
+    }
+    return *treeStore_;
+}
+
 RegionTapeStats RegionTapes::stats() const {
     std::lock_guard<std::mutex> lock(mutex_);
     RegionTapeStats s;
@@ -207,6 +218,7 @@ RegionTapeStats RegionTapes::stats() const {
     s.bytes = instructions_ * sizeof(TapeInstr) + keptEntries_ * sizeof(int32_t) +
               built_.size() * (sizeof(RegionTape) + 64) + cells_.size() * (sizeof(RegionCell) + 16) +
               kidBlocks_.size() * 8 * sizeof(void*) + levelStart(kDenseLevels + 1) * sizeof(void*);
+    if (const BoundTree* t = tree_.load(std::memory_order_acquire)) s.bytes += t->bytes();
     s.maxLevel = maxLevel_;
     s.deepest = deepest_;
     if (outer_) {

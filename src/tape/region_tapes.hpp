@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "scene_file/program.hpp"
+#include "tape/bound_tree.hpp"
 #include "sdfmarch/config.hpp"
 
 namespace sdfmarch::detail {
@@ -122,6 +123,13 @@ public:
     void cellBox(int level, int ix, int iy, int iz, Float3& lo, Float3& hi) const;
     RegionTapeStats stats() const;
 
+    // The scene's bound tree (bound_tree.hpp), built on first use: lower
+    // bounds over boxes (the shadow exit) from the units near the box.
+    const BoundTree& boundTree() const {
+        const BoundTree* t = tree_.load(std::memory_order_acquire);
+        return t ? *t : buildTree();
+    }
+
 private:
     static std::size_t levelStart(int level) { return ((std::size_t(1) << (3 * level)) - 1) / 7; }
     // The slot of cell (ix, iy, iz) of a dense level: the levels one after another, each x-major.
@@ -130,6 +138,7 @@ private:
         return levelStart(level) + (std::size_t(ix) * n + std::size_t(iy)) * n + std::size_t(iz);
     }
     const RegionCell* buildDense(int level, int ix, int iy, int iz) const;
+    const BoundTree& buildTree() const;
     const RegionCell* buildChild(const RegionCell* parent, int k) const;
     std::unique_ptr<RegionTape> compileCell(const RegionTape* parent, int level, int ix, int iy, int iz) const;
     RegionCell* makeCell(const RegionCell* parent, int level, int ix, int iy, int iz, std::unique_ptr<RegionTape> t) const;
@@ -150,6 +159,8 @@ private:
     mutable std::unordered_multimap<uint64_t, const RegionTape*> byHash_;
     const std::size_t maxInstructions_;
     mutable std::atomic<bool> capped_{false};
+    mutable std::unique_ptr<BoundTree> treeStore_;
+    mutable std::atomic<const BoundTree*> tree_{nullptr};
     std::unique_ptr<RegionTapes> outer_;
     const RegionTapes* outerPtr_ = nullptr;  // outer_.get(): the kernels read a plain pointer
 };

@@ -32,6 +32,11 @@ void tapePointBox(const TapeInstr& in, Float3& lo, Float3& hi) {
     hi = {P.x.hi, P.y.hi, P.z.hi};
 }
 
+float boundTreeBelow(const SceneProgram& prog, const Float3& lo, const Float3& hi, float giveUp, float enough) {
+    const TapeScene ts(prog, true);
+    return ts.boundBelow(boxPoint(lo, hi), giveUp, enough);
+}
+
 }  // namespace detail
 
 FieldRange fieldBounds(const LoadedScene& scene, const Float3& lo, const Float3& hi) {

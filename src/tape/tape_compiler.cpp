@@ -13,6 +13,7 @@
 #include "scene_file/program.hpp"
 #include "sdfmarch/detail/testing_hooks.hpp"
 #include "sdfmarch/interval.hpp"
+#include "tape/bound_tree.hpp"
 #include "tape/cell_compile.hpp"
 #include "tape/prune_trace.hpp"
 #include "tape/tape_jit.hpp"
@@ -828,6 +829,178 @@ void compileTapeParts(SceneProgram& prog) {
         segs[k].part = parts++;
     }
     if (parts) prog.segments = std::move(segs);
+}
+
+namespace {
+#include "tape/bound_floor.inc"
+
+// A unit's floor, gathered over its subtree (bound_tree.hpp): the balls'
+// box, the pivots c of the maps m (p - c) its code applies (the margin
+// grows with their distance), the slack and the count of operations. False where no floor holds (a plane, a mirror, a repetition).
+struct FloorWalk {
+    Compiler& c;
+    BoundFloor f;
+    float pivotLo[3], pivotHi[3];
+    void take(float* lo, float* hi, const float* p, float r) {
+        for (int a = 0; a < 3; ++a) {
+            lo[a] = std::fmin(lo[a], p[a] - r);
+            hi[a] = std::fmax(hi[a], p[a] + r);
+        }
+    }
+    bool walk(int i, const Xf& xf) {
+        const TreeNode& n = c.node(i);
+        const float centre[3] = {xf.c.x, xf.c.y, xf.c.z};
+        if (isPrimitive(n.kind)) {
+            if (n.kind == NodeKind::Plane) return false;
+            c.emitPrim(n, xf, CSet + 1, 0);
+            const TapeInstr in = c.out.back();
+            c.out.pop_back();
+            const int prim = opcodePrim(in.op);
+            const PrimBall b = primBall(prim, in.a);
+            float r = b.radius * xf.S;
+            float at[3] = {centre[0], centre[1], centre[2]};
+            if (prim == TCapsule) {  // a ball on the segment's middle (a scatter's capsules sit far from their origin)
+                const Float3 mid{in.a[0] + 0.5f * in.a[3], in.a[1] + 0.5f * in.a[4], in.a[2] + 0.5f * in.a[5]};
+                const Float3 o = xf.R * mid;
+                at[0] += xf.S * o.x, at[1] += xf.S * o.y, at[2] += xf.S * o.z;
+                r = (0.5f * std::sqrt(in.a[6]) + in.a[7]) * xf.S;
+            }
+            if (!(r < std::numeric_limits<float>::infinity())) return false;
+            if (!xf.identity()) take(pivotLo, pivotHi, centre, 0.0f);  // the instruction works on p - c
+            // The ball's box, rounded outward by more than its floats' error.
+            const float big = std::fmax(std::fabs(at[0]), std::fmax(std::fabs(at[1]), std::fabs(at[2])));
+            take(f.lo, f.hi, at, r * (1.0f + 0x1p-18f) + 0x1p-18f * big);
+            f.factor = std::fmin(f.factor, b.factor);
+            f.amp = std::fmax(f.amp, 1.0f / b.factor);
+            return true;
+        }
+        f.ops += 1.0f;
+        switch (n.kind) {
+            case NodeKind::Mirror:
+            case NodeKind::Repeat:
+            case NodeKind::RepeatLimited: return false;
+            case NodeKind::Translate:
+            case NodeKind::Rotate:
+            case NodeKind::Scale: return walk(n.children[0], compose(xf, n));
+            case NodeKind::Round: f.slack += std::fmax(0.0f, n.f[0] * xf.S); return walk(n.children[0], xf);
+            case NodeKind::Onion: f.slack += std::fabs(n.f[0] * xf.S); return walk(n.children[0], xf);
+            case NodeKind::SmoothUnion:
+            case NodeKind::SmoothIntersection:
+            case NodeKind::SmoothSubtraction: f.slack += 0.25f * std::fabs(n.f[0] * xf.S); break;
+            default: break;
+        }
+        if (!xf.translateOnly()) take(pivotLo, pivotHi, centre, 0.0f);  // the code maps the point there: m (p - c)
+        for (int k : n.children)
+            if (!walk(k, xf)) return false;
+        return true;
+    }
+};
+
+struct TreeBuild {
+    const SceneProgram& g;
+    BoundTree& t;
+    std::vector<BoundTree::Unit> found;
+
+    static BoundFloor empty() {
+        constexpr float inf = std::numeric_limits<float>::infinity();
+        return BoundFloor{{inf, inf, inf}, {-inf, -inf, -inf}, 1.0f, 0.0f, 1.0f, 0.0f, 1.0f};
+    }
+    // The units: the children of sharp unions reached through translations
+    // only (the full tape folds those into one chain of mins), each with its
+    // own distance tape.
+    void units(int i, const Xf& xf) {
+        const TreeNode& n = g.nodes[std::size_t(i)];
+        if (n.kind == NodeKind::Translate) return units(n.children[0], compose(xf, n));
+        if (n.kind == NodeKind::Union && xf.translateOnly()) {
+            for (int k : n.children) units(k, xf);
+            return;
+        }
+        Compiler c(g, const_cast<std::vector<int32_t>&>(g.constIds));  // read only: every id is known
+        c.value(i, xf, 0, 0);
+        std::vector<TapeInstr> map, dist;
+        finish(c, map, &dist);
+        const uint32_t at = uint32_t(t.code.size());
+        t.code.insert(t.code.end(), dist.begin(), dist.end());
+        Compiler probe(g, const_cast<std::vector<int32_t>&>(g.constIds));
+        FloorWalk w{probe, empty(), {0, 0, 0}, {0, 0, 0}};
+        for (int a = 0; a < 3; ++a) w.pivotLo[a] = std::numeric_limits<float>::infinity(), w.pivotHi[a] = -w.pivotLo[a];
+        if (!w.walk(i, xf)) {
+            t.always.push_back(at);
+            return;
+        }
+        double diag2 = 0.0;
+        for (int a = 0; a < 3; ++a) {
+            const double d = double(std::fmax(w.f.hi[a], w.pivotHi[a])) - double(std::fmin(w.f.lo[a], w.pivotLo[a]));
+            diag2 += d * d;
+        }
+        w.f.slack += boundTreeSlackShift;
+        w.f.size = float(std::sqrt(diag2)) + std::fabs(w.f.slack);
+        found.push_back({w.f, at});
+    }
+    static void unite(BoundFloor& a, const BoundFloor& b) {
+        for (int k = 0; k < 3; ++k) a.lo[k] = std::fmin(a.lo[k], b.lo[k]), a.hi[k] = std::fmax(a.hi[k], b.hi[k]);
+        a.factor = std::fmin(a.factor, b.factor);
+        a.slack = std::fmax(a.slack, b.slack);
+        a.amp = std::fmax(a.amp, b.amp);
+        a.size = std::fmax(a.size, b.size);
+        a.ops = std::fmax(a.ops, b.ops);
+    }
+    // Nodes over found[first, first + count): split at the median of the
+    // boxes' centres along the longest side, down to leaves of kLeaf.
+    static constexpr int kLeaf = 4;
+    int node(int first, int count) {
+        const int at = int(t.nodes.size());
+        t.nodes.push_back({});
+        BoundFloor f = empty();
+        float clo[3] = {std::numeric_limits<float>::infinity(), std::numeric_limits<float>::infinity(),
+                        std::numeric_limits<float>::infinity()};
+        float chi[3] = {-clo[0], -clo[1], -clo[2]};
+        for (int u = first; u < first + count; ++u) {
+            unite(f, found[std::size_t(u)].f);
+            for (int k = 0; k < 3; ++k) {
+                const float m = 0.5f * (found[std::size_t(u)].f.lo[k] + found[std::size_t(u)].f.hi[k]);
+                clo[k] = std::fmin(clo[k], m), chi[k] = std::fmax(chi[k], m);
+            }
+        }
+        t.nodes[std::size_t(at)].f = f;
+        if (count <= kLeaf) {
+            t.nodes[std::size_t(at)].first = first;
+            t.nodes[std::size_t(at)].count = count;
+            return at;
+        }
+        int axis = 0;
+        for (int k = 1; k < 3; ++k)
+            if (chi[k] - clo[k] > chi[axis] - clo[axis]) axis = k;
+        const int half = count / 2;
+        auto centre = [axis](const BoundTree::Unit& u) { return u.f.lo[axis] + u.f.hi[axis]; };
+        std::nth_element(found.begin() + first, found.begin() + first + half, found.begin() + first + count,
+                         [&](const BoundTree::Unit& a, const BoundTree::Unit& b) {
+                             return centre(a) < centre(b) || (centre(a) == centre(b) && a.code < b.code);
+                         });
+        t.nodes[std::size_t(at)].count = -1;
+        t.nodes[std::size_t(at)].first = node(first, half);
+        const int second = node(first + half, count - half);
+        t.nodes[std::size_t(at)].second = second;
+        return at;
+    }
+};
+}  // namespace
+
+float boundTreeSlackShift = 0.0f;
+
+BoundTree buildBoundTree(const SceneProgram& prog) {
+    if (prog.constIds.size() != prog.nodes.size()) throw std::logic_error("buildBoundTree: compileTape first");
+    BoundTree t;
+    if (prog.nodes.empty()) return t;
+    TreeBuild b{prog, t, {}};
+    b.units(prog.root, Xf{});
+    if (!b.found.empty()) {
+        t.nodes.reserve(2 * b.found.size() / TreeBuild::kLeaf + 2);
+        b.node(0, int(b.found.size()));
+    }
+    t.units = std::move(b.found);
+    t.code.shrink_to_fit();
+    return t;
 }
 
 namespace {

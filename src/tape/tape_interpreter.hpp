@@ -10,6 +10,7 @@
 #include <type_traits>
 
 #include "scene_file/program.hpp"
+#include "tape/bound_tree.hpp"
 #include "tape/region_tapes.hpp"
 #include "tape/tape_jit.hpp"
 #if defined(SDFMARCH_ARCH)  // a per-ISA unit: the packet side of the region tapes
@@ -94,39 +95,11 @@ SDFMARCH_INLINE T primitive(int kind, const Vec3<T>& q, const float* a) {
 
 // Bounds of a rotated primitive: the interval map of a box through a rotation
 // is the axis-aligned hull of the turned box, up to sqrt(3) times as wide, so
-// the formula on it sees points nearer the primitive than any in the box. An
-// exact distance is never below |q| - r where a ball of radius r around the
-// primitive's centre holds it (outside: the ball's points are at least that
-// far; inside: leaving the ball leaves the shape), and |q| is the world
-// distance to the centre over the scale. The ellipsoid is not exact, but its
-// k0 (k0 - 1) / k1 is at least (|q| - rmax) * rmin / rmax outside that ball
-// (k0 >= |q| / rmax, k0 / k1 >= rmin). The ball: its radius, the factor and
-// whether it holds only outside; none for a plane.
-struct PrimBall {
-    float radius, factor;
-    bool outsideOnly;
-};
-SDFMARCH_INLINE PrimBall primBall(int kind, const float* a) {
-    using namespace detail;
-    const auto len = [](float x, float y, float z) { return std::sqrt(x * x + y * y + z * z); };
-    switch (kind) {
-        case TSphere: return {a[0], 1.0f, false};
-        case TBox:
-        case TRoundBox:  // the half size includes the rounding
-        case TBoxFrame: return {len(a[0], a[1], a[2]), 1.0f, false};
-        case TTorus: return {a[0] + a[1], 1.0f, false};
-        case TCylinder: return {len(a[0], a[1], 0.0f), 1.0f, false};
-        case TCapsule:
-            return {std::fmax(len(a[0], a[1], a[2]), len(a[0] + a[3], a[1] + a[4], a[2] + a[5])) + a[7], 1.0f, false};
-        case TCone: return {len(a[0], std::fmax(a[1], a[2]), 0.0f), 1.0f, false};
-        case TOctahedron: return {a[0], 1.0f, false};
-        case TEllipsoid: {
-            const float rmax = std::fmax(a[0], std::fmax(a[1], a[2])), rmin = std::fmin(a[0], std::fmin(a[1], a[2]));
-            return {rmax, rmin / rmax, true};
-        }
-        default: return {std::numeric_limits<float>::infinity(), 0.0f, true};
-    }
-}
+// the formula on it sees points nearer the primitive than any in the box. The
+// ball around the primitive's centre (primBall) bounds it from below
+// instead, and |q| is the world distance to the centre over the scale.
+using detail::PrimBall;
+#include "tape/bound_floor.inc"
 
 // The bound v of a rotated primitive (in world units) raised to the ball's:
 // the distance from the world box P to the centre t, less the ball's radius
@@ -665,8 +638,13 @@ struct TapeScene {
     // Packets pick their tape by the cells their points lie in (sdf.hpp, PicksCodeByRegion).
     bool picksCodeByRegion() const { return regions != nullptr; }
 
-    // The same key, the same field (sdf.hpp, fieldKeyOf): the load's serial.
-    uint64_t fieldKey() const { return prog->serial; }
+    // The same key, the same field (sdf.hpp, fieldKeyOf): the load's serial,
+    // and whether the tapes are pruned. The shadow exit keeps rows by this key,
+    // and the two bound boxes differently (pruned: on the bound tree, which
+    // can be tighter than the full tape's interval run), so a row made by one
+    // must not serve the other: a frame's counts would then depend on which
+    // thread made a row in an earlier frame.
+    uint64_t fieldKey() const { return prog->serial * 2 + (regions ? 1 : 0); }
 
     // The scalar renderer calls with T = ScalarLane (scalar_lane.hpp): the tree walk.
     template <class T>
@@ -718,6 +696,65 @@ struct TapeScene {
             return d;
         }
     }
+    // A lower bound of the field over a box, for the shadow exit
+    // (shadow_exit.hpp, HasBoundBelow): no float value of the field at a point
+    // of the box is below it, and it is at least min(enough, the full tape's
+    // interval bound) unless it is -inf, which it may be when a unit's bound
+    // falls below giveUp. Pruned scenes walk the bound tree (bound_tree.hpp),
+    // nearer nodes first: a node whose floor is at least the least bound so
+    // far holds nothing that could lower it, so a box far from everything
+    // costs a few node tests, and a box near the field runs the tapes of the
+    // units around it only (docs/bounds.md, "The bound tree").
+    template <class I>
+    float boundBelow(const Vec3<I>& box, float giveUp, float enough) const {
+        if (!regions) {
+            I d, unused;
+            tape::run<false>(distCode, box, d, unused);
+            return d.lo;
+        }
+        const BoundTree& bt = regions->boundTree();
+        const float lo[3] = {box.x.lo, box.y.lo, box.z.lo}, hi[3] = {box.x.hi, box.y.hi, box.z.hi};
+        float m = enough;
+        auto lower = [&](uint32_t code) SDFMARCH_LAMBDA_INLINE {  // false: below giveUp (or NaN)
+            I d, unused;
+            tape::run<false>(bt.code.data() + code, box, d, unused);
+            if (!(d.lo >= m)) m = d.lo;
+            return m >= giveUp;
+        };
+        constexpr float kNone = -std::numeric_limits<float>::infinity();
+        for (uint32_t code : bt.always)
+            if (!lower(code)) return kNone;
+        if (bt.nodes.empty()) return m;
+        struct Pending {
+            int node;
+            double floor;
+        } stack[64];
+        int top = 0;
+        stack[top++] = {0, tape::boundFloor(bt.nodes[0].f, lo, hi)};
+        while (top) {
+            const Pending p = stack[--top];
+            if (p.floor >= double(m)) continue;
+            const BoundTree::Node& n = bt.nodes[std::size_t(p.node)];
+            if (n.count >= 0) {
+                for (int u = n.first; u < n.first + n.count; ++u) {
+                    const BoundTree::Unit& unit = bt.units[std::size_t(u)];
+                    if (tape::boundFloor(unit.f, lo, hi) >= double(m)) continue;
+                    if (!lower(unit.code)) return kNone;
+                }
+                continue;
+            }
+            const Pending a{n.first, tape::boundFloor(bt.nodes[std::size_t(n.first)].f, lo, hi)},
+                b{n.second, tape::boundFloor(bt.nodes[std::size_t(n.second)].f, lo, hi)};
+            // The nearer (lower floor) on top, so it runs first and lowers m for the other.
+            const bool aFirst = a.floor <= b.floor;
+            const Pending& later = aFirst ? b : a;
+            const Pending& sooner = aFirst ? a : b;
+            if (later.floor < double(m)) stack[top++] = later;
+            if (sooner.floor < double(m)) stack[top++] = sooner;
+        }
+        return m;
+    }
+
     // Materials only where some lane wears them.
     template <class T>
     SDFMARCH_INLINE Vec3<T> albedoAt(const Vec3<T>& p, const T& id) const {

@@ -39,6 +39,8 @@
 #include <cstdint>
 #include <cstring>
 #include <limits>
+#include <type_traits>
+#include <utility>
 
 #include "sdfmarch/bounds.hpp"
 #include "sdfmarch/detail/frame_context.hpp"
@@ -182,6 +184,14 @@ struct SceneTypeTag {
 };
 }  // namespace exit_detail
 
+// A scene that bounds its field over a box itself, told when to stop
+// (TapeScene::boundBelow: float boundBelow(box, giveUp, enough)).
+template <class Scene, class = void>
+struct HasBoundBelow : std::false_type {};
+template <class Scene>
+struct HasBoundBelow<Scene, std::void_t<decltype(std::declval<const Scene&>().boundBelow(
+                                std::declval<const Vec3<Interval>&>(), 0.0f, 0.0f))>> : std::true_type {};
+
 // The cells of W hits at once: side 2^level just under pt * cellPerT, corner
 // index (ix, iy, iz) = floor(o / side) (exact: scaling by a power of two). A
 // hit gets no cell (so no exit) if the index leaves 24 bits or the cell's
@@ -278,13 +288,42 @@ bool buildShadowExit(const Scene& scene, const FrameContext& ctx, const float* o
     const Vec3<Interval> lig{Interval(ctx.lig.x), Interval(ctx.lig.y), Interval(ctx.lig.z)};
     // One piece's entry for the origins' box o: the bound of what the lanes
     // compute on the samples o + lig * t, t in the piece (interval.hpp).
-    auto entry = [&](const Vec3<Interval>& o, int i) {
+    // `ancestor`: only whether the entry reaches `full` matters.
+    //
+    // A scene with a bound of its own (HasBoundBelow: the pruned scene files'
+    // bound tree) is told what is enough and when to give up, and may stop
+    // there: a bound of at least `enough` gives an entry of at least `full`
+    // (it stops every lane, as any larger bound would), and one below `giveUp`
+    // an entry below `floor_` (it stops no lane still marching: hard lanes
+    // need h >= hitEps, soft ones march while res >= softStop), so the
+    // decisions, and every sample, are the same as with the exact bound.
+    // With a probe installed (tests), the bound is worked out in full.
+    const float inf = std::numeric_limits<float>::infinity();
+    const auto& hook = ::sdfmarch::detail::testing::shadowExit;
+    auto entry = [&](const Vec3<Interval>& o, int i, bool ancestor) {
         const float a = ShadowExitTable::keyStart(x.base + i);
         const float b = i == P - 1 ? s.shadowTmax : ShadowExitTable::keyStart(x.base + i + 1);
         const Interval span(a, b);
         const Vec3<Interval> box{o.x + lig.x * span, o.y + lig.y * span, o.z + lig.z * span};
-        float L = fieldDistance(scene, box).lo;
-        const ::sdfmarch::detail::testing::ShadowExitHooks& hook = ::sdfmarch::detail::testing::shadowExit;
+        float L;
+        if constexpr (HasBoundBelow<Scene>::value) {
+            float enough = inf, giveUp = -inf;
+            if (hook.probe) {
+            } else if (hard) {
+                enough = giveUp = s.shadowHitEps;
+            } else if (s.shadowK > 0.0f && b > 0.0f) {
+                // The least bound whose entry k L / b reaches 1 (found upward from b / k).
+                float c = (Interval(b) / k).hi;
+                for (int tries = 0; tries < 8 && !((k * Interval(c) / Interval(b)).lo >= 1.0f); ++tries) c *= 1.0f + 0x1p-16f;
+                if ((k * Interval(c) / Interval(b)).lo >= 1.0f) enough = c;
+                double g = double(s.softStop) * double(b) / double(s.shadowK);
+                g -= std::fabs(g) * 0x1p-12;  // float(g) rounds by 2^-24 of it at most
+                giveUp = ancestor ? enough : float(g);
+            }
+            L = scene.boundBelow(box, giveUp, enough);
+        } else {
+            L = fieldDistance(scene, box).lo;
+        }
         if (hook.boundScale != 1.0f) L = L > 0.0f ? L * hook.boundScale : L / hook.boundScale;  // unsound: tests only
         if (hook.probe) hook.probe(hook.user, {box.x.lo, box.y.lo, box.z.lo}, {box.x.hi, box.y.hi, box.z.hi}, L);
         return hard ? L : (L > 0.0f ? (k * Interval(L) / Interval(b)).lo : minusInf);
@@ -326,7 +365,7 @@ bool buildShadowExit(const Scene& scene, const FrameContext& ctx, const float* o
                 const Vec3<Interval> pbox = cellBox(pc);
                 int own = shared;
                 while (own > 0) {
-                    const float v = entry(pbox, own - 1);
+                    const float v = entry(pbox, own - 1, true);
                     if (!(v >= full)) break;
                     --own;
                     suffix = std::fmin(suffix, v);
@@ -343,7 +382,7 @@ bool buildShadowExit(const Scene& scene, const FrameContext& ctx, const float* o
         if (i >= 0 && suffix >= floor_) {
             const Vec3<Interval> box = cellBox(c);
             for (; i >= 0; --i) {
-                suffix = std::fmin(suffix, entry(box, i));
+                suffix = std::fmin(suffix, entry(box, i, false));
                 out[i] = suffix;
                 if (!(suffix >= floor_)) break;
             }
