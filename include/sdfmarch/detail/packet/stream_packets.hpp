@@ -105,14 +105,18 @@ struct StreamPackets : PacketKernel<Scene, Arch> {
     // its own (t and steps carry over), so no bit or count moves.
     static constexpr int kParkSteps = 24;
 
+    // Whether packets are regrouped by place (parked rays, hits in Morton
+    // order): for scenes that pick their code by the region of their points.
+    bool regroupsByPlace() const {
+        if constexpr (PicksCodeByRegion<Scene>::value) return scene.picksCodeByRegion() && detail::testing::sortHitsByPlace;
+        else return false;
+    }
+
     // The primary march as a stream over the tile's rays (PacketStream::runStream).
     // Skip: the scene's parts go through the gate (PacketKernel::skipParts).
     template <bool Relaxed, bool Skip>
     void marchStream(Rays& r) const {
-        bool regroup = false;
-        if constexpr (!Relaxed && !Skip && PicksCodeByRegion<Scene>::value)
-            regroup = !ctx.s.laneRefill && scene.picksCodeByRegion() && detail::testing::sortHitsByPlace;
-        const int park = regroup ? kParkSteps : 0;
+        const int park = !Relaxed && !Skip && !ctx.s.laneRefill && regroupsByPlace() ? kParkSteps : 0;
         marchQueue<Relaxed, Skip>(r, {r.n, r.rdx, r.rdy, r.rdz, r.t0, nullptr, r.item, r.t, r.id, r.steps, r.hit}, park);
         if (!park) return;
         uint32_t* parked = reinterpret_cast<uint32_t*>(detail::threadScratch(5 * std::size_t(r.n) + 16, 4));
@@ -491,10 +495,9 @@ struct StreamPackets : PacketKernel<Scene, Arch> {
             else marchStream<false, false>(r);
         } else marchStream<false, false>(r);
         Q::gatherHits(r, h);
-        if constexpr (PicksCodeByRegion<Scene>::value) {
-            // Packets of hits near each other in space run short region code.
+        if (regroupsByPlace()) {  // packets of hits near each other in space run short region code
             const float ro[3] = {ctx.cam.ro.x, ctx.cam.ro.y, ctx.cam.ro.z};
-            if (scene.picksCodeByRegion() && detail::testing::sortHitsByPlace) Q::sortHitsByPlace(h, ro);
+            Q::sortHitsByPlace(h, ro);
         }
         if (h.n) {
             surfaceStream(h);
