@@ -198,11 +198,11 @@ const RegionCell* RegionTapes::buildChild(const RegionCell* parent, int k) const
 }
 
 const BoundTree& RegionTapes::buildTree() const {
-    // Built outside the lock (a race builds it twice and keeps the first).
-    auto t = std::make_unique<BoundTree>(buildBoundTree(prog_));
-    std::lock_guard<std::mutex> lock(mutex_);
+    // One thread builds it, the others wait for it (they need it next; two
+    // builds of a large scene's tree would hold twice its memory at once).
+    std::lock_guard<std::mutex> lock(treeMutex_);
     if (!treeStore_) {
-        treeStore_ = std::move(t);
+        treeStore_ = std::make_unique<BoundTree>(buildBoundTree(prog_));
         tree_.store(treeStore_.get(), std::memory_order_release);
     }
     return *treeStore_;

@@ -159,6 +159,7 @@ private:
     mutable std::unordered_multimap<uint64_t, const RegionTape*> byHash_;
     const std::size_t maxInstructions_;
     mutable std::atomic<bool> capped_{false};
+    mutable std::mutex treeMutex_;
     mutable std::unique_ptr<BoundTree> treeStore_;
     mutable std::atomic<const BoundTree*> tree_{nullptr};
     std::unique_ptr<RegionTapes> outer_;

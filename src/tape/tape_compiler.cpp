@@ -992,14 +992,17 @@ BoundTree buildBoundTree(const SceneProgram& prog) {
     if (prog.constIds.size() != prog.nodes.size()) throw std::logic_error("buildBoundTree: compileTape first");
     BoundTree t;
     if (prog.nodes.empty()) return t;
+    // The units' code is at most the full tape's and an end each: reserved
+    // once (a large scene's doubling copies would peak at three times it).
+    t.code.reserve(prog.distTape.size() + prog.nodes.size());
     TreeBuild b{prog, t, {}};
+    b.found.reserve(prog.primitives);  // (a unit holds one primitive or more)
     b.units(prog.root, Xf{});
     if (!b.found.empty()) {
         t.nodes.reserve(2 * b.found.size() / TreeBuild::kLeaf + 2);
         b.node(0, int(b.found.size()));
     }
     t.units = std::move(b.found);
-    t.code.shrink_to_fit();
     return t;
 }
 
