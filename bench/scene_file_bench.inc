@@ -256,8 +256,9 @@ void BM_CellCompile(benchmark::State& st, std::string path) {
             for (std::size_t i = 0; i < cells.size(); ++i) {
                 Float3 clo, chi;
                 R->cellBox(cells[i][0], cells[i][1], cells[i][2], cells[i][3], clo, chi);
-                detail::compileCellTape(prog, clo, chi, parentOf[i] == ~std::size_t(0) ? nullptr : &kept[parentOf[i]],
-                                        tapes[i], kept[i]);
+                // (the copy out of the thread's buffer, as the octree's arena takes it)
+                tapes[i] = detail::compileCellTape(prog, clo, chi, parentOf[i] == ~std::size_t(0) ? nullptr : &kept[parentOf[i]],
+                                                   kept[i]);
             }
             const double dt = seconds(a, Clock::now());
             st.SetIterationTime(dt);

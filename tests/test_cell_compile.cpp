@@ -191,9 +191,8 @@ CellHashes hashCells(const LoadedScene& scene, int levels, int paths, unsigned s
                 r.instructions += tape.size();
                 r.kept += d.kept.size();
                 // The region tapes' own entry: the same tape and kept set.
-                std::vector<TapeInstr> cellTape;
                 std::vector<int32_t> cellKept;
-                detail::compileCellTape(prog, blo, bhi, parentKept, cellTape, cellKept);
+                const std::vector<TapeInstr> cellTape = detail::compileCellTape(prog, blo, bhi, parentKept, cellKept);
                 EXPECT_EQ(cellTape.size(), tape.size());
                 EXPECT_TRUE(cellTape.size() == tape.size() &&
                             std::memcmp(cellTape.data(), tape.data(), tape.size() * sizeof(TapeInstr)) == 0);

@@ -4,14 +4,18 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
+#include <new>
+
+#include <sys/mman.h>
 
 #include "tape/cell_compile.hpp"
 
 namespace sdfmarch::detail {
 
 namespace {
-uint64_t hashOf(const RegionTape& t) {
+uint64_t hashOf(const std::vector<TapeInstr>& code, const std::vector<int32_t>& kept) {
     // FNV-1a's step over the tape's and the kept set's 8-byte words (a byte
     // at a time, a cell's hash cost about a tenth of its compile: the
     // multiplies form one chain). Only equal tapes share: makeCell compares them.
@@ -27,8 +31,8 @@ uint64_t hashOf(const RegionTape& t) {
         }
         for (; i < bytes; ++i) h = (h ^ b[i]) * 1099511628211ull;
     };
-    add(t.tape.data(), t.tape.size() * sizeof(TapeInstr));
-    add(t.kept.data(), t.kept.size() * sizeof(int32_t));
+    add(code.data(), code.size() * sizeof(TapeInstr));
+    add(kept.data(), kept.size() * sizeof(int32_t));
     return h ^ (h >> 32);
 }
 
@@ -101,28 +105,52 @@ void RegionTapes::cellBox(int level, int ix, int iy, int iz, Float3& lo, Float3&
     hi = {h[0], h[1], h[2]};
 }
 
+CodeArena::~CodeArena() {
+    for (void* b : blocks_) std::free(b);
+}
+
+TapeInstr* CodeArena::take(std::size_t n) {
+    const std::size_t bytes = std::max<std::size_t>(n, 1) * sizeof(TapeInstr);
+    auto block = [&](std::size_t size) {
+        void* p = nullptr;
+        if (posix_memalign(&p, kChunk, size) != 0) throw std::bad_alloc();
+#ifdef MADV_HUGEPAGE
+        madvise(p, size, MADV_HUGEPAGE);  // (advice: where the kernel has none to give, 4 KB pages serve)
+#endif
+        blocks_.push_back(p);
+        held_ += size;
+        return static_cast<char*>(p);
+    };
+    if (bytes > kChunk / 4) return reinterpret_cast<TapeInstr*>(block((bytes + kChunk - 1) / kChunk * kChunk));
+    if (bytes > left_) {
+        at_ = block(kChunk);
+        left_ = kChunk;
+    }
+    char* p = at_;
+    at_ += bytes;
+    left_ -= bytes;
+    return reinterpret_cast<TapeInstr*>(p);
+}
+
 // The tape of a cell whose parent cell runs `parent`, compiled without the
-// lock (threads build cells side by side); null when the parent's serves: a
-// parent that kept little leaves little to prune (and its tape is valid here:
-// the parent holds this cell), and so past the cap.
-std::unique_ptr<RegionTape> RegionTapes::compileCell(const RegionTape* parent, int level, int ix, int iy, int iz) const {
+// lock (threads build cells side by side) into the thread's buffer `code`;
+// null when the parent's serves: a parent that kept little leaves little to
+// prune (and its tape is valid here: the parent holds this cell), and so past the cap.
+std::unique_ptr<RegionTape> RegionTapes::compileCell(const RegionTape* parent, int level, int ix, int iy, int iz,
+                                                     const std::vector<TapeInstr>*& code) const {
+    code = nullptr;
     if (parent && (parent->tape.size() <= kShortTape || capped_.load(std::memory_order_relaxed))) return nullptr;
     auto t = std::make_unique<RegionTape>();
     Float3 lo, hi;
     cellBox(level, ix, iy, iz, lo, hi);
-    compileCellTape(prog_, lo, hi, parent ? &parent->kept : nullptr, t->tape, t->kept);
-    // The map tape run without ids computes the distance-only tape's very
-    // operations (the interpreter drops the id selects): one tape serves
-    // both, at half the memory.
-    t->mapCode = t->tape.data();
-    t->distCode = t->mapCode;
+    code = &compileCellTape(prog_, lo, hi, parent ? &parent->kept : nullptr, t->kept);
     return t;
 }
 
 // Under the lock: the cell (level, ix, iy, iz) inside parent (null at the
 // root) with tape t (null: the parent's).
 RegionCell* RegionTapes::makeCell(const RegionCell* parent, int level, int ix, int iy, int iz,
-                                  std::unique_ptr<RegionTape> t) const {
+                                  std::unique_ptr<RegionTape> t, const std::vector<TapeInstr>* code) const {
     const RegionTape* tape = parent ? parent->tape : nullptr;
     // compileCell gives no tape below a short one (which then serves, and is
     // short) or past the cap: then the parent's serves and the look-ups stop here.
@@ -131,21 +159,29 @@ RegionCell* RegionTapes::makeCell(const RegionCell* parent, int level, int ix, i
     // parent's serves (valid here), and the children, which may prune far
     // more, are compiled from it. Coarse cells of a large scene keep nearly
     // all of it, and would fill the memory cap with copies of the full tape.
-    if (t && parent && 4 * t->tape.size() >= 3 * parent->tape->tape.size()) t.reset();
+    if (t && parent && 4 * code->size() >= 3 * parent->tape->tape.size()) t.reset();
     if (t) {
         // Neighbouring cells often keep the same children: one copy of each
         // distinct tape (less memory, and more of it in cache).
-        const uint64_t h = hashOf(*t);
+        const uint64_t h = hashOf(*code, t->kept);
         tape = nullptr;
         for (auto [it, end] = byHash_.equal_range(h); it != end; ++it) {
             const RegionTape* same = it->second;
-            if (same->tape.size() == t->tape.size() && same->kept == t->kept &&
-                std::memcmp(same->tape.data(), t->tape.data(), t->tape.size() * sizeof(TapeInstr)) == 0) {
+            if (same->tape.size() == code->size() && same->kept == t->kept &&
+                std::memcmp(same->tape.data(), code->data(), code->size() * sizeof(TapeInstr)) == 0) {
                 tape = same;
                 break;
             }
         }
         if (!tape) {
+            TapeInstr* at = arena_.take(code->size());
+            std::memcpy(static_cast<void*>(at), code->data(), code->size() * sizeof(TapeInstr));
+            t->tape = {at, code->size()};
+            // The map tape run without ids computes the distance-only tape's
+            // very operations (the interpreter drops the id selects): one tape
+            // serves both, at half the memory.
+            t->mapCode = at;
+            t->distCode = at;
             byHash_.emplace(h, t.get());
             instructions_ += t->tape.size();
             keptEntries_ += t->kept.size();
@@ -171,10 +207,11 @@ const RegionCell* RegionTapes::buildDense(int level, int ix, int iy, int iz) con
     // The parent first: the children it left out need no look here, which
     // makes a small cell cost about what its parent kept.
     const RegionCell* parent = level > 0 ? buildDense(level - 1, ix >> 1, iy >> 1, iz >> 1) : nullptr;
-    std::unique_ptr<RegionTape> t = compileCell(parent ? parent->tape : nullptr, level, ix, iy, iz);
+    const std::vector<TapeInstr>* code;
+    std::unique_ptr<RegionTape> t = compileCell(parent ? parent->tape : nullptr, level, ix, iy, iz, code);
     std::lock_guard<std::mutex> lock(mutex_);
     if (const RegionCell* c = slots_[index].load(std::memory_order_acquire)) return c;  // another thread's
-    RegionCell* c = makeCell(parent, level, ix, iy, iz, std::move(t));
+    RegionCell* c = makeCell(parent, level, ix, iy, iz, std::move(t), code);
     slots_[index].store(c, std::memory_order_release);
     return c;
 }
@@ -182,7 +219,8 @@ const RegionCell* RegionTapes::buildDense(int level, int ix, int iy, int iz) con
 const RegionCell* RegionTapes::buildChild(const RegionCell* parent, int k) const {
     const int level = parent->level + 1;
     const int ix = 2 * parent->ix + ((k >> 2) & 1), iy = 2 * parent->iy + ((k >> 1) & 1), iz = 2 * parent->iz + (k & 1);
-    std::unique_ptr<RegionTape> t = compileCell(parent->tape, level, ix, iy, iz);
+    const std::vector<TapeInstr>* code;
+    std::unique_ptr<RegionTape> t = compileCell(parent->tape, level, ix, iy, iz, code);
     std::lock_guard<std::mutex> lock(mutex_);
     std::atomic<const RegionCell*>* kids = parent->kids.load(std::memory_order_acquire);
     if (!kids) {
@@ -192,7 +230,7 @@ const RegionCell* RegionTapes::buildChild(const RegionCell* parent, int k) const
         parent->kids.store(kids, std::memory_order_release);
     }
     if (const RegionCell* c = kids[k].load(std::memory_order_acquire)) return c;  // another thread's
-    RegionCell* c = makeCell(parent, level, ix, iy, iz, std::move(t));
+    RegionCell* c = makeCell(parent, level, ix, iy, iz, std::move(t), code);
     kids[k].store(c, std::memory_order_release);
     return c;
 }

@@ -27,8 +27,36 @@
 
 namespace sdfmarch::detail {
 
+// A cell's instructions, in its octree's code arena (CodeArena).
+struct TapeCode {
+    const TapeInstr* ptr = nullptr;
+    std::size_t n = 0;
+    std::size_t size() const { return n; }
+    const TapeInstr* data() const { return ptr; }
+};
+
+// Where the cells' tapes live: chunks of 2 MB, advised to the kernel as huge
+// pages, filled one tape after another. A first frame writes tens of
+// megabytes of fresh tapes (field96: 106 MB), and faulting them in 4 KB
+// pages through malloc cost a tenth of it. Taken from under the octree's lock.
+class CodeArena {
+public:
+    CodeArena() = default;
+    CodeArena(const CodeArena&) = delete;
+    CodeArena& operator=(const CodeArena&) = delete;
+    ~CodeArena();
+    TapeInstr* take(std::size_t n);
+    std::size_t bytes() const { return held_; }
+
+private:
+    static constexpr std::size_t kChunk = std::size_t(1) << 21;
+    std::vector<void*> blocks_;
+    char* at_ = nullptr;
+    std::size_t left_ = 0, held_ = 0;
+};
+
 struct RegionTape {
-    std::vector<TapeInstr> tape;  // the map tape; run without ids it is the distance tape too
+    TapeCode tape;                // the map tape; run without ids it is the distance tape too
     std::vector<int32_t> kept;    // the combination children kept (node indices, ascending), for the cells inside
     const TapeInstr* mapCode = nullptr;  // tape.data() (both): read by the kernels
     const TapeInstr* distCode = nullptr;
@@ -140,8 +168,11 @@ private:
     const RegionCell* buildDense(int level, int ix, int iy, int iz) const;
     const BoundTree& buildTree() const;
     const RegionCell* buildChild(const RegionCell* parent, int k) const;
-    std::unique_ptr<RegionTape> compileCell(const RegionTape* parent, int level, int ix, int iy, int iz) const;
-    RegionCell* makeCell(const RegionCell* parent, int level, int ix, int iy, int iz, std::unique_ptr<RegionTape> t) const;
+    // Compiles into the calling thread's buffer (`code`), which makeCell copies into the arena if it keeps it.
+    std::unique_ptr<RegionTape> compileCell(const RegionTape* parent, int level, int ix, int iy, int iz,
+                                            const std::vector<TapeInstr>*& code) const;
+    RegionCell* makeCell(const RegionCell* parent, int level, int ix, int iy, int iz, std::unique_ptr<RegionTape> t,
+                         const std::vector<TapeInstr>* code) const;
 
     const SceneProgram& prog_;
     float origin_[3];
@@ -152,6 +183,7 @@ private:
     std::atomic<const RegionCell*>* slots_;
     mutable std::mutex mutex_;
     mutable std::vector<std::unique_ptr<RegionTape>> built_;
+    mutable CodeArena arena_;
     mutable std::vector<std::unique_ptr<RegionCell>> cells_;
     mutable std::vector<std::unique_ptr<std::atomic<const RegionCell*>[]>> kidBlocks_;
     mutable std::size_t instructions_ = 0, keptEntries_ = 0;

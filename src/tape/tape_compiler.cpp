@@ -717,12 +717,13 @@ struct Compiler {
 namespace {
 // Ends the compiled program and makes its distance-only twin (unless null):
 // the same program without the ids.
-void finish(Compiler& c, std::vector<TapeInstr>& tape, std::vector<TapeInstr>* distTape) {
+// (tape null: the code stays in c.out.)
+void finish(Compiler& c, std::vector<TapeInstr>* tape, std::vector<TapeInstr>* distTape) {
     c.dropDeadRestores();
     TapeInstr end;
     end.op = OpEnd;
     c.out.push_back(end);
-    tape.assign(c.out.begin(), c.out.end());
+    if (tape) tape->assign(c.out.begin(), c.out.end());
     if (distTape) *distTape = distanceOnly(c.out);
 }
 }  // namespace
@@ -755,7 +756,7 @@ void compileTape(SceneProgram& prog) {
     Compiler c(prog, prog.constIds);
     for (std::size_t i = 0; i < n; ++i) c.idOf(int(i));  // all known: pruned compiles only read them
     c.value(prog.root, Xf{}, 0, 0);
-    finish(c, prog.tape, &prog.distTape);
+    finish(c, &prog.tape, &prog.distTape);
     prog.jit = std::make_shared<TapeJitCache>();  // (a new tape: none of the old code)
 }
 
@@ -810,7 +811,7 @@ void compileTapeParts(SceneProgram& prog) {
         const int c = root.children[k];
         Compiler comp(prog, prog.constIds);
         comp.value(c, Xf{}, 0, 0);
-        finish(comp, segs[k].map, &segs[k].dist);
+        finish(comp, &segs[k].map, &segs[k].dist);
         if (k == 0 || parts == kTapeParts) continue;  // the first is always evaluated, as in the compiled scenes
         // A part costs a call of its own and the gate's test: under three
         // instructions that is more than evaluating it (docs/bounds.md).
@@ -918,7 +919,7 @@ struct TreeBuild {
         Compiler c(g, const_cast<std::vector<int32_t>&>(g.constIds));  // read only: every id is known
         c.value(i, xf, 0, 0);
         std::vector<TapeInstr> map, dist;
-        finish(c, map, &dist);
+        finish(c, &map, &dist);
         const uint32_t at = uint32_t(t.code.size());
         t.code.insert(t.code.end(), dist.begin(), dist.end());
         Compiler probe(g, const_cast<std::vector<int32_t>&>(g.constIds));
@@ -1007,9 +1008,11 @@ BoundTree buildBoundTree(const SceneProgram& prog) {
 }
 
 namespace {
-void compilePruned(const SceneProgram& prog, const Float3& lo, const Float3& hi, std::vector<TapeInstr>& tape,
-                   std::vector<TapeInstr>* distTape, const std::vector<int32_t>* parentKept, std::vector<int32_t>* kept,
-                   std::vector<PruneFold>* trace) {
+// Compiles into `tape` (null: leaves the code in the thread's buffer, which it returns).
+const std::vector<TapeInstr>& compilePruned(const SceneProgram& prog, const Float3& lo, const Float3& hi,
+                                            std::vector<TapeInstr>* tape, std::vector<TapeInstr>* distTape,
+                                            const std::vector<int32_t>* parentKept, std::vector<int32_t>* kept,
+                                            std::vector<PruneFold>* trace) {
     if (prog.constIds.size() != prog.nodes.size()) throw std::logic_error("compilePrunedTapes: compileTape first");
     Compiler c(prog, const_cast<std::vector<int32_t>&>(prog.constIds));  // read only: every id is known
     c.trace = trace;
@@ -1043,24 +1046,25 @@ void compilePruned(const SceneProgram& prog, const Float3& lo, const Float3& hi,
         std::sort(kept->begin(), kept->end());
         kept->erase(std::unique(kept->begin(), kept->end()), kept->end());
     }
+    return scratch.out;  // (c.out, swapped back by giveBack as this returns)
 }
 }  // namespace
 
 void compilePrunedTapes(const SceneProgram& prog, const Float3& lo, const Float3& hi, std::vector<TapeInstr>& tape,
                         std::vector<TapeInstr>& distTape, const std::vector<int32_t>* parentKept,
                         std::vector<int32_t>* kept) {
-    compilePruned(prog, lo, hi, tape, &distTape, parentKept, kept, nullptr);
+    compilePruned(prog, lo, hi, &tape, &distTape, parentKept, kept, nullptr);
 }
 
-void compileCellTape(const SceneProgram& prog, const Float3& lo, const Float3& hi, const std::vector<int32_t>* parentKept,
-                     std::vector<TapeInstr>& tape, std::vector<int32_t>& kept) {
-    compilePruned(prog, lo, hi, tape, nullptr, parentKept, &kept, nullptr);
+const std::vector<TapeInstr>& compileCellTape(const SceneProgram& prog, const Float3& lo, const Float3& hi,
+                                              const std::vector<int32_t>* parentKept, std::vector<int32_t>& kept) {
+    return compilePruned(prog, lo, hi, nullptr, nullptr, parentKept, &kept, nullptr);
 }
 
 void compilePrunedTapesTraced(const SceneProgram& prog, const Float3& lo, const Float3& hi, std::vector<TapeInstr>& tape,
                               std::vector<TapeInstr>& distTape, std::vector<PruneFold>& trace) {
     trace.clear();
-    compilePruned(prog, lo, hi, tape, &distTape, nullptr, nullptr, &trace);
+    compilePruned(prog, lo, hi, &tape, &distTape, nullptr, nullptr, &trace);
 }
 
 }  // namespace sdfmarch::detail
