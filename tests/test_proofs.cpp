@@ -748,7 +748,8 @@ TEST(ShadowExitProofs, CheckerReportsABound1Point01xTooLarge) {
 // points of the box on every ISA, and at or above the full tape's interval
 // bound (it skips only units whose floor proves them above the bound so far);
 // told `enough`, at least min(enough, the full bound); told `giveUp`, -inf
-// only when the full bound is below giveUp.
+// only when the full bound is below giveUp. A scene of many units without a
+// floor takes the cells' bounds instead, which must hold the same way.
 struct TreeReport {
     std::size_t boxes = 0, tighter = 0, capped = 0, gaveUp = 0, points = 0;
     std::size_t violations = 0, looser = 0, badCap = 0, badGiveUp = 0;
@@ -789,7 +790,7 @@ TreeReport treeCheck(const LoadedScene& sc, const std::vector<std::pair<Float3, 
         float most = L;
         for (float enough : {full, 0.5f * std::fabs(full) + 1e-3f, full + 0.02f, 2.0f * std::fabs(full) + 0.1f}) {
             const float c = detail::boundTreeBelow(prog, lo, hi, -inf, enough);
-            if (!(c >= std::fmin(enough, full)) || !(c <= enough)) {
+            if (!(c >= std::fmin(enough, full))) {
                 ++rep.badCap;
                 rep.note("enough " + std::to_string(enough) + ": " + std::to_string(c) + ", full " + std::to_string(full));
             }
@@ -824,10 +825,23 @@ TreeReport treeCheck(const LoadedScene& sc, const std::vector<std::pair<Float3, 
     }
     return rep;
 }
+// 40 mirrored pairs of spheres: units without a floor, more of them than the
+// tree runs for every box (BoundTree::kMaxAlways), so the cells' tapes bound the boxes.
+std::string mirrorsScene() {
+    std::string groups;
+    for (int i = 0; i < 40; ++i) {
+        char b[400];
+        std::snprintf(b, sizeof b, R"(, {"type": "translate", "offset": [%d, 0.6, %d], "material": "%s", "child": {"type": "mirror", "axes": "x", "child": {"type": "union", "children": [{"type": "translate", "offset": [0.4, 0, 0], "child": {"type": "sphere", "radius": 0.3}}, {"type": "translate", "offset": [0.3, 0.5, 0], "child": {"type": "sphere", "radius": 0.2}}]}}})",
+                      (i % 8) * 2 - 7, (i / 8) * 2 - 4, i % 2 ? "a" : "b");
+        groups += b;
+    }
+    return tieScene("mirrors", R"({"type": "union", "children": [{"type": "plane", "material": "c"})" + groups + "]}");
+}
 std::vector<std::pair<std::string, std::string>> treeScenes() {
     return {{"field.json", fileText(kScenes + "field.json")},
             {"field 40x40", fileText(SDFMARCH_BIG_FIELD)},
-            {"combinations", combinationsScene()}};
+            {"combinations", combinationsScene()},
+            {"mirrors", mirrorsScene()}};
 }
 
 TEST(BoundTreeProofs, BoundsHoldAtEveryPointAndAreAtLeastTheFullTapes) {
@@ -844,8 +858,12 @@ TEST(BoundTreeProofs, BoundsHoldAtEveryPointAndAreAtLeastTheFullTapes) {
         EXPECT_EQ(r.looser, 0u) << name << "\n" << r.first;
         EXPECT_EQ(r.badCap, 0u) << name << "\n" << r.first;
         EXPECT_EQ(r.badGiveUp, 0u) << name << "\n" << r.first;
-        EXPECT_GT(r.capped, 50u) << name << ": caps are reached";
-        EXPECT_GT(r.gaveUp, 50u) << name << ": give-ups happen";
+        if (name != "mirrors") {  // (there the cells' tapes bound the boxes: no caps, no giving up)
+            EXPECT_GT(r.capped, 50u) << name << ": caps are reached";
+            EXPECT_GT(r.gaveUp, 50u) << name << ": give-ups happen";
+        } else {
+            EXPECT_EQ(r.tighter, 0u) << name << ": the cells' bounds are the full tape's";
+        }
     }
 }
 
@@ -858,7 +876,7 @@ TEST(BoundTreeProofs, CheckerReportsFloorsRaisedBy0Point05) {
         const LoadedScene sc = LoadedScene::fromString(text, name);  // a new tree, built with the shift
         const TreeReport r = treeCheck(sc, treeBoxes(sc, seed++));
         std::cout << "[ figures  ] floors + 0.05: " << name << ": violations " << r.violations << ", looser " << r.looser << "\n";
-        if (name != "combinations") {  // (its units' floors are looser than 0.05: smooth slack, intersections)
+        if (name == "field.json" || name == "field 40x40") {  // (the others' floors are looser than 0.05, or unused)
             EXPECT_GT(r.violations, 0u) << name;
         }
     }

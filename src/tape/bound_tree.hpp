@@ -51,6 +51,10 @@ struct BoundTree {
     std::vector<TapeInstr> code;
     std::vector<Unit> units;    // the units with a floor, in the leaves' order
     std::vector<uint32_t> always;  // code offsets of the units with none (an infinite plane, a repetition): always run
+    std::size_t alwaysLength = 0;  // their instructions
+    // Past this many instructions run for every box, the tree is not used:
+    // the box's cell tape prunes those units, the tree would run them all.
+    static constexpr std::size_t kMaxAlways = 64;
     std::vector<Node> nodes;    // nodes[0] the root (none when no unit has a floor)
     std::size_t bytes() const {
         return code.capacity() * sizeof(TapeInstr) + units.capacity() * sizeof(Unit) + always.capacity() * 4 +

@@ -927,6 +927,7 @@ struct TreeBuild {
         for (int a = 0; a < 3; ++a) w.pivotLo[a] = std::numeric_limits<float>::infinity(), w.pivotHi[a] = -w.pivotLo[a];
         if (!w.walk(i, xf)) {
             t.always.push_back(at);
+            t.alwaysLength += dist.size() - 1;
             return;
         }
         double diag2 = 0.0;

@@ -707,12 +707,9 @@ struct TapeScene {
     // units around it only (docs/bounds.md, "The bound tree").
     template <class I>
     float boundBelow(const Vec3<I>& box, float giveUp, float enough) const {
-        if (!regions) {
-            I d, unused;
-            tape::run<false>(distCode, box, d, unused);
-            return d.lo;
-        }
-        const BoundTree& bt = regions->boundTree();
+        const BoundTree* tree = regions ? &regions->boundTree() : nullptr;
+        if (!tree || tree->alwaysLength > BoundTree::kMaxAlways) return dist(box).lo;  // the box's cell tape, or the full tape
+        const BoundTree& bt = *tree;
         const float lo[3] = {box.x.lo, box.y.lo, box.z.lo}, hi[3] = {box.x.hi, box.y.hi, box.z.hi};
         float m = enough;
         auto lower = [&](uint32_t code) SDFMARCH_LAMBDA_INLINE {  // false: below giveUp (or NaN)
