@@ -291,26 +291,26 @@ bool buildShadowExit(const Scene& scene, const FrameContext& ctx, const float* o
     // `ancestor`: only whether the entry reaches `full` matters.
     //
     // A scene with a bound of its own (HasBoundBelow: the pruned scene files'
-    // bound tree) is told what is enough and when to give up, and may stop
-    // there: a bound of at least `enough` gives an entry of at least `full`
-    // (it stops every lane, as any larger bound would), and one below `giveUp`
-    // an entry below `floor_` (it stops no lane still marching: hard lanes
-    // need h >= hitEps, soft ones march while res >= softStop), so the
+    // bound tree) is told, per piece, what is enough and when to give up, and
+    // may stop there: a bound of at least `enough` gives an entry of at least
+    // `full` (it stops every lane, as any larger bound would), and one below
+    // `giveUp` an entry below `floor_` (it stops no lane still marching: hard
+    // lanes need h >= hitEps, soft ones march while res >= softStop), so the
     // decisions, and every sample, are the same as with the exact bound.
     // With a probe installed (tests), the bound is worked out in full.
-    const float inf = std::numeric_limits<float>::infinity();
     const auto& hook = ::sdfmarch::detail::testing::shadowExit;
-    auto entry = [&](const Vec3<Interval>& o, int i, bool ancestor) {
-        const float a = ShadowExitTable::keyStart(x.base + i);
-        const float b = i == P - 1 ? s.shadowTmax : ShadowExitTable::keyStart(x.base + i + 1);
-        const Interval span(a, b);
-        const Vec3<Interval> box{o.x + lig.x * span, o.y + lig.y * span, o.z + lig.z * span};
-        float L;
-        if constexpr (HasBoundBelow<Scene>::value) {
-            float enough = inf, giveUp = -inf;
+    auto pieceEnd = [&](int i) { return i == P - 1 ? s.shadowTmax : ShadowExitTable::keyStart(x.base + i + 1); };
+    [[maybe_unused]] float enoughOf[ShadowExitTable::kMaxPieces], giveUpOf[ShadowExitTable::kMaxPieces],
+        ancestorGiveUpOf[ShadowExitTable::kMaxPieces];
+    if constexpr (HasBoundBelow<Scene>::value) {
+        const float inf = std::numeric_limits<float>::infinity();
+        for (int i = 0; i < P; ++i) {
+            float enough = inf, giveUp = -inf, ancestorGiveUp = -inf;
+            const float b = pieceEnd(i);
             if (hook.probe) {
+                // (the defaults: worked out in full)
             } else if (hard) {
-                enough = giveUp = s.shadowHitEps;
+                enough = giveUp = ancestorGiveUp = s.shadowHitEps;
             } else if (s.shadowK > 0.0f && b > 0.0f) {
                 // The least bound whose entry k L / b reaches 1 (found upward from b / k).
                 float c = (Interval(b) / k).hi;
@@ -318,12 +318,22 @@ bool buildShadowExit(const Scene& scene, const FrameContext& ctx, const float* o
                 if ((k * Interval(c) / Interval(b)).lo >= 1.0f) enough = c;
                 double g = double(s.softStop) * double(b) / double(s.shadowK);
                 g -= std::fabs(g) * 0x1p-12;  // float(g) rounds by 2^-24 of it at most
-                giveUp = ancestor ? enough : float(g);
+                giveUp = float(g);
+                ancestorGiveUp = enough;
             }
-            L = scene.boundBelow(box, giveUp, enough);
-        } else {
-            L = fieldDistance(scene, box).lo;
+            enoughOf[i] = enough, giveUpOf[i] = giveUp, ancestorGiveUpOf[i] = ancestorGiveUp;
         }
+    }
+    auto entry = [&](const Vec3<Interval>& o, int i, bool ancestor) {
+        const float a = ShadowExitTable::keyStart(x.base + i);
+        const float b = pieceEnd(i);
+        const Interval span(a, b);
+        const Vec3<Interval> box{o.x + lig.x * span, o.y + lig.y * span, o.z + lig.z * span};
+        float L;
+        if constexpr (HasBoundBelow<Scene>::value)
+            L = scene.boundBelow(box, ancestor ? ancestorGiveUpOf[i] : giveUpOf[i], enoughOf[i]);
+        else
+            L = fieldDistance(scene, box).lo;
         if (hook.boundScale != 1.0f) L = L > 0.0f ? L * hook.boundScale : L / hook.boundScale;  // unsound: tests only
         if (hook.probe) hook.probe(hook.user, {box.x.lo, box.y.lo, box.z.lo}, {box.x.hi, box.y.hi, box.z.hi}, L);
         return hard ? L : (L > 0.0f ? (k * Interval(L) / Interval(b)).lo : minusInf);
