@@ -118,7 +118,6 @@ TapeInstr* CodeArena::take(std::size_t n) {
         madvise(p, size, MADV_HUGEPAGE);  // (advice: where the kernel has none to give, 4 KB pages serve)
 #endif
         blocks_.push_back(p);
-        held_ += size;
         return static_cast<char*>(p);
     };
     if (bytes > kChunk / 4) return reinterpret_cast<TapeInstr*>(block((bytes + kChunk - 1) / kChunk * kChunk));

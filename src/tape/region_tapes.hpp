@@ -46,13 +46,12 @@ public:
     CodeArena& operator=(const CodeArena&) = delete;
     ~CodeArena();
     TapeInstr* take(std::size_t n);
-    std::size_t bytes() const { return held_; }
 
 private:
     static constexpr std::size_t kChunk = std::size_t(1) << 21;
     std::vector<void*> blocks_;
     char* at_ = nullptr;
-    std::size_t left_ = 0, held_ = 0;
+    std::size_t left_ = 0;
 };
 
 struct RegionTape {

@@ -837,11 +837,13 @@ namespace {
 
 // A unit's floor, gathered over its subtree (bound_tree.hpp): the balls'
 // box, the pivots c of the maps m (p - c) its code applies (the margin
-// grows with their distance), the slack and the count of operations. False where no floor holds (a plane, a mirror, a repetition).
+// grows with their distance), the slack and the count of operations. walk()
+// is false where no floor holds (a plane, a mirror, a repetition).
 struct FloorWalk {
     Compiler& c;
+    static constexpr float kInf = std::numeric_limits<float>::infinity();
     BoundFloor f;
-    float pivotLo[3], pivotHi[3];
+    float pivotLo[3] = {kInf, kInf, kInf}, pivotHi[3] = {-kInf, -kInf, -kInf};
     void take(float* lo, float* hi, const float* p, float r) {
         for (int a = 0; a < 3; ++a) {
             lo[a] = std::fmin(lo[a], p[a] - r);
@@ -918,13 +920,11 @@ struct TreeBuild {
         }
         Compiler c(g, const_cast<std::vector<int32_t>&>(g.constIds));  // read only: every id is known
         c.value(i, xf, 0, 0);
-        std::vector<TapeInstr> map, dist;
-        finish(c, &map, &dist);
+        std::vector<TapeInstr> dist;
+        finish(c, nullptr, &dist);
         const uint32_t at = uint32_t(t.code.size());
         t.code.insert(t.code.end(), dist.begin(), dist.end());
-        Compiler probe(g, const_cast<std::vector<int32_t>&>(g.constIds));
-        FloorWalk w{probe, empty(), {0, 0, 0}, {0, 0, 0}};
-        for (int a = 0; a < 3; ++a) w.pivotLo[a] = std::numeric_limits<float>::infinity(), w.pivotHi[a] = -w.pivotLo[a];
+        FloorWalk w{c, empty()};  // (its primitives' instructions are emitted and taken back)
         if (!w.walk(i, xf)) {
             t.always.push_back(at);
             t.alwaysLength += dist.size() - 1;
